@@ -1,0 +1,105 @@
+//! A lattice bond: one normal and two tangential springs between the attached points of two
+//! DEs (section 2.2), producing forces and moments on both (Eq. 1).
+//!
+//! Each bond joins DE i and DE j at the midpoint of their reference centres; the point is
+//! attached rigidly to both spheres, at arm a_i = R_i s from i and a_j = -R_j s from j
+//! (s = (X_j - X_i)/2). With the gap vector between the two attached points
+//! delta = (x_j + a_j) - (x_i + a_i) and the current bond direction n = (x_j - x_i)/|x_j - x_i|,
+//!
+//!   W = 1/2 k_n (delta . n)^2 + 1/2 k_s |delta - (delta . n) n|^2.
+//!
+//! W is unchanged by rigid motions, so forces and moments are its exact gradient and conserve
+//! linear and angular momentum. The force on i's attached point is g = dW/d delta, giving the
+//! moment a_i x g (the r_in x f_in of Eq. 1); the direction change of n adds a small force pair
+//! at the centres.
+
+use crate::{Mat3, Vec3};
+
+/// All bonds of a lattice, struct-of-arrays.
+#[derive(Clone, Debug, Default)]
+pub struct Bonds {
+    /// First DE.
+    pub i: Vec<u32>,
+    /// Second DE.
+    pub j: Vec<u32>,
+    /// Half the reference vector from i to j, m.
+    pub half: Vec<Vec3>,
+    /// Normal stiffness k_n, N/m.
+    pub normal: Vec<f64>,
+    /// Tangential stiffness k_s, N/m.
+    pub shear: Vec<f64>,
+}
+
+/// Result of one bond evaluation.
+#[derive(Clone, Copy, Debug)]
+pub struct BondForces {
+    /// Force on i at its attached point, N (the force on j's attached point is -this).
+    pub attached: Vec3,
+    /// Force pair at the centres from the turning of n: +this on i, -this on j, N.
+    pub center: Vec3,
+    /// Moment on i, N m.
+    pub moment_i: Vec3,
+    /// Moment on j, N m.
+    pub moment_j: Vec3,
+    /// Arm of the attached point from i, m.
+    pub arm_i: Vec3,
+    /// Arm of the attached point from j, m.
+    pub arm_j: Vec3,
+    /// Energy, J.
+    pub energy: f64,
+}
+
+/// Evaluates one bond.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn bond_forces(xi: &Vec3, xj: &Vec3, ri: &Mat3, rj: &Mat3, half: &Vec3, kn: f64, ks: f64) -> BondForces {
+    let arm_i = ri * half;
+    let arm_j = -(rj * half);
+    let d = xj - xi;
+    let len = d.norm();
+    let n = d / len;
+    let delta = (xj + arm_j) - (xi + arm_i);
+    let dn = delta.dot(&n);
+    let g = delta * ks + n * ((kn - ks) * dn);
+    let h = delta * ((kn - ks) * dn);
+    let geo = (h - n * h.dot(&n)) / len;
+    BondForces {
+        attached: g,
+        center: geo,
+        moment_i: arm_i.cross(&g),
+        moment_j: -arm_j.cross(&g),
+        arm_i,
+        arm_j,
+        energy: 0.5 * ks * delta.norm_squared() + 0.5 * (kn - ks) * dn * dn,
+    }
+}
+
+impl Bonds {
+    /// Number of bonds.
+    pub fn len(&self) -> usize {
+        self.i.len()
+    }
+
+    /// `true` if there are none.
+    pub fn is_empty(&self) -> bool {
+        self.i.is_empty()
+    }
+
+    /// Adds all bond forces and moments; returns the energy if `ENERGY`.
+    pub fn accumulate<const ENERGY: bool>(&self, x: &[Vec3], rot: &[Mat3], f: &mut [Vec3], m: &mut [Vec3]) -> f64 {
+        let mut energy = 0.0;
+        for b in 0..self.i.len() {
+            let (i, j) = (self.i[b] as usize, self.j[b] as usize);
+            let r = bond_forces(&x[i], &x[j], &rot[i], &rot[j], &self.half[b], self.normal[b], self.shear[b]);
+            let total = r.attached + r.center;
+            f[i] += total;
+            f[j] -= total;
+            m[i] += r.moment_i;
+            m[j] += r.moment_j;
+            if ENERGY {
+                energy += r.energy;
+            }
+        }
+        energy
+    }
+}

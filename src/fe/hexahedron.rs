@@ -1,0 +1,205 @@
+//! The 8-node hexahedron for explicit dynamics.
+//!
+//! # Choice of formulation
+//! The elements of our structured grids are rectangular boxes (cubes of side 2r in the glass and
+//! the PVB). The element must lock neither in bending (the beams are bending-dominated and only
+//! 6-20 elements thick) nor volumetrically (PVB, nu = 0.48). Full 2x2x2 quadrature locks in
+//! both; one-point quadrature locks in neither but has 12 zero-energy hourglass modes that need
+//! a stiffness. We use one-point quadrature plus the hourglass stiffness of the Wilson-Taylor
+//! incompatible-mode element ([`super::incompatible_modes`]): for small strains the element *is*
+//! the incompatible-mode element (exact in pure bending, locking-free for nu -> 0.5), with no
+//! tuning coefficient, at the cost of one quadrature point and a 12x12 product.
+//!
+//! # Energy (objective, so forces are its exact gradient and a free body keeps its momenta)
+//! With b_a = dN_a/dX at the centroid, F = sum_a x_a (x) b_a and the hourglass amplitudes
+//! q_alpha = sum_a gamma_alpha,a x_a (gamma = h/8; for a box h is orthogonal to linear fields):
+//!
+//!   W = V psi_SVK(F) + 1/2 sum_{alpha,beta} p_alpha . H_alpha,beta p_beta,  p_alpha = F^T q_alpha.
+//!
+//! p is unchanged by a rigid rotation (F -> Q F, q -> Q q), so W is invariant; at F = I it
+//! linearises to the incompatible-mode element. The internal force on node b is
+//!
+//!   f_b = -(V P + sum_alpha q_alpha (x) s_alpha) b_b - sum_alpha gamma_alpha,b F s_alpha,
+//!
+//! with P = F S and s_alpha = sum_beta H_alpha,beta p_beta.
+
+use super::incompatible_modes::{hourglass_stiffness, hourglass_vectors, NODE_SIGNS};
+use super::material::svk_energy_and_stress;
+use crate::scene::Material;
+use crate::{Mat3, Vec3};
+use nalgebra::{SMatrix, SVector};
+
+/// Everything the kernel needs about one shape and material of element; shared by all elements
+/// of that kind.
+#[derive(Clone, Debug)]
+pub struct ElementType {
+    /// Edge lengths (x, y, z), m.
+    pub size: [f64; 3],
+    /// Reference volume V, m^3.
+    pub volume: f64,
+    /// Material.
+    pub material: Material,
+    /// Lame lambda, Pa.
+    pub lambda: f64,
+    /// Shear modulus mu, Pa.
+    pub mu: f64,
+    /// Shape-function gradients at the centroid, 1/m.
+    pub grad: [Vec3; 8],
+    /// Hourglass stiffness H (12x12), N/m.
+    pub hourglass: SMatrix<f64, 12, 12>,
+    /// gamma_alpha,a = h_alpha,a / 8.
+    pub gamma: [[f64; 8]; 4],
+}
+
+impl ElementType {
+    /// An axis-aligned box of edge lengths `size` (m) of `material`.
+    pub fn new(size: [f64; 3], material: Material) -> ElementType {
+        let lambda = material.lame_lambda();
+        let mu = material.shear_modulus();
+        let mut grad = [Vec3::zeros(); 8];
+        for (a, s) in NODE_SIGNS.iter().enumerate() {
+            grad[a] = Vec3::new(s[0] / (4.0 * size[0]), s[1] / (4.0 * size[1]), s[2] / (4.0 * size[2]));
+        }
+        let h = hourglass_vectors();
+        let mut gamma = [[0.0; 8]; 4];
+        for alpha in 0..4 {
+            for a in 0..8 {
+                gamma[alpha][a] = 0.125 * h[alpha][a];
+            }
+        }
+        ElementType {
+            size,
+            volume: size[0] * size[1] * size[2],
+            material,
+            lambda,
+            mu,
+            grad,
+            hourglass: hourglass_stiffness(size, lambda, mu),
+            gamma,
+        }
+    }
+
+    /// Mass lumped to each node, kg.
+    pub fn nodal_mass(&self) -> f64 {
+        self.material.density * self.volume / 8.0
+    }
+
+    /// Deformation gradient at the centroid.
+    #[inline(always)]
+    pub fn deformation_gradient(&self, x: &[Vec3; 8]) -> Mat3 {
+        let mut f = Mat3::zeros();
+        for a in 0..8 {
+            f += x[a] * self.grad[a].transpose();
+        }
+        f
+    }
+
+    /// Internal forces `f` (overwritten) of the element with nodal positions `x`; returns the
+    /// strain energy W if `ENERGY`, else 0.
+    #[inline(always)]
+    pub fn forces<const ENERGY: bool>(&self, x: &[Vec3; 8], f: &mut [Vec3; 8]) -> f64 {
+        let def = self.deformation_gradient(x);
+        let (psi, p1) = svk_energy_and_stress(self.lambda, self.mu, &def);
+        let mut q = [Vec3::zeros(); 4];
+        for alpha in 0..4 {
+            let g = &self.gamma[alpha];
+            let mut acc = Vec3::zeros();
+            for a in 0..8 {
+                acc += x[a] * g[a];
+            }
+            q[alpha] = acc;
+        }
+        let dt = def.transpose();
+        let mut p = SVector::<f64, 12>::zeros();
+        for alpha in 0..4 {
+            let pa = dt * q[alpha];
+            p.fixed_rows_mut::<3>(3 * alpha).copy_from(&pa);
+        }
+        let s = self.hourglass * p;
+        let mut m = p1 * self.volume;
+        let mut w = [Vec3::zeros(); 4];
+        for alpha in 0..4 {
+            let sa: Vec3 = s.fixed_rows::<3>(3 * alpha).into_owned();
+            m += q[alpha] * sa.transpose();
+            w[alpha] = def * sa;
+        }
+        for a in 0..8 {
+            let mut fa = m * self.grad[a];
+            for alpha in 0..4 {
+                fa += w[alpha] * self.gamma[alpha][a];
+            }
+            f[a] = -fa;
+        }
+        if ENERGY {
+            self.volume * psi + 0.5 * p.dot(&s)
+        } else {
+            0.0
+        }
+    }
+
+    /// Strain energy of the element, J.
+    pub fn energy(&self, x: &[Vec3; 8]) -> f64 {
+        let mut f = [Vec3::zeros(); 8];
+        self.forces::<true>(x, &mut f)
+    }
+}
+
+/// All hexahedra of a model: connectivity and the element kinds.
+#[derive(Clone, Debug, Default)]
+pub struct HexForces {
+    /// Element kinds.
+    pub types: Vec<ElementType>,
+    /// Node indices of each element.
+    pub nodes: Vec<[u32; 8]>,
+    /// Kind of each element (index into `types`).
+    pub kind: Vec<u16>,
+}
+
+impl HexForces {
+    /// Number of elements.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// `true` if there are no elements.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// Adds the internal forces of all elements to `f`; returns the total strain energy if
+    /// `ENERGY`.
+    pub fn accumulate<const ENERGY: bool>(&self, x: &[Vec3], f: &mut [Vec3]) -> f64 {
+        let mut energy = 0.0;
+        let mut xe = [Vec3::zeros(); 8];
+        let mut fe = [Vec3::zeros(); 8];
+        for (conn, &kind) in self.nodes.iter().zip(&self.kind) {
+            for a in 0..8 {
+                xe[a] = x[conn[a] as usize];
+            }
+            energy += self.types[kind as usize].forces::<ENERGY>(&xe, &mut fe);
+            for a in 0..8 {
+                f[conn[a] as usize] += fe[a];
+            }
+        }
+        energy
+    }
+
+    /// Nodal positions of element `e`.
+    pub fn gather(&self, e: usize, x: &[Vec3]) -> [Vec3; 8] {
+        let conn = &self.nodes[e];
+        std::array::from_fn(|a| x[conn[a] as usize])
+    }
+
+    /// Cauchy stress at the centroid of element `e` (the one-point stress), Pa.
+    pub fn stress(&self, e: usize, x: &[Vec3]) -> Mat3 {
+        let ty = &self.types[self.kind[e] as usize];
+        let def = ty.deformation_gradient(&self.gather(e, x));
+        let (_, p1) = svk_energy_and_stress(ty.lambda, ty.mu, &def);
+        super::material::cauchy_stress(&p1, &def)
+    }
+}
+
+/// Sign of hourglass vector `alpha` at node `a` (for tests and the mesh).
+pub fn hourglass_sign(alpha: usize, a: usize) -> f64 {
+    hourglass_vectors()[alpha][a]
+}

@@ -1,0 +1,14 @@
+//! Finite elements: 8-node hexahedra for explicit dynamics with lumped mass.
+//!
+//! * [`hexahedron`]: the element kernel (energy and internal forces), objective, one-point
+//!   quadrature plus a physical hourglass stiffness;
+//! * [`incompatible_modes`]: that hourglass stiffness, taken from the Wilson-Taylor
+//!   incompatible-mode element so that the element is exact in pure bending and does not lock
+//!   volumetrically;
+//! * [`material`]: the St. Venant-Kirchhoff law (linear elasticity made objective).
+
+pub mod hexahedron;
+pub mod incompatible_modes;
+pub mod material;
+
+pub use hexahedron::{ElementType, HexForces};

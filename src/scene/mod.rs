@@ -1,0 +1,302 @@
+//! What to simulate: the [`Scene`], the single description of a run, and its built-in presets.
+//!
+//! A scene is a layered beam (plies stacked in y, bottom first) of given length (x) and width (z),
+//! a DE zone where glass is discretised by the 27-sphere lattice (FE elsewhere), supports, an
+//! impactor and/or a force patch, a probe point for the deflection and the numerical settings.
+//! All lengths in m, masses in kg, velocities in m/s, forces in N, times in s.
+
+mod material;
+mod presets;
+
+pub use material::Material;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// One ply of the laminate.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ply {
+    /// Thickness in y, m. Must be a multiple of the cell size 2r.
+    pub thickness: f64,
+    /// Material of the ply.
+    pub material: Material,
+    /// `true` for glass (may be DE inside the DE zone), `false` for an interlayer (always FE:
+    /// the 27-sphere shear spring of Eq. (2) is negative for nu > 0.25).
+    pub glass: bool,
+}
+
+/// Where glass is discretised by discrete elements.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub enum DeZone {
+    /// FE only.
+    None,
+    /// Glass cells whose centre lies in the half-open box [min, max) are DE (the combined method).
+    Box { min: [f64; 3], max: [f64; 3] },
+    /// All glass is DE (DE only).
+    Whole,
+}
+
+/// DE/FE coupling variant (section 3.2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Coupling {
+    /// Four linked points per interface face, at the face corners (the paper's method).
+    FourPoint,
+    /// One linked point at the face centre (Yu et al. 2010; for comparison).
+    SurfaceCenter,
+}
+
+/// Which side of the beam a support block sits on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    /// Under the bottom face (y < 0).
+    Below,
+    /// On the top face.
+    Above,
+}
+
+/// How supports act.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SupportMode {
+    /// FE blocks of the support material in frictionless penalty contact with the beam; their
+    /// far face is fixed.
+    Contact,
+    /// The beam's surface nodes over the footprint are fixed in y.
+    Fixed,
+}
+
+/// A support block spanning the full width.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Support {
+    /// x-range of the footprint, m.
+    pub x: [f64; 2],
+    /// Height of the block in y, m.
+    pub height: f64,
+    /// Side of the beam.
+    pub side: Side,
+}
+
+/// A rigid block impactor moving in y, in frictionless penalty contact with the top surface.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Impactor {
+    /// Size (x, y, z) of the block, m. Its footprint is centred on `center_x` and on the width.
+    pub size: [f64; 3],
+    /// x of the footprint centre, m.
+    pub center_x: f64,
+    /// Mass, kg.
+    pub mass: f64,
+    /// y-velocity at t = 0, m/s (negative = downward).
+    pub initial_velocity: f64,
+}
+
+/// A line load across the full width of the top surface, ramped to its peak and then held
+/// (Fig. 8 of the paper).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForcePatch {
+    /// x of the load line, m.
+    pub x: f64,
+    /// Total y-force at the end of the ramp, N (negative = downward).
+    pub peak: f64,
+    /// Rise time t0, s.
+    pub rise_time: f64,
+}
+
+impl ForcePatch {
+    /// Total force at time t: linear ramp to `peak` over `rise_time`, then constant.
+    pub fn force(&self, t: f64) -> f64 {
+        self.peak * (t / self.rise_time).clamp(0.0, 1.0)
+    }
+}
+
+/// The single description of a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Preset or file name, for messages.
+    pub name: String,
+    /// Beam length in x, m.
+    pub length: f64,
+    /// Beam width in z, m.
+    pub width: f64,
+    /// Plies from the bottom (y = 0) up.
+    pub plies: Vec<Ply>,
+    /// DE sphere radius r, m; the lattice and the FE grid have cell size 2r.
+    pub de_radius: f64,
+    /// Where glass is DE.
+    pub de_zone: DeZone,
+    /// DE/FE coupling variant.
+    pub coupling: Coupling,
+    /// gamma of Eq. (17), read in the paper's millimetre units: the interface penalty is
+    /// alpha = gamma K / (1 mm), K = min(K_d, K_f), and each link gets K_c = alpha r^2 (see
+    /// [`crate::coupling`]). Default 0.015 (the paper's value for the cantilever).
+    pub penalty_scale: f64,
+    /// Clamp the beam's x = 0 end face (cantilever).
+    pub clamp_left_end: bool,
+    /// Support blocks.
+    pub supports: Vec<Support>,
+    /// How the supports act.
+    pub support_mode: SupportMode,
+    /// Material of the support blocks (Table 1).
+    pub support_material: Material,
+    /// The rigid impactor, if any.
+    pub impactor: Option<Impactor>,
+    /// The force patch, if any.
+    pub force_patch: Option<ForcePatch>,
+    /// Material point whose y-displacement is the `deflection` output, m.
+    pub probe: [f64; 3],
+    /// Material point whose cell's stress is reported (Eq. 9 for a DE, the element stress for
+    /// an FE), m.
+    pub stress_probe: [f64; 3],
+    /// Simulated duration of a stand-alone run, s.
+    pub duration: f64,
+    /// Factor applied to min(Eq. 23, 24, 25, contact) to get the step; default 0.5 (see
+    /// [`crate::solver::time_step`]).
+    pub time_step_safety: f64,
+    /// Contact penalty per unit area = scale * E / (2r) of the softer body; default 1.
+    pub contact_stiffness_scale: f64,
+    /// Mass-proportional damping coefficient, 1/s; default 0 (undamped).
+    pub mass_damping: f64,
+}
+
+/// A scene that cannot be discretised or run, with the field, its value and what is allowed.
+#[derive(Debug, Error, PartialEq)]
+pub enum SceneError {
+    /// A field is outside its allowed range.
+    #[error("scene '{scene}': {field} = {value} {unit} is invalid: {allowed}")]
+    Invalid { scene: String, field: String, value: String, unit: &'static str, allowed: String },
+    /// No preset of that name.
+    #[error("unknown scene preset '{0}' (known: three_point_bending, laminated_beam, cantilever)")]
+    UnknownPreset(String),
+}
+
+impl Scene {
+    /// Total thickness of the plies, m.
+    pub fn thickness(&self) -> f64 {
+        self.plies.iter().map(|p| p.thickness).sum()
+    }
+
+    /// Cell size 2r, m.
+    pub fn cell_size(&self) -> f64 {
+        2.0 * self.de_radius
+    }
+
+    fn invalid(&self, field: &str, value: f64, unit: &'static str, allowed: impl Into<String>) -> SceneError {
+        SceneError::Invalid {
+            scene: self.name.clone(),
+            field: field.to_string(),
+            value: format!("{value:.16e}"),
+            unit,
+            allowed: allowed.into(),
+        }
+    }
+
+    /// Checks what the discretisation and the solver rely on.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        let finite_pos = |v: f64| v.is_finite() && v > 0.0;
+        if !finite_pos(self.de_radius) {
+            return Err(self.invalid("de_radius", self.de_radius, "m", "finite and > 0"));
+        }
+        let h = self.cell_size();
+        let divides = |len: f64| {
+            let n = len / h;
+            n.round() >= 1.0 && (n - n.round()).abs() < 1e-6
+        };
+        for (name, v) in [("length", self.length), ("width", self.width)] {
+            if !finite_pos(v) || !divides(v) {
+                return Err(self.invalid(name, v, "m", format!("a positive multiple of the cell size 2r = {h:e} m")));
+            }
+        }
+        if self.plies.is_empty() {
+            return Err(SceneError::Invalid {
+                scene: self.name.clone(),
+                field: "plies".into(),
+                value: "[]".into(),
+                unit: "-",
+                allowed: "at least one ply".into(),
+            });
+        }
+        for (i, p) in self.plies.iter().enumerate() {
+            if !finite_pos(p.thickness) || !divides(p.thickness) {
+                return Err(self.invalid(
+                    &format!("plies[{i}].thickness"),
+                    p.thickness,
+                    "m",
+                    format!("a positive multiple of the cell size 2r = {h:e} m"),
+                ));
+            }
+            self.validate_material(&format!("plies[{i}].material"), &p.material)?;
+            if p.glass && self.de_zone != DeZone::None && p.material.poissons_ratio >= 0.25 {
+                return Err(self.invalid(
+                    &format!("plies[{i}].material.poissons_ratio"),
+                    p.material.poissons_ratio,
+                    "-",
+                    "< 0.25 for a ply that may be DE (the 27-sphere shear spring of Eq. (2) is proportional to 1 - 4 nu)",
+                ));
+            }
+        }
+        self.validate_material("support_material", &self.support_material)?;
+        if !finite_pos(self.penalty_scale) {
+            return Err(self.invalid("penalty_scale", self.penalty_scale, "1/mm", "finite and > 0"));
+        }
+        if !(self.time_step_safety > 0.0 && self.time_step_safety <= 1.0) {
+            return Err(self.invalid("time_step_safety", self.time_step_safety, "-", "in (0, 1]"));
+        }
+        if !finite_pos(self.contact_stiffness_scale) {
+            return Err(self.invalid("contact_stiffness_scale", self.contact_stiffness_scale, "-", "finite and > 0"));
+        }
+        if !(self.mass_damping.is_finite() && self.mass_damping >= 0.0) {
+            return Err(self.invalid("mass_damping", self.mass_damping, "1/s", "finite and >= 0"));
+        }
+        if !finite_pos(self.duration) {
+            return Err(self.invalid("duration", self.duration, "s", "finite and > 0"));
+        }
+        if let Some(imp) = &self.impactor {
+            if !finite_pos(imp.mass) {
+                return Err(self.invalid("impactor.mass", imp.mass, "kg", "finite and > 0"));
+            }
+            if !imp.initial_velocity.is_finite() {
+                return Err(self.invalid("impactor.initial_velocity", imp.initial_velocity, "m/s", "finite"));
+            }
+            let half = 0.5 * imp.size[0];
+            if !(imp.center_x - half >= -1e-12 && imp.center_x + half <= self.length + 1e-12) {
+                return Err(self.invalid("impactor.center_x", imp.center_x, "m", "footprint inside the beam length"));
+            }
+        }
+        if let Some(p) = &self.force_patch {
+            if !(p.x >= 0.0 && p.x <= self.length) {
+                return Err(self.invalid("force_patch.x", p.x, "m", format!("in [0, {}]", self.length)));
+            }
+            if !finite_pos(p.rise_time) {
+                return Err(self.invalid("force_patch.rise_time", p.rise_time, "s", "finite and > 0"));
+            }
+        }
+        for (i, s) in self.supports.iter().enumerate() {
+            if !(s.x[0] >= -1e-12 && s.x[1] <= self.length + 1e-12 && s.x[1] > s.x[0]) {
+                return Err(self.invalid(&format!("supports[{i}].x[0]"), s.x[0], "m", "0 <= x[0] < x[1] <= length"));
+            }
+            if !finite_pos(s.height) || !divides(s.height) {
+                return Err(self.invalid(&format!("supports[{i}].height"), s.height, "m", "a positive multiple of 2r"));
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_material(&self, field: &str, m: &Material) -> Result<(), SceneError> {
+        if !(m.density.is_finite() && m.density > 0.0) {
+            return Err(self.invalid(&format!("{field}.density"), m.density, "kg/m^3", "finite and > 0"));
+        }
+        if !(m.youngs_modulus.is_finite() && m.youngs_modulus > 0.0) {
+            return Err(self.invalid(&format!("{field}.youngs_modulus"), m.youngs_modulus, "Pa", "finite and > 0"));
+        }
+        if !(m.poissons_ratio > -1.0 && m.poissons_ratio < 0.5) {
+            return Err(self.invalid(&format!("{field}.poissons_ratio"), m.poissons_ratio, "-", "in (-1, 0.5)"));
+        }
+        Ok(())
+    }
+}

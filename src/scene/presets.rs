@@ -1,0 +1,128 @@
+//! The paper's scenes (section 4) as built-in presets.
+//!
+//! Where the paper's figures carry information the text does not (support positions of Fig. 12,
+//! the DE layer of Fig. 7), the choice made here is stated on the field.
+
+use super::{Coupling, DeZone, ForcePatch, Impactor, Material, Ply, Scene, SceneError, Side, Support, SupportMode};
+
+const MM: f64 = 1e-3;
+
+impl Scene {
+    /// A preset by name: `three_point_bending`, `laminated_beam` or `cantilever`.
+    pub fn preset(name: &str) -> Result<Scene, SceneError> {
+        match name {
+            "three_point_bending" => Ok(Scene::three_point_bending()),
+            "laminated_beam" => Ok(Scene::laminated_beam()),
+            "cantilever" => Ok(Scene::cantilever(2.0 * MM)),
+            other => Err(SceneError::UnknownPreset(other.to_string())),
+        }
+    }
+
+    fn base(name: &str) -> Scene {
+        Scene {
+            name: name.to_string(),
+            length: 200.0 * MM,
+            width: 10.0 * MM,
+            plies: vec![],
+            de_radius: 0.5 * MM,
+            de_zone: DeZone::None,
+            coupling: Coupling::FourPoint,
+            penalty_scale: 0.015,
+            clamp_left_end: false,
+            supports: vec![],
+            support_mode: SupportMode::Contact,
+            support_material: Material::SUPPORT,
+            impactor: None,
+            force_patch: None,
+            probe: [0.0; 3],
+            stress_probe: [0.0; 3],
+            duration: 1e-3,
+            time_step_safety: 0.5,
+            contact_stiffness_scale: 1.0,
+            mass_damping: 0.0,
+        }
+    }
+
+    /// Section 4.1: cantilever 120 x 12 x 20 mm (x, y, z), clamped at x = 0, 147 N ramped over
+    /// 2 ms on a line across the top surface 2 mm from the free end; point A is the top of the
+    /// free end at mid-width. The DE layer of height `de_layer` (the paper's w: 2, 4 or 6 mm)
+    /// spans the full length and width, centred on mid-height (Fig. 7 is not legible in our
+    /// copy; a centred layer keeps both interfaces in the beam). At r = 0.5 mm and w = 2 mm:
+    /// 4,800 DE + 24,000 FE.
+    pub fn cantilever(de_layer: f64) -> Scene {
+        let (l, h, b) = (120.0 * MM, 12.0 * MM, 20.0 * MM);
+        let mut s = Scene::base("cantilever");
+        s.length = l;
+        s.width = b;
+        s.plies = vec![Ply { thickness: h, material: Material::GLASS, glass: true }];
+        s.de_zone = if de_layer > 0.0 {
+            DeZone::Box { min: [0.0, 0.5 * (h - de_layer), 0.0], max: [l, 0.5 * (h + de_layer), b] }
+        } else {
+            DeZone::None
+        };
+        s.clamp_left_end = true;
+        s.force_patch = Some(ForcePatch { x: l - 2.0 * MM, peak: -147.0, rise_time: 2e-3 });
+        s.probe = [l, h, 0.5 * b];
+        s.stress_probe = [0.5 * MM, 0.0, 0.5 * b];
+        s.duration = 4e-3;
+        s
+    }
+
+    fn beam_supports(height: f64, sides: &[Side]) -> Vec<Support> {
+        // Fig. 12: 10 mm x 4 mm x 10 mm blocks; we put them flush with the beam ends.
+        let mut v = vec![];
+        for &side in sides {
+            v.push(Support { x: [0.0, 10.0 * MM], height, side });
+            v.push(Support { x: [190.0 * MM, 200.0 * MM], height, side });
+        }
+        v
+    }
+
+    fn impactor_block(mass: f64, v0: f64) -> Impactor {
+        Impactor { size: [4.0 * MM, 4.0 * MM, 10.0 * MM], center_x: 100.0 * MM, mass, initial_velocity: v0 }
+    }
+
+    /// Section 4.2: glass beam 200 x 20 x 10 mm on two supports, hit at mid-span by a 125 g
+    /// rigid block at 1 m/s (the elastic case of Figs. 14-15); DE zone the central 60 mm over
+    /// the full height and width: 12,000 DE + 28,000 FE at r = 0.5 mm. The probe is the centre
+    /// of the bottom face.
+    pub fn three_point_bending() -> Scene {
+        let (l, h, b) = (200.0 * MM, 20.0 * MM, 10.0 * MM);
+        let mut s = Scene::base("three_point_bending");
+        s.length = l;
+        s.width = b;
+        s.plies = vec![Ply { thickness: h, material: Material::GLASS, glass: true }];
+        s.de_zone = DeZone::Box { min: [70.0 * MM, 0.0, 0.0], max: [130.0 * MM, h, b] };
+        s.penalty_scale = 0.013;
+        s.supports = Scene::beam_supports(4.0 * MM, &[Side::Below]);
+        s.impactor = Some(Scene::impactor_block(0.125, -1.0));
+        s.probe = [0.5 * l, 0.0, 0.5 * b];
+        s.stress_probe = [0.5 * l + 0.5 * MM, 0.0, 0.5 * b];
+        s.duration = 5e-3;
+        s
+    }
+
+    /// Section 4.3: two 10 mm glass plies and a 4 mm PVB interlayer (E = 50 MPa, nu = 0.48,
+    /// rho = 100 kg/m^3 as printed), 200 x 24 x 10 mm, between four supports (two below, two
+    /// above at the ends), hit at mid-span by 1 kg at 3.13 m/s; DE zone the central 100 mm of
+    /// both glass plies: 20,000 DE + 28,000 FE at r = 0.5 mm.
+    pub fn laminated_beam() -> Scene {
+        let (l, b) = (200.0 * MM, 10.0 * MM);
+        let mut s = Scene::base("laminated_beam");
+        s.length = l;
+        s.width = b;
+        s.plies = vec![
+            Ply { thickness: 10.0 * MM, material: Material::GLASS, glass: true },
+            Ply { thickness: 4.0 * MM, material: Material::PVB, glass: false },
+            Ply { thickness: 10.0 * MM, material: Material::GLASS, glass: true },
+        ];
+        s.de_zone = DeZone::Box { min: [50.0 * MM, 0.0, 0.0], max: [150.0 * MM, 24.0 * MM, b] };
+        s.penalty_scale = 0.013;
+        s.supports = Scene::beam_supports(4.0 * MM, &[Side::Below, Side::Above]);
+        s.impactor = Some(Scene::impactor_block(1.0, -3.13));
+        s.probe = [0.5 * l, 0.0, 0.5 * b];
+        s.stress_probe = [0.5 * l + 0.5 * MM, 0.0, 0.5 * b];
+        s.duration = 0.5e-3;
+        s
+    }
+}

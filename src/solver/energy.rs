@@ -1,0 +1,36 @@
+//! Energy bookkeeping: kinetic (translation and rotation), potential (FE strain, bonds, links,
+//! contact penalties), external work of the force patch, dissipation by damping, and the
+//! balance E_kin + E_pot - W_ext + D, which stays at its initial value in a correct run.
+
+/// Energies of a run, J.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Energy {
+    /// Time of the last evaluation, s.
+    pub time: f64,
+    /// Kinetic energy at that time (mean of the two half-step values), J.
+    pub kinetic: f64,
+    /// Potential energy at that time, J.
+    pub potential: f64,
+    /// Work done by external loads up to the current step, J.
+    pub external_work: f64,
+    /// Energy removed by damping up to the current step, J.
+    pub damping: f64,
+    /// Work and dissipation at the time of the last evaluation, J.
+    work_at_record: f64,
+    damping_at_record: f64,
+}
+
+impl Energy {
+    pub(crate) fn record(&mut self, time: f64, kinetic: f64, potential: f64, step_work: f64, step_damping: f64) {
+        self.time = time;
+        self.kinetic = kinetic;
+        self.potential = potential;
+        self.work_at_record = self.external_work + step_work;
+        self.damping_at_record = self.damping + step_damping;
+    }
+
+    /// E_kin + E_pot - W_ext + D at the last evaluation, J.
+    pub fn balance(&self) -> f64 {
+        self.kinetic + self.potential - self.work_at_record + self.damping_at_record
+    }
+}

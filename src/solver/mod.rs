@@ -1,0 +1,399 @@
+//! The model: all state as struct-of-arrays, the central-difference step, the stable time step,
+//! energy bookkeeping and the probes that give the outputs.
+//!
+//! # Time integration
+//! Central differences (leapfrog): with forces f_n at x_n,
+//! v_{n+1/2} = v_{n-1/2} + dt M^-1 f_n, x_{n+1} = x_n + dt v_{n+1/2}; for the DEs also
+//! omega_{n+1/2} = omega_{n-1/2} + dt I^-1 M_n (Eq. 1) and R_{n+1} = exp(dt omega_{n+1/2}) R_n.
+//! Fixed degrees of freedom have zero inverse mass, so the step has no branch for them. With
+//! forces derived from a rigid-motion-invariant energy the scheme conserves linear and angular
+//! momentum exactly (up to round-off).
+
+pub mod energy;
+pub mod time_step;
+
+use crate::contact::{RigidImpactor, SupportContacts};
+use crate::coupling::four_point::FourPointLinks;
+use crate::coupling::surface_center::SurfaceCenterLinks;
+use crate::de::stress::StressSum;
+use crate::de::{rotation, Bonds};
+use crate::fe::HexForces;
+use crate::mesh::{self, CellRef, Counts, Mesh, PointProbe};
+use crate::scene::{ForcePatch, Scene, SceneError};
+use crate::{Mat3, Vec3};
+pub use energy::Energy;
+use nalgebra::UnitQuaternion;
+pub use time_step::StableStep;
+
+/// The complete state of a run.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// The scene it was built from.
+    pub scene: Scene,
+    /// Element counts.
+    pub counts: Counts,
+    /// Time, s.
+    pub time: f64,
+    /// Internal step, s.
+    pub dt: f64,
+    /// The stable-step terms the step was derived from.
+    pub stable: StableStep,
+    /// Steps taken.
+    pub steps: u64,
+
+    // FE nodes
+    /// Reference node positions, m.
+    pub node_x0: Vec<Vec3>,
+    /// Node positions, m.
+    pub node_x: Vec<Vec3>,
+    /// Node velocities (half step), m/s.
+    pub node_v: Vec<Vec3>,
+    /// Node forces, N.
+    pub node_f: Vec<Vec3>,
+    /// Node masses, kg.
+    pub node_mass: Vec<f64>,
+    /// Per-dof inverse masses (0 for fixed dofs), 1/kg.
+    pub node_inv_mass: Vec<Vec3>,
+    /// Hexahedra.
+    pub hexes: HexForces,
+
+    // DEs
+    /// Reference DE centres, m.
+    pub de_x0: Vec<Vec3>,
+    /// DE centres, m.
+    pub de_x: Vec<Vec3>,
+    /// DE velocities (half step), m/s.
+    pub de_v: Vec<Vec3>,
+    /// DE angular velocities (half step), rad/s.
+    pub de_omega: Vec<Vec3>,
+    /// DE orientations.
+    pub de_q: Vec<UnitQuaternion<f64>>,
+    /// DE rotation matrices (from `de_q`).
+    pub de_rot: Vec<Mat3>,
+    /// DE forces, N.
+    pub de_f: Vec<Vec3>,
+    /// DE moments, N m.
+    pub de_m: Vec<Vec3>,
+    /// DE masses, kg.
+    pub de_mass: Vec<f64>,
+    /// DE inverse masses (0 if fixed), 1/kg.
+    pub de_inv_mass: Vec<f64>,
+    /// DE rotary inertias, kg m^2.
+    pub de_inertia: Vec<f64>,
+    /// DE inverse inertias (0 if fixed).
+    pub de_inv_inertia: Vec<f64>,
+    /// Lattice bonds.
+    pub bonds: Bonds,
+    de_bond_start: Vec<u32>,
+    de_bond_list: Vec<u32>,
+
+    /// Four-point links.
+    pub four_point: FourPointLinks,
+    /// Surface-centre links.
+    pub surface_center: SurfaceCenterLinks,
+    /// The rigid impactor.
+    pub impactor: Option<RigidImpactor>,
+    /// Support contact pairs.
+    pub supports: SupportContacts,
+    patch: Option<ForcePatch>,
+    patch_nodes: Vec<(u32, f64)>,
+    patch_des: Vec<(u32, f64)>,
+    probe: PointProbe,
+    stress_probe: Option<CellRef>,
+
+    /// Energy bookkeeping.
+    pub energy: Energy,
+}
+
+impl Model {
+    /// Discretises `scene` and sets up the state at t = 0 (at rest, the impactor at its initial
+    /// velocity, touching the top surface).
+    pub fn new(scene: &Scene) -> Result<Model, SceneError> {
+        let mesh = mesh::build(scene)?;
+        Ok(Model::from_mesh(scene.clone(), mesh))
+    }
+
+    fn from_mesh(scene: Scene, m: Mesh) -> Model {
+        let nn = m.node_x.len();
+        let nd = m.de_x.len();
+        let node_inv_mass = m
+            .node_mass
+            .iter()
+            .zip(&m.node_fixed)
+            .map(|(&mass, fixed)| Vec3::from_fn(|d, _| if fixed[d] { 0.0 } else { 1.0 / mass }))
+            .collect();
+        let de_inv_mass = m.de_mass.iter().zip(&m.de_fixed).map(|(&mass, &f)| if f { 0.0 } else { 1.0 / mass }).collect();
+        let de_inv_inertia = m.de_inertia.iter().zip(&m.de_fixed).map(|(&i, &f)| if f { 0.0 } else { 1.0 / i }).collect();
+        let mut model = Model {
+            counts: m.counts,
+            time: 0.0,
+            dt: 0.0,
+            stable: StableStep::default(),
+            steps: 0,
+            node_x0: m.node_x.clone(),
+            node_x: m.node_x,
+            node_v: vec![Vec3::zeros(); nn],
+            node_f: vec![Vec3::zeros(); nn],
+            node_mass: m.node_mass,
+            node_inv_mass,
+            hexes: m.hexes,
+            de_x0: m.de_x.clone(),
+            de_x: m.de_x,
+            de_v: vec![Vec3::zeros(); nd],
+            de_omega: vec![Vec3::zeros(); nd],
+            de_q: vec![UnitQuaternion::identity(); nd],
+            de_rot: vec![Mat3::identity(); nd],
+            de_f: vec![Vec3::zeros(); nd],
+            de_m: vec![Vec3::zeros(); nd],
+            de_mass: m.de_mass,
+            de_inv_mass,
+            de_inertia: m.de_inertia,
+            de_inv_inertia,
+            bonds: m.bonds,
+            de_bond_start: m.de_bond_start,
+            de_bond_list: m.de_bond_list,
+            four_point: m.four_point,
+            surface_center: m.surface_center,
+            impactor: m.impactor,
+            supports: m.supports,
+            patch: scene.force_patch.clone(),
+            patch_nodes: m.patch_nodes,
+            patch_des: m.patch_des,
+            probe: m.probe,
+            stress_probe: m.stress_probe,
+            energy: Energy::default(),
+            scene,
+        };
+        model.stable = time_step::stable_step(&model);
+        model.dt = model.scene.time_step_safety * model.stable.min();
+        model
+    }
+
+    /// Total force of the force patch at time t, N.
+    fn patch_force(&self, t: f64) -> f64 {
+        self.patch.as_ref().map_or(0.0, |p| p.force(t))
+    }
+
+    /// Zeroes and recomputes all forces and moments at the current configuration; returns the
+    /// potential energy if `ENERGY`.
+    pub fn compute_forces<const ENERGY: bool>(&mut self) -> f64 {
+        self.node_f.fill(Vec3::zeros());
+        self.de_f.fill(Vec3::zeros());
+        self.de_m.fill(Vec3::zeros());
+        let mut e = self.hexes.accumulate::<ENERGY>(&self.node_x, &mut self.node_f);
+        e += self.bonds.accumulate::<ENERGY>(&self.de_x, &self.de_rot, &mut self.de_f, &mut self.de_m);
+        e += self.four_point.accumulate::<ENERGY>(&self.de_x, &self.de_rot, &self.node_x, &mut self.de_f, &mut self.de_m, &mut self.node_f);
+        e += self.surface_center.accumulate::<ENERGY>(&self.de_x, &self.de_rot, &self.node_x, &mut self.de_f, &mut self.de_m, &mut self.node_f);
+        if let Some(imp) = &mut self.impactor {
+            e += imp.accumulate::<ENERGY>(&self.node_x, &mut self.node_f, &self.de_x, &mut self.de_f);
+        }
+        e += self.supports.accumulate::<ENERGY>(&self.node_x, &mut self.node_f);
+        let p = self.patch_force(self.time);
+        for &(n, w) in &self.patch_nodes {
+            self.node_f[n as usize].y += p * w;
+        }
+        for &(d, w) in &self.patch_des {
+            self.de_f[d as usize].y += p * w;
+        }
+        e
+    }
+
+    /// Power of the force patch at the current velocities, W.
+    fn patch_power(&self, force: f64) -> f64 {
+        let mut p = 0.0;
+        for &(n, w) in &self.patch_nodes {
+            p += force * w * self.node_v[n as usize].y;
+        }
+        for &(d, w) in &self.patch_des {
+            p += force * w * self.de_v[d as usize].y;
+        }
+        p
+    }
+
+    /// One central-difference step.
+    pub fn step(&mut self) {
+        self.step_impl::<false>();
+    }
+
+    /// One step that also evaluates the energies at the step's start time (into
+    /// [`Model::energy`]).
+    pub fn step_with_energy(&mut self) {
+        self.step_impl::<true>();
+    }
+
+    fn step_impl<const ENERGY: bool>(&mut self) {
+        let dt = self.dt;
+        let potential = self.compute_forces::<ENERGY>();
+        let patch = self.patch_force(self.time);
+        let mut work = 0.5 * dt * self.patch_power(patch);
+        let kinetic_before = if ENERGY { self.kinetic_energy_half_step() } else { 0.0 };
+        let damping = self.scene.mass_damping;
+        // v_{n+1/2} = ((1 - c dt/2) v_{n-1/2} + dt f / m) / (1 + c dt/2)
+        let (a, b) = ((1.0 - 0.5 * damping * dt), 1.0 / (1.0 + 0.5 * damping * dt));
+        let mut dissipated = 0.0;
+        for n in 0..self.node_v.len() {
+            let v_old = self.node_v[n];
+            let v_new = (v_old * a + self.node_f[n].component_mul(&self.node_inv_mass[n]) * dt) * b;
+            self.node_v[n] = v_new;
+            if damping > 0.0 {
+                let vm = (v_old + v_new) * 0.5;
+                dissipated += damping * self.node_mass[n] * vm.norm_squared() * dt;
+            }
+        }
+        for d in 0..self.de_v.len() {
+            let v_old = self.de_v[d];
+            let v_new = (v_old * a + self.de_f[d] * (self.de_inv_mass[d] * dt)) * b;
+            self.de_v[d] = v_new;
+            self.de_omega[d] += self.de_m[d] * (self.de_inv_inertia[d] * dt);
+            if damping > 0.0 {
+                let vm = (v_old + v_new) * 0.5;
+                dissipated += damping * self.de_mass[d] * vm.norm_squared() * dt;
+            }
+        }
+        if let Some(imp) = &mut self.impactor {
+            imp.velocity += dt * imp.force / imp.mass;
+        }
+        work += 0.5 * dt * self.patch_power(patch);
+        if ENERGY {
+            // the mean kinetic energy of the two half steps pairs with half of this step's work
+            let kinetic = 0.5 * (kinetic_before + self.kinetic_energy_half_step());
+            self.energy.record(self.time, kinetic, potential, 0.5 * work, 0.5 * dissipated);
+        }
+        self.energy.external_work += work;
+        self.energy.damping += dissipated;
+        for n in 0..self.node_x.len() {
+            self.node_x[n] += self.node_v[n] * dt;
+        }
+        for d in 0..self.de_x.len() {
+            self.de_x[d] += self.de_v[d] * dt;
+            self.de_rot[d] = rotation::advance(&mut self.de_q[d], &self.de_omega[d], dt);
+        }
+        if let Some(imp) = &mut self.impactor {
+            imp.bottom += imp.velocity * dt;
+        }
+        self.time += dt;
+        self.steps += 1;
+    }
+
+    /// Kinetic energy with the stored (half-step) velocities, J.
+    pub fn kinetic_energy_half_step(&self) -> f64 {
+        let mut k = 0.0;
+        for n in 0..self.node_v.len() {
+            k += self.node_mass[n] * self.node_v[n].norm_squared();
+        }
+        for d in 0..self.de_v.len() {
+            k += self.de_mass[d] * self.de_v[d].norm_squared() + self.de_inertia[d] * self.de_omega[d].norm_squared();
+        }
+        if let Some(imp) = &self.impactor {
+            k += imp.mass * imp.velocity * imp.velocity;
+        }
+        0.5 * k
+    }
+
+    /// Total linear momentum, N s.
+    pub fn linear_momentum(&self) -> Vec3 {
+        let mut p = Vec3::zeros();
+        for n in 0..self.node_v.len() {
+            p += self.node_v[n] * self.node_mass[n];
+        }
+        for d in 0..self.de_v.len() {
+            p += self.de_v[d] * self.de_mass[d];
+        }
+        p
+    }
+
+    /// Total angular momentum about the origin, sum m x x v + I omega, N m s.
+    pub fn angular_momentum(&self) -> Vec3 {
+        let mut l = Vec3::zeros();
+        for n in 0..self.node_v.len() {
+            l += self.node_x[n].cross(&self.node_v[n]) * self.node_mass[n];
+        }
+        for d in 0..self.de_v.len() {
+            l += self.de_x[d].cross(&self.de_v[d]) * self.de_mass[d] + self.de_omega[d] * self.de_inertia[d];
+        }
+        l
+    }
+
+    /// y-displacement of the scene's probe point, m (negative = downward).
+    pub fn deflection(&self) -> f64 {
+        self.probe_displacement().y
+    }
+
+    /// Displacement of the scene's probe point, m.
+    pub fn probe_displacement(&self) -> Vec3 {
+        let mut u = Vec3::zeros();
+        for &(n, w) in &self.probe.nodes {
+            u += (self.node_x[n as usize] - self.node_x0[n as usize]) * w;
+        }
+        for &(d, s, w) in &self.probe.des {
+            let d = d as usize;
+            u += (self.de_x[d] + self.de_rot[d] * s - (self.de_x0[d] + s)) * w;
+        }
+        u
+    }
+
+    /// y-force of the glass on the impactor at the last force evaluation, N (positive = up).
+    pub fn contact_force(&self) -> f64 {
+        self.impactor.as_ref().map_or(0.0, |i| i.force)
+    }
+
+    /// Stress of the scene's stress-probe cell, Pa: the averaged DE stress of Eq. (9) or the
+    /// FE element's one-point stress. Forces are re-evaluated for that cell only.
+    pub fn probe_stress(&self) -> Option<Mat3> {
+        match self.stress_probe? {
+            CellRef::Fe(e) => Some(self.hexes.stress(e as usize, &self.node_x)),
+            CellRef::De(d) => Some(self.de_stress(d as usize)),
+        }
+    }
+
+    /// The averaged stress of DE `d`, Eq. (9), Pa.
+    pub fn de_stress(&self, d: usize) -> Mat3 {
+        let mut sum = StressSum::default();
+        let (s, e) = (self.de_bond_start[d] as usize, self.de_bond_start[d + 1] as usize);
+        for &b in &self.de_bond_list[s..e] {
+            let b = b as usize;
+            let (i, j) = (self.bonds.i[b] as usize, self.bonds.j[b] as usize);
+            let r = crate::de::bond::bond_forces(&self.de_x[i], &self.de_x[j], &self.de_rot[i], &self.de_rot[j], &self.bonds.half[b], self.bonds.normal[b], self.bonds.shear[b]);
+            if i == d {
+                sum.add(&r.arm_i, &r.attached);
+            } else {
+                sum.add(&r.arm_j, &(-r.attached));
+            }
+        }
+        for l in 0..self.four_point.len() {
+            if self.four_point.de[l] as usize == d {
+                let n = self.four_point.node[l] as usize;
+                let (f, arm, _) = crate::coupling::four_point::link_force(&self.de_x[d], &self.de_rot[d], &self.four_point.offset[l], &self.node_x[n], self.four_point.stiffness[l]);
+                sum.add(&arm, &f);
+            }
+        }
+        for l in 0..self.surface_center.len() {
+            if self.surface_center.de[l] as usize == d {
+                let (f, arm, _) = self.surface_center.link_force(l, &self.de_x, &self.de_rot, &self.node_x);
+                sum.add(&arm, &f);
+            }
+        }
+        if let Some(imp) = &self.impactor {
+            if let Some(f) = imp.force_on_de(d as u32, &self.de_x) {
+                sum.add(&Vec3::new(0.0, imp.radius, 0.0), &f);
+            }
+        }
+        let r = self.scene.de_radius;
+        sum.finish(8.0 * r * r * r, self.de_inertia[d], &self.de_omega[d])
+    }
+
+    /// Advances to time `t_end` (the last step shortened to land on it).
+    pub fn advance_to(&mut self, t_end: f64) {
+        let dt = self.dt;
+        while self.time < t_end - 1e-9 * dt {
+            let remaining = t_end - self.time;
+            if remaining < dt {
+                self.dt = remaining;
+                self.step();
+                self.dt = dt;
+            } else {
+                self.step();
+            }
+        }
+    }
+}
