@@ -21,6 +21,9 @@ struct Args {
     /// Sweep gamma over four decades for w = 2 mm instead of the w table.
     #[arg(long)]
     gamma_sweep: bool,
+    /// Also run the beam as DE only (the whole glass discretised by the lattice).
+    #[arg(long)]
+    de_only: bool,
 }
 
 /// Deflection of point A at 1, 2, 3 ms and its extreme over 0-4 ms.
@@ -90,6 +93,14 @@ fn main() {
             println!("| {gamma:e} | {:.4} | {:.4} | {:+.2}% | {steps} | {wall:.1} |", at[1] * 1e3, peak * 1e3, (peak / fe_peak - 1.0) * 100.0);
         }
         println!("| FE only | {:.4} | {:.4} | 0 | | |", fe_at[1] * 1e3, fe_peak * 1e3);
+        return;
+    }
+    if args.de_only {
+        let mut s = Scene::cantilever(0.0);
+        s.de_radius = args.radius;
+        s.de_zone = laminated_glass::scene::DeZone::Whole;
+        let (at, peak, wall) = run(&s);
+        println!("DE only: u_A(1,2,3 ms) = {:.4}, {:.4}, {:.4} mm, peak {:.4} mm ({:+.2}% vs EB), {wall:.1} s", at[0] * 1e3, at[1] * 1e3, at[2] * 1e3, peak * 1e3, (peak / eb_peak - 1.0) * 100.0);
         return;
     }
     println!("| model | DE | FE | u_A(1 ms) | u_A(2 ms) | u_A(3 ms) | peak | wall s |");

@@ -42,6 +42,21 @@ pub fn kind2(material: &Material, r: f64) -> SpringConstants {
     SpringConstants { normal: c * (1.0 + 2.0 * nu), shear: c * (1.0 - 4.0 * nu) }
 }
 
+/// What a kind-1 bond adds for `missing` edges of its face that no diagonal crosses.
+///
+/// In the interior each lattice edge is crossed by two kind-2 springs, whose energy the four
+/// faces around the edge share; at a free surface or a DE/FE interface the edges of the outer
+/// faces are crossed by none, so the cells there are softer (at r = 1 mm a 6-cell-thick DE
+/// cantilever was 20% too flexible). For strains in the plane of the surface (the stretching
+/// and in-plane shear that carry bending) the missing share of one edge is exactly that of a
+/// kind-1 spring of normal stiffness (k_n2 + k_s2) / 4 and tangential stiffness k_s2 / 2 (k
+/// of Eq. (2), unshared); the face bond takes it over. Out-of-plane strains (which the traction-
+/// free surface leaves unloaded) are compensated only in part.
+pub fn surface_compensation(kind2: &SpringConstants, missing: u32) -> SpringConstants {
+    let m = missing as f64;
+    SpringConstants { normal: m * 0.25 * (kind2.normal + kind2.shear), shear: m * 0.5 * kind2.shear }
+}
+
 /// E V / (12 r^2 (1 + nu)(1 - 2 nu)) with V = 8 r^3.
 fn prefactor(material: &Material, r: f64) -> f64 {
     let (e, nu) = (material.youngs_modulus, material.poissons_ratio);

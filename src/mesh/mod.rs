@@ -222,7 +222,25 @@ fn build_bonds(grid: &Grid, de_id: &[u32], scene: &Scene, mesh: &mut Mesh) {
             }
             let nb = nb.unwrap();
             let (kn, ks) = if o < 3 {
-                (k1.normal, k1.shear)
+                // Each edge of the shared face with no diagonal through it (a free surface or a
+                // DE/FE interface: the two cells beyond are not DE) leaves this pair without its
+                // share of that edge; the face bond takes it over for the strains in the surface
+                // plane (see `lattice::surface_compensation`).
+                let axis = o;
+                let mut missing = 0;
+                for d in (0..3).filter(|&d| d != axis) {
+                    for sign in [-1i64, 1] {
+                        let mut side = [0i64; 3];
+                        side[d] = sign;
+                        let mut beyond = side;
+                        beyond[axis] = 1;
+                        if !same_ply_de(c, grid.neighbour(c, side)) && !same_ply_de(c, grid.neighbour(c, beyond)) {
+                            missing += 1;
+                        }
+                    }
+                }
+                let extra = lattice::surface_compensation(&k2, missing);
+                (k1.normal + extra.normal, k1.shear + extra.shear)
             } else {
                 // The edge crossed by this diagonal is shared with the diagonal joining the two
                 // other cells around it; Eq. (2)'s constant is split among those that exist.

@@ -1,0 +1,85 @@
+//! The elastic three-point bending beam of section 4.2 (125 g at 1 m/s): runs the scene with a
+//! progress bar and writes a CSV of time, contact force, deflection (bottom-centre
+//! y-displacement), probe stress and energies.
+//!
+//!   cargo run --release --example three_point_bending -- --radius 1e-3 --coupling four_point
+//!   cargo run --release --example three_point_bending -- --fe-only --out fe.csv
+
+use clap::Parser;
+use indicatif::{ProgressBar, ProgressStyle};
+use laminated_glass::de::stress::{max_principal, von_mises};
+use laminated_glass::scene::{Coupling, DeZone, Scene};
+use laminated_glass::solver::Model;
+
+#[derive(Parser)]
+struct Args {
+    /// DE radius r, m (the paper: 0.5e-3).
+    #[arg(long, default_value_t = 0.5e-3)]
+    radius: f64,
+    /// Coupling variant: four_point or surface_center.
+    #[arg(long, default_value = "four_point")]
+    coupling: String,
+    /// Penalty scale gamma (1/mm); default: the scene's (0.013).
+    #[arg(long)]
+    gamma: Option<f64>,
+    /// FE only (no DE zone).
+    #[arg(long)]
+    fe_only: bool,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 5e-3)]
+    duration: f64,
+    /// Output interval, s.
+    #[arg(long, default_value_t = 5e-6)]
+    interval: f64,
+    /// CSV file to write.
+    #[arg(long, default_value = "three_point_bending.csv")]
+    out: String,
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args = Args::parse();
+    let mut scene = Scene::three_point_bending();
+    scene.de_radius = args.radius;
+    scene.coupling = match args.coupling.as_str() {
+        "four_point" => Coupling::FourPoint,
+        "surface_center" => Coupling::SurfaceCenter,
+        other => return Err(format!("unknown coupling '{other}'").into()),
+    };
+    if let Some(g) = args.gamma {
+        scene.penalty_scale = g;
+    }
+    if args.fe_only {
+        scene.de_zone = DeZone::None;
+    }
+    let mut model = Model::new(&scene)?;
+    let c = model.counts;
+    eprintln!(
+        "{}: {} DE, {} glass FE, {} support FE, {} bonds, {} links; dt = {:.3e} s (Eq. 22 terms: FE {:.3e}, DE {:.3e}, link {:.3e}, contact {:.3e})",
+        scene.name, c.de, c.glass_fe, c.support_fe, c.bonds, c.links, model.dt, model.stable.fe, model.stable.de, model.stable.coupling, model.stable.contact
+    );
+    let mut w = csv::Writer::from_path(&args.out)?;
+    w.write_record(["time_s", "contact_force_N", "deflection_m", "von_mises_Pa", "max_principal_Pa", "kinetic_J", "potential_J", "external_work_J", "balance_J"])?;
+    let total = (args.duration / model.dt).ceil() as u64;
+    let bar = ProgressBar::new(total);
+    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {elapsed} elapsed, eta {eta}")?);
+    let wall = std::time::Instant::now();
+    let mut next_out = 0.0;
+    while model.time < args.duration - 0.5 * model.dt {
+        if model.time >= next_out - 0.5 * model.dt {
+            model.step_with_energy();
+            let e = model.energy;
+            let s = model.probe_stress().unwrap_or_default();
+            w.write_record(&[e.time, model.contact_force(), model.deflection(), von_mises(&s), max_principal(&s), e.kinetic, e.potential, e.external_work, e.balance()].map(|v| format!("{v:.9e}")))?;
+            next_out += args.interval;
+        } else {
+            model.step();
+        }
+        if model.steps % 256 == 0 {
+            bar.set_position(model.steps);
+        }
+    }
+    bar.finish_and_clear();
+    w.flush()?;
+    eprintln!("{} steps in {:.1} s; wrote {}", model.steps, wall.elapsed().as_secs_f64(), args.out);
+    Ok(())
+}
