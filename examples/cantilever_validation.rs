@@ -21,6 +21,9 @@ struct Args {
     /// Sweep gamma over four decades for w = 2 mm instead of the w table.
     #[arg(long)]
     gamma_sweep: bool,
+    /// Penalty scale gamma (1/mm) for the w table; default: the scene's (0.015).
+    #[arg(long)]
+    gamma: Option<f64>,
     /// Also run the beam as DE only (the whole glass discretised by the lattice).
     #[arg(long)]
     de_only: bool,
@@ -109,6 +112,9 @@ fn main() {
         let mut s = Scene::cantilever(w);
         s.de_radius = args.radius;
         s.coupling = Coupling::FourPoint;
+        if let Some(g) = args.gamma {
+            s.penalty_scale = g;
+        }
         let counts = Model::new(&s).unwrap().counts;
         let (at, peak, wall) = run(&s);
         let rel = |a: f64, b: f64| (a / b - 1.0) * 100.0;

@@ -1,0 +1,56 @@
+//! (f) The time-step loop does not allocate: a counting global allocator sees no allocation
+//! during 500 steps (with and without energy evaluation) of the combined three-point bending
+//! model and of the cantilever (force patch, clamp, links).
+
+use laminated_glass::scene::{Coupling, Scene};
+use laminated_glass::solver::Model;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(model: &mut Model, steps: usize) -> usize {
+    model.step();
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for i in 0..steps {
+        if i % 10 == 0 {
+            model.step_with_energy();
+        } else {
+            model.step();
+        }
+    }
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn stepping_does_not_allocate() {
+    for coupling in [Coupling::FourPoint, Coupling::SurfaceCenter] {
+        let mut s = Scene::three_point_bending();
+        s.de_radius = 1e-3;
+        s.coupling = coupling;
+        let mut m = Model::new(&s).unwrap();
+        assert_eq!(allocations_during(&mut m, 500), 0, "{coupling:?}");
+    }
+    let mut s = Scene::cantilever(2e-3);
+    s.de_radius = 1e-3;
+    let mut m = Model::new(&s).unwrap();
+    assert_eq!(allocations_during(&mut m, 500), 0, "cantilever");
+}

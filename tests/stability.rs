@@ -1,0 +1,66 @@
+//! The automatic step (safety x Eq. 22-25) is stable: for every preset and coupling variant it
+//! stays below 0.9 of the central-difference limit 2 / omega_max, omega_max measured on the
+//! assembled model by power iteration with every contact closed. The power iteration approaches
+//! omega_max from below; 400 iterations bring it within a few per cent on these models (the
+//! estimate changes by less than 1% between 200 and 400 iterations, checked below), which the
+//! 10% margin covers. An undamped run of 20,000 steps through impact, rebound and free
+//! vibration keeps its energy balance within 0.5%.
+
+use laminated_glass::scene::{Coupling, DeZone, Scene};
+use laminated_glass::solver::{time_step::max_frequency, Model};
+
+fn check(scene: &Scene) {
+    let m = Model::new(scene).unwrap();
+    let w200 = max_frequency(&m, 200);
+    let w400 = max_frequency(&m, 400);
+    assert!((w400 - w200).abs() < 0.01 * w400, "{}: power iteration not settled: {w200:e} -> {w400:e}", scene.name);
+    let limit = 2.0 / w400;
+    assert!(m.dt < 0.9 * limit, "{} ({:?}): dt = {:e} s but 2/omega_max = {limit:e} s; Eq. 22 terms {:?}", scene.name, scene.coupling, m.dt, m.stable);
+    println!("{} {:?}: dt = {:.3e} s = {:.2} of 2/omega_max ({:.3e} s)", scene.name, scene.coupling, m.dt, m.dt / limit, limit);
+}
+
+#[test]
+fn automatic_step_is_below_the_stability_limit() {
+    for name in ["three_point_bending", "laminated_beam", "cantilever"] {
+        for coupling in [Coupling::FourPoint, Coupling::SurfaceCenter] {
+            let mut s = Scene::preset(name).unwrap();
+            s.de_radius = 1e-3;
+            s.coupling = coupling;
+            check(&s);
+        }
+    }
+    // stiff penalty, FE only and DE only
+    let mut s = Scene::cantilever(4e-3);
+    s.de_radius = 1e-3;
+    s.penalty_scale = 10.0;
+    check(&s);
+    s.de_zone = DeZone::None;
+    check(&s);
+    s.de_zone = DeZone::Whole;
+    check(&s);
+}
+
+#[test]
+fn undamped_run_keeps_its_energy_balance() {
+    let mut s = Scene::three_point_bending();
+    s.de_radius = 1e-3;
+    let mut m = Model::new(&s).unwrap();
+    let mut e0 = None;
+    let mut worst: f64 = 0.0;
+    for i in 0..20_000 {
+        if i % 50 == 0 {
+            m.step_with_energy();
+            let b = m.energy.balance();
+            let e0 = *e0.get_or_insert(b);
+            worst = worst.max((b - e0).abs() / e0);
+        } else {
+            m.step();
+        }
+    }
+    // the impact really happened: the impactor gave energy to the beam
+    let imp = m.impactor.as_ref().unwrap();
+    let ke_imp = 0.5 * imp.mass * imp.velocity * imp.velocity;
+    assert!(ke_imp < 0.9 * e0.unwrap(), "impactor kept {ke_imp} of {} J", e0.unwrap());
+    println!("energy balance drift over 20,000 steps: {:.3e} of {:.4e} J", worst, e0.unwrap());
+    assert!(worst < 5e-3, "energy balance drifted by {worst:e}");
+}
