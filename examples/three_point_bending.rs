@@ -25,6 +25,9 @@ struct Args {
     /// FE only (no DE zone).
     #[arg(long)]
     fe_only: bool,
+    /// Supports fixed in y instead of FE blocks in contact.
+    #[arg(long)]
+    fixed_supports: bool,
     /// Simulated time, s.
     #[arg(long, default_value_t = 5e-3)]
     duration: f64,
@@ -47,6 +50,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     if let Some(g) = args.gamma {
         scene.penalty_scale = g;
+    }
+    if args.fixed_supports {
+        scene.support_mode = laminated_glass::scene::SupportMode::Fixed;
     }
     if args.fe_only {
         scene.de_zone = DeZone::None;
