@@ -1,1 +1,55 @@
-fn main(){}
+//! Single-thread cost of the three kernels of a step, per item: ns per FE element-step, per DE
+//! bond-step and per link-step, on the combined three-point bending model (r = 1 mm).
+//!
+//!   cargo bench --bench kernels
+//!
+//! Criterion reports the throughput in items per second; ns per item = 1e9 / throughput.
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use laminated_glass::scene::Scene;
+use laminated_glass::solver::Model;
+use std::hint::black_box;
+
+fn model() -> Model {
+    let mut s = Scene::three_point_bending();
+    s.de_radius = 1e-3;
+    let mut m = Model::new(&s).unwrap();
+    // a deformed state, so that no kernel sees the trivial reference configuration
+    for _ in 0..200 {
+        m.step();
+    }
+    m
+}
+
+fn kernels(c: &mut Criterion) {
+    let mut m = model();
+    let mut g = c.benchmark_group("kernels");
+    g.throughput(Throughput::Elements(m.hexes.len() as u64));
+    g.bench_function("fe_element_step", |b| {
+        b.iter(|| {
+            black_box(m.hexes.accumulate::<false>(black_box(&m.node_x), &mut m.node_f));
+        })
+    });
+    g.throughput(Throughput::Elements(m.bonds.len() as u64));
+    g.bench_function("de_bond_step", |b| {
+        b.iter(|| {
+            black_box(m.bonds.accumulate::<false>(black_box(&m.de_x), &m.de_rot, &mut m.de_f, &mut m.de_m));
+        })
+    });
+    g.throughput(Throughput::Elements(m.four_point.len() as u64));
+    g.bench_function("four_point_link_step", |b| {
+        b.iter(|| {
+            black_box(m.four_point.accumulate::<false>(black_box(&m.de_x), &m.de_rot, &m.node_x, &mut m.de_f, &mut m.de_m, &mut m.node_f));
+        })
+    });
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("whole_step", |b| b.iter(|| m.step()));
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(3));
+    targets = kernels
+}
+criterion_main!(benches);
