@@ -79,7 +79,13 @@ fn reference() -> (Cantilever, [f64; 3], f64) {
 fn main() {
     let args = Args::parse();
     let (_, eb_at, eb_peak) = reference();
-    println!("Euler-Bernoulli (10 modes): u_A(1,2,3 ms) = {:.4}, {:.4}, {:.4} mm, peak {:.4} mm", eb_at[0] * 1e3, eb_at[1] * 1e3, eb_at[2] * 1e3, eb_peak * 1e3);
+    println!(
+        "Euler-Bernoulli (10 modes): u_A(1,2,3 ms) = {:.4}, {:.4}, {:.4} mm, peak {:.4} mm",
+        eb_at[0] * 1e3,
+        eb_at[1] * 1e3,
+        eb_at[2] * 1e3,
+        eb_peak * 1e3
+    );
     println!("r = {} mm", args.radius * 1e3);
     if args.gamma_sweep {
         println!("| gamma (1/mm) | u_A(2 ms) mm | peak mm | vs FE only | steps | wall s |");
@@ -93,9 +99,18 @@ fn main() {
             s.penalty_scale = gamma;
             let steps = (4e-3 / Model::new(&s).unwrap().dt).ceil();
             let (at, peak, wall) = run(&s);
-            println!("| {gamma:e} | {:.4} | {:.4} | {:+.2}% | {steps} | {wall:.1} |", at[1] * 1e3, peak * 1e3, (peak / fe_peak - 1.0) * 100.0);
+            println!(
+                "| {gamma:e} | {:.4} | {:.4} | {:+.2}% | {steps} | {wall:.1} |",
+                at[1] * 1e3,
+                peak * 1e3,
+                (peak / fe_peak - 1.0) * 100.0
+            );
         }
-        println!("| FE only | {:.4} | {:.4} | 0 | | |", fe_at[1] * 1e3, fe_peak * 1e3);
+        println!(
+            "| FE only | {:.4} | {:.4} | 0 | | |",
+            fe_at[1] * 1e3,
+            fe_peak * 1e3
+        );
         return;
     }
     if args.de_only {
@@ -120,7 +135,11 @@ fn main() {
         let rel = |a: f64, b: f64| (a / b - 1.0) * 100.0;
         println!(
             "| {} | {} | {} | {:+.2}% | {:+.2}% | {:+.2}% | {:+.2}% ({:.4} mm) | {wall:.1} |",
-            if w == 0.0 { "FE only".to_string() } else { format!("four-point w = {} mm", w * 1e3) },
+            if w == 0.0 {
+                "FE only".to_string()
+            } else {
+                format!("four-point w = {} mm", w * 1e3)
+            },
             counts.de,
             counts.glass_fe,
             rel(at[0], eb_at[0]),

@@ -64,10 +64,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         scene.name, c.de, c.glass_fe, c.support_fe, c.bonds, c.links, model.dt, model.stable.fe, model.stable.de, model.stable.coupling, model.stable.contact
     );
     let mut w = csv::Writer::from_path(&args.out)?;
-    w.write_record(["time_s", "contact_force_N", "deflection_m", "von_mises_Pa", "max_principal_Pa", "kinetic_J", "potential_J", "external_work_J", "balance_J"])?;
+    w.write_record([
+        "time_s",
+        "contact_force_N",
+        "deflection_m",
+        "von_mises_Pa",
+        "max_principal_Pa",
+        "kinetic_J",
+        "potential_J",
+        "external_work_J",
+        "balance_J",
+    ])?;
     let total = (args.duration / model.dt).ceil() as u64;
     let bar = ProgressBar::new(total);
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {elapsed} elapsed, eta {eta}")?);
+    bar.set_style(ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} steps, {elapsed} elapsed, eta {eta}",
+    )?);
     let wall = std::time::Instant::now();
     let mut next_out = 0.0;
     while model.time < args.duration - 0.5 * model.dt {
@@ -75,7 +87,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             model.step_with_energy();
             let e = model.energy;
             let s = model.probe_stress().unwrap_or_default();
-            w.write_record(&[e.time, model.contact_force(), model.deflection(), von_mises(&s), max_principal(&s), e.kinetic, e.potential, e.external_work, e.balance()].map(|v| format!("{v:.9e}")))?;
+            w.write_record(
+                &[
+                    e.time,
+                    model.contact_force(),
+                    model.deflection(),
+                    von_mises(&s),
+                    max_principal(&s),
+                    e.kinetic,
+                    e.potential,
+                    e.external_work,
+                    e.balance(),
+                ]
+                .map(|v| format!("{v:.9e}")),
+            )?;
             next_out += args.interval;
         } else {
             model.step();
@@ -86,6 +111,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     bar.finish_and_clear();
     w.flush()?;
-    eprintln!("{} steps in {:.1} s; wrote {}", model.steps, wall.elapsed().as_secs_f64(), args.out);
+    eprintln!(
+        "{} steps in {:.1} s; wrote {}",
+        model.steps,
+        wall.elapsed().as_secs_f64(),
+        args.out
+    );
     Ok(())
 }

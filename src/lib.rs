@@ -9,6 +9,9 @@
 //! Units are SI throughout (m, kg, s, N, Pa); axes: x along the beam, y up (the impactor moves in
 //! -y), z across the width.
 
+// Index loops over struct-of-arrays state are the clearest form of the kernels.
+#![allow(clippy::needless_range_loop)]
+
 pub mod contact;
 pub mod coupling;
 pub mod de;

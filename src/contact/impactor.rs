@@ -40,7 +40,13 @@ impl RigidImpactor {
 
     /// Adds contact forces on the glass, stores the force on the impactor; returns the energy if
     /// `ENERGY`.
-    pub fn accumulate<const ENERGY: bool>(&mut self, node_x: &[Vec3], node_f: &mut [Vec3], de_x: &[Vec3], de_f: &mut [Vec3]) -> f64 {
+    pub fn accumulate<const ENERGY: bool>(
+        &mut self,
+        node_x: &[Vec3],
+        node_f: &mut [Vec3],
+        de_x: &[Vec3],
+        de_f: &mut [Vec3],
+    ) -> f64 {
         let mut force = 0.0;
         let mut energy = 0.0;
         for (&n, &k) in self.nodes.iter().zip(&self.node_stiffness) {

@@ -3,7 +3,10 @@
 //! Where the paper's figures carry information the text does not (support positions of Fig. 12,
 //! the DE layer of Fig. 7), the choice made here is stated on the field.
 
-use super::{Coupling, DeZone, ForcePatch, Impactor, Material, Ply, Scene, SceneError, Side, Support, SupportMode};
+use super::{
+    Coupling, DeZone, ForcePatch, Impactor, Material, Ply, Scene, SceneError, Side, Support,
+    SupportMode,
+};
 
 const MM: f64 = 1e-3;
 
@@ -54,14 +57,25 @@ impl Scene {
         let mut s = Scene::base("cantilever");
         s.length = l;
         s.width = b;
-        s.plies = vec![Ply { thickness: h, material: Material::GLASS, glass: true }];
+        s.plies = vec![Ply {
+            thickness: h,
+            material: Material::GLASS,
+            glass: true,
+        }];
         s.de_zone = if de_layer > 0.0 {
-            DeZone::Box { min: [0.0, 0.5 * (h - de_layer), 0.0], max: [l, 0.5 * (h + de_layer), b] }
+            DeZone::Box {
+                min: [0.0, 0.5 * (h - de_layer), 0.0],
+                max: [l, 0.5 * (h + de_layer), b],
+            }
         } else {
             DeZone::None
         };
         s.clamp_left_end = true;
-        s.force_patch = Some(ForcePatch { x: l - 2.0 * MM, peak: -147.0, rise_time: 2e-3 });
+        s.force_patch = Some(ForcePatch {
+            x: l - 2.0 * MM,
+            peak: -147.0,
+            rise_time: 2e-3,
+        });
         s.probe = [l, h, 0.5 * b];
         s.stress_probe = [0.5 * MM, 0.0, 0.5 * b];
         s.duration = 4e-3;
@@ -72,14 +86,27 @@ impl Scene {
         // Fig. 12: 10 mm x 4 mm x 10 mm blocks; we put them flush with the beam ends.
         let mut v = vec![];
         for &side in sides {
-            v.push(Support { x: [0.0, 10.0 * MM], height, side });
-            v.push(Support { x: [190.0 * MM, 200.0 * MM], height, side });
+            v.push(Support {
+                x: [0.0, 10.0 * MM],
+                height,
+                side,
+            });
+            v.push(Support {
+                x: [190.0 * MM, 200.0 * MM],
+                height,
+                side,
+            });
         }
         v
     }
 
     fn impactor_block(mass: f64, v0: f64) -> Impactor {
-        Impactor { size: [4.0 * MM, 4.0 * MM, 10.0 * MM], center_x: 100.0 * MM, mass, initial_velocity: v0 }
+        Impactor {
+            size: [4.0 * MM, 4.0 * MM, 10.0 * MM],
+            center_x: 100.0 * MM,
+            mass,
+            initial_velocity: v0,
+        }
     }
 
     /// Section 4.2: glass beam 200 x 20 x 10 mm on two supports, hit at mid-span by a 125 g
@@ -91,8 +118,15 @@ impl Scene {
         let mut s = Scene::base("three_point_bending");
         s.length = l;
         s.width = b;
-        s.plies = vec![Ply { thickness: h, material: Material::GLASS, glass: true }];
-        s.de_zone = DeZone::Box { min: [70.0 * MM, 0.0, 0.0], max: [130.0 * MM, h, b] };
+        s.plies = vec![Ply {
+            thickness: h,
+            material: Material::GLASS,
+            glass: true,
+        }];
+        s.de_zone = DeZone::Box {
+            min: [70.0 * MM, 0.0, 0.0],
+            max: [130.0 * MM, h, b],
+        };
         s.penalty_scale = 0.013;
         s.supports = Scene::beam_supports(4.0 * MM, &[Side::Below]);
         s.impactor = Some(Scene::impactor_block(0.125, -1.0));
@@ -112,11 +146,26 @@ impl Scene {
         s.length = l;
         s.width = b;
         s.plies = vec![
-            Ply { thickness: 10.0 * MM, material: Material::GLASS, glass: true },
-            Ply { thickness: 4.0 * MM, material: Material::PVB, glass: false },
-            Ply { thickness: 10.0 * MM, material: Material::GLASS, glass: true },
+            Ply {
+                thickness: 10.0 * MM,
+                material: Material::GLASS,
+                glass: true,
+            },
+            Ply {
+                thickness: 4.0 * MM,
+                material: Material::PVB,
+                glass: false,
+            },
+            Ply {
+                thickness: 10.0 * MM,
+                material: Material::GLASS,
+                glass: true,
+            },
         ];
-        s.de_zone = DeZone::Box { min: [50.0 * MM, 0.0, 0.0], max: [150.0 * MM, 24.0 * MM, b] };
+        s.de_zone = DeZone::Box {
+            min: [50.0 * MM, 0.0, 0.0],
+            max: [150.0 * MM, 24.0 * MM, b],
+        };
         s.penalty_scale = 0.013;
         s.supports = Scene::beam_supports(4.0 * MM, &[Side::Below, Side::Above]);
         s.impactor = Some(Scene::impactor_block(1.0, -3.13));

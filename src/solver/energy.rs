@@ -21,7 +21,14 @@ pub struct Energy {
 }
 
 impl Energy {
-    pub(crate) fn record(&mut self, time: f64, kinetic: f64, potential: f64, step_work: f64, step_damping: f64) {
+    pub(crate) fn record(
+        &mut self,
+        time: f64,
+        kinetic: f64,
+        potential: f64,
+        step_work: f64,
+        step_damping: f64,
+    ) {
         self.time = time;
         self.kinetic = kinetic;
         self.potential = potential;

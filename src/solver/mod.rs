@@ -122,8 +122,18 @@ impl Model {
             .zip(&m.node_fixed)
             .map(|(&mass, fixed)| Vec3::from_fn(|d, _| if fixed[d] { 0.0 } else { 1.0 / mass }))
             .collect();
-        let de_inv_mass = m.de_mass.iter().zip(&m.de_fixed).map(|(&mass, &f)| if f { 0.0 } else { 1.0 / mass }).collect();
-        let de_inv_inertia = m.de_inertia.iter().zip(&m.de_fixed).map(|(&i, &f)| if f { 0.0 } else { 1.0 / i }).collect();
+        let de_inv_mass = m
+            .de_mass
+            .iter()
+            .zip(&m.de_fixed)
+            .map(|(&mass, &f)| if f { 0.0 } else { 1.0 / mass })
+            .collect();
+        let de_inv_inertia = m
+            .de_inertia
+            .iter()
+            .zip(&m.de_fixed)
+            .map(|(&i, &f)| if f { 0.0 } else { 1.0 / i })
+            .collect();
         let mut model = Model {
             counts: m.counts,
             time: 0.0,
@@ -180,14 +190,42 @@ impl Model {
         self.node_f.fill(Vec3::zeros());
         self.de_f.fill(Vec3::zeros());
         self.de_m.fill(Vec3::zeros());
-        let mut e = self.hexes.accumulate::<ENERGY>(&self.node_x, &mut self.node_f);
-        e += self.bonds.accumulate::<ENERGY>(&self.de_x, &self.de_rot, &mut self.de_f, &mut self.de_m);
-        e += self.four_point.accumulate::<ENERGY>(&self.de_x, &self.de_rot, &self.node_x, &mut self.de_f, &mut self.de_m, &mut self.node_f);
-        e += self.surface_center.accumulate::<ENERGY>(&self.de_x, &self.de_rot, &self.node_x, &mut self.de_f, &mut self.de_m, &mut self.node_f);
+        let mut e = self
+            .hexes
+            .accumulate::<ENERGY>(&self.node_x, &mut self.node_f);
+        e += self.bonds.accumulate::<ENERGY>(
+            &self.de_x,
+            &self.de_rot,
+            &mut self.de_f,
+            &mut self.de_m,
+        );
+        e += self.four_point.accumulate::<ENERGY>(
+            &self.de_x,
+            &self.de_rot,
+            &self.node_x,
+            &mut self.de_f,
+            &mut self.de_m,
+            &mut self.node_f,
+        );
+        e += self.surface_center.accumulate::<ENERGY>(
+            &self.de_x,
+            &self.de_rot,
+            &self.node_x,
+            &mut self.de_f,
+            &mut self.de_m,
+            &mut self.node_f,
+        );
         if let Some(imp) = &mut self.impactor {
-            e += imp.accumulate::<ENERGY>(&self.node_x, &mut self.node_f, &self.de_x, &mut self.de_f);
+            e += imp.accumulate::<ENERGY>(
+                &self.node_x,
+                &mut self.node_f,
+                &self.de_x,
+                &mut self.de_f,
+            );
         }
-        e += self.supports.accumulate::<ENERGY>(&self.node_x, &mut self.node_f);
+        e += self
+            .supports
+            .accumulate::<ENERGY>(&self.node_x, &mut self.node_f);
         let p = self.patch_force(self.time);
         for &(n, w) in &self.patch_nodes {
             self.node_f[n as usize].y += p * w;
@@ -226,7 +264,11 @@ impl Model {
         let potential = self.compute_forces::<ENERGY>();
         let patch = self.patch_force(self.time);
         let mut work = 0.5 * dt * self.patch_power(patch);
-        let kinetic_before = if ENERGY { self.kinetic_energy_half_step() } else { 0.0 };
+        let kinetic_before = if ENERGY {
+            self.kinetic_energy_half_step()
+        } else {
+            0.0
+        };
         let damping = self.scene.mass_damping;
         // v_{n+1/2} = ((1 - c dt/2) v_{n-1/2} + dt f / m) / (1 + c dt/2)
         let (a, b) = ((1.0 - 0.5 * damping * dt), 1.0 / (1.0 + 0.5 * damping * dt));
@@ -257,7 +299,8 @@ impl Model {
         if ENERGY {
             // the mean kinetic energy of the two half steps pairs with half of this step's work
             let kinetic = 0.5 * (kinetic_before + self.kinetic_energy_half_step());
-            self.energy.record(self.time, kinetic, potential, 0.5 * work, 0.5 * dissipated);
+            self.energy
+                .record(self.time, kinetic, potential, 0.5 * work, 0.5 * dissipated);
         }
         self.energy.external_work += work;
         self.energy.damping += dissipated;
@@ -282,7 +325,8 @@ impl Model {
             k += self.node_mass[n] * self.node_v[n].norm_squared();
         }
         for d in 0..self.de_v.len() {
-            k += self.de_mass[d] * self.de_v[d].norm_squared() + self.de_inertia[d] * self.de_omega[d].norm_squared();
+            k += self.de_mass[d] * self.de_v[d].norm_squared()
+                + self.de_inertia[d] * self.de_omega[d].norm_squared();
         }
         if let Some(imp) = &self.impactor {
             k += imp.mass * imp.velocity * imp.velocity;
@@ -309,7 +353,8 @@ impl Model {
             l += self.node_x[n].cross(&self.node_v[n]) * self.node_mass[n];
         }
         for d in 0..self.de_v.len() {
-            l += self.de_x[d].cross(&self.de_v[d]) * self.de_mass[d] + self.de_omega[d] * self.de_inertia[d];
+            l += self.de_x[d].cross(&self.de_v[d]) * self.de_mass[d]
+                + self.de_omega[d] * self.de_inertia[d];
         }
         l
     }
@@ -349,11 +394,22 @@ impl Model {
     /// The averaged stress of DE `d`, Eq. (9), Pa.
     pub fn de_stress(&self, d: usize) -> Mat3 {
         let mut sum = StressSum::default();
-        let (s, e) = (self.de_bond_start[d] as usize, self.de_bond_start[d + 1] as usize);
+        let (s, e) = (
+            self.de_bond_start[d] as usize,
+            self.de_bond_start[d + 1] as usize,
+        );
         for &b in &self.de_bond_list[s..e] {
             let b = b as usize;
             let (i, j) = (self.bonds.i[b] as usize, self.bonds.j[b] as usize);
-            let r = crate::de::bond::bond_forces(&self.de_x[i], &self.de_x[j], &self.de_rot[i], &self.de_rot[j], &self.bonds.half[b], self.bonds.normal[b], self.bonds.shear[b]);
+            let r = crate::de::bond::bond_forces(
+                &self.de_x[i],
+                &self.de_x[j],
+                &self.de_rot[i],
+                &self.de_rot[j],
+                &self.bonds.half[b],
+                self.bonds.normal[b],
+                self.bonds.shear[b],
+            );
             if i == d {
                 sum.add(&r.arm_i, &r.attached);
             } else {
@@ -363,13 +419,21 @@ impl Model {
         for l in 0..self.four_point.len() {
             if self.four_point.de[l] as usize == d {
                 let n = self.four_point.node[l] as usize;
-                let (f, arm, _) = crate::coupling::four_point::link_force(&self.de_x[d], &self.de_rot[d], &self.four_point.offset[l], &self.node_x[n], self.four_point.stiffness[l]);
+                let (f, arm, _) = crate::coupling::four_point::link_force(
+                    &self.de_x[d],
+                    &self.de_rot[d],
+                    &self.four_point.offset[l],
+                    &self.node_x[n],
+                    self.four_point.stiffness[l],
+                );
                 sum.add(&arm, &f);
             }
         }
         for l in 0..self.surface_center.len() {
             if self.surface_center.de[l] as usize == d {
-                let (f, arm, _) = self.surface_center.link_force(l, &self.de_x, &self.de_rot, &self.node_x);
+                let (f, arm, _) =
+                    self.surface_center
+                        .link_force(l, &self.de_x, &self.de_rot, &self.node_x);
                 sum.add(&arm, &f);
             }
         }
