@@ -71,7 +71,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "von_mises_Pa",
         "max_principal_Pa",
         "kinetic_J",
-        "potential_J",
+        "fe_strain_J",
+        "bond_J",
+        "link_J",
+        "contact_J",
         "external_work_J",
         "balance_J",
     ])?;
@@ -95,7 +98,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     von_mises(&s),
                     max_principal(&s),
                     e.kinetic,
-                    e.potential,
+                    e.potential.fe,
+                    e.potential.bonds,
+                    e.potential.links,
+                    e.potential.contact,
                     e.external_work,
                     e.balance(),
                 ]
@@ -116,6 +122,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         model.steps,
         wall.elapsed().as_secs_f64(),
         args.out
+    );
+    let t = model.timings;
+    eprintln!(
+        "step time: FE {:.2} s, bonds {:.2} s, links {:.2} s, contact and loads {:.2} s, integration {:.2} s",
+        t.fe, t.bonds, t.links, t.contact, t.integrate
     );
     Ok(())
 }

@@ -2,6 +2,26 @@
 //! contact penalties), external work of the force patch, dissipation by damping, and the
 //! balance E_kin + E_pot - W_ext + D, which stays at its initial value in a correct run.
 
+/// Stored elastic energy by effect, J.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Potential {
+    /// Strain energy of the hexahedra (glass, interlayer, supports).
+    pub fe: f64,
+    /// Energy of the DE bonds.
+    pub bonds: f64,
+    /// Energy of the DE/FE links.
+    pub links: f64,
+    /// Energy of the contact penalties (impactor, supports).
+    pub contact: f64,
+}
+
+impl Potential {
+    /// Sum of the parts, J.
+    pub fn total(&self) -> f64 {
+        self.fe + self.bonds + self.links + self.contact
+    }
+}
+
 /// Energies of a run, J.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Energy {
@@ -9,8 +29,8 @@ pub struct Energy {
     pub time: f64,
     /// Kinetic energy at that time (mean of the two half-step values), J.
     pub kinetic: f64,
-    /// Potential energy at that time, J.
-    pub potential: f64,
+    /// Elastic energy at that time, by effect, J.
+    pub potential: Potential,
     /// Work done by external loads up to the current step, J.
     pub external_work: f64,
     /// Energy removed by damping up to the current step, J.
@@ -25,7 +45,7 @@ impl Energy {
         &mut self,
         time: f64,
         kinetic: f64,
-        potential: f64,
+        potential: Potential,
         step_work: f64,
         step_damping: f64,
     ) {
@@ -38,6 +58,6 @@ impl Energy {
 
     /// E_kin + E_pot - W_ext + D at the last evaluation, J.
     pub fn balance(&self) -> f64 {
-        self.kinetic + self.potential - self.work_at_record + self.damping_at_record
+        self.kinetic + self.potential.total() - self.work_at_record + self.damping_at_record
     }
 }

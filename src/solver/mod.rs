@@ -21,7 +21,7 @@ use crate::fe::HexForces;
 use crate::mesh::{self, CellRef, Counts, Mesh, PointProbe};
 use crate::scene::{ForcePatch, Scene, SceneError};
 use crate::{Mat3, Vec3};
-pub use energy::Energy;
+pub use energy::{Energy, Potential};
 use nalgebra::UnitQuaternion;
 pub use time_step::StableStep;
 
@@ -103,6 +103,23 @@ pub struct Model {
 
     /// Energy bookkeeping.
     pub energy: Energy,
+    /// Wall time spent in each stage of the step, accumulated over all steps.
+    pub timings: StageTimes,
+}
+
+/// Where step time goes: wall time per stage, summed over the steps taken, s.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StageTimes {
+    /// Hexahedra internal forces.
+    pub fe: f64,
+    /// DE bonds.
+    pub bonds: f64,
+    /// DE/FE links.
+    pub links: f64,
+    /// Contact and loads.
+    pub contact: f64,
+    /// Velocity and position updates (incl. DE rotations) and bookkeeping.
+    pub integrate: f64,
 }
 
 impl Model {
@@ -172,6 +189,7 @@ impl Model {
             probe: m.probe,
             stress_probe: m.stress_probe,
             energy: Energy::default(),
+            timings: StageTimes::default(),
             scene,
         };
         model.stable = time_step::stable_step(&model);
@@ -185,21 +203,34 @@ impl Model {
     }
 
     /// Zeroes and recomputes all forces and moments at the current configuration; returns the
-    /// potential energy if `ENERGY`.
-    pub fn compute_forces<const ENERGY: bool>(&mut self) -> f64 {
+    /// elastic energy by effect if `ENERGY` (zeros otherwise).
+    pub fn compute_forces<const ENERGY: bool>(&mut self) -> Potential {
+        let clock = std::time::Instant::now();
         self.node_f.fill(Vec3::zeros());
         self.de_f.fill(Vec3::zeros());
         self.de_m.fill(Vec3::zeros());
-        let mut e = self
-            .hexes
-            .accumulate::<ENERGY>(&self.node_x, &mut self.node_f);
-        e += self.bonds.accumulate::<ENERGY>(
+        let mut e = Potential {
+            fe: self
+                .hexes
+                .accumulate::<ENERGY>(&self.node_x, &mut self.node_f),
+            ..Default::default()
+        };
+        let t_fe = clock.elapsed().as_secs_f64();
+        e.bonds = self.bonds.accumulate::<ENERGY>(
             &self.de_x,
             &self.de_rot,
             &mut self.de_f,
             &mut self.de_m,
         );
-        e += self.four_point.accumulate::<ENERGY>(
+        let t_bonds = clock.elapsed().as_secs_f64();
+        e.links = self.four_point.accumulate::<ENERGY>(
+            &self.de_x,
+            &self.de_rot,
+            &self.node_x,
+            &mut self.de_f,
+            &mut self.de_m,
+            &mut self.node_f,
+        ) + self.surface_center.accumulate::<ENERGY>(
             &self.de_x,
             &self.de_rot,
             &self.node_x,
@@ -207,23 +238,16 @@ impl Model {
             &mut self.de_m,
             &mut self.node_f,
         );
-        e += self.surface_center.accumulate::<ENERGY>(
-            &self.de_x,
-            &self.de_rot,
-            &self.node_x,
-            &mut self.de_f,
-            &mut self.de_m,
-            &mut self.node_f,
-        );
+        let t_links = clock.elapsed().as_secs_f64();
         if let Some(imp) = &mut self.impactor {
-            e += imp.accumulate::<ENERGY>(
+            e.contact += imp.accumulate::<ENERGY>(
                 &self.node_x,
                 &mut self.node_f,
                 &self.de_x,
                 &mut self.de_f,
             );
         }
-        e += self
+        e.contact += self
             .supports
             .accumulate::<ENERGY>(&self.node_x, &mut self.node_f);
         let p = self.patch_force(self.time);
@@ -233,6 +257,11 @@ impl Model {
         for &(d, w) in &self.patch_des {
             self.de_f[d as usize].y += p * w;
         }
+        let t_all = clock.elapsed().as_secs_f64();
+        self.timings.fe += t_fe;
+        self.timings.bonds += t_bonds - t_fe;
+        self.timings.links += t_links - t_bonds;
+        self.timings.contact += t_all - t_links;
         e
     }
 
@@ -262,6 +291,7 @@ impl Model {
     fn step_impl<const ENERGY: bool>(&mut self) {
         let dt = self.dt;
         let potential = self.compute_forces::<ENERGY>();
+        let clock = std::time::Instant::now();
         let patch = self.patch_force(self.time);
         let mut work = 0.5 * dt * self.patch_power(patch);
         let kinetic_before = if ENERGY {
@@ -316,6 +346,7 @@ impl Model {
         }
         self.time += dt;
         self.steps += 1;
+        self.timings.integrate += clock.elapsed().as_secs_f64();
     }
 
     /// Kinetic energy with the stored (half-step) velocities, J.
