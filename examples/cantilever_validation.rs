@@ -24,6 +24,9 @@ struct Args {
     /// Penalty scale gamma (1/mm) for the w table; default: the scene's (0.015).
     #[arg(long)]
     gamma: Option<f64>,
+    /// Write each model's history (time, deflection of A, Euler-Bernoulli) to PREFIX_<model>.csv.
+    #[arg(long)]
+    csv: Option<String>,
     /// Also run the beam as DE only (the whole glass discretised by the lattice).
     #[arg(long)]
     de_only: bool,
@@ -31,6 +34,17 @@ struct Args {
 
 /// Deflection of point A at 1, 2, 3 ms and its extreme over 0-4 ms.
 fn run(scene: &Scene) -> ([f64; 3], f64, f64) {
+    run_with_history(scene, None)
+}
+
+fn run_with_history(scene: &Scene, csv: Option<(&str, &Cantilever)>) -> ([f64; 3], f64, f64) {
+    let mut writer = csv.map(|(path, _)| {
+        let mut w = csv::Writer::from_path(path).expect("writable CSV path");
+        w.write_record(["time_s", "deflection_m", "euler_bernoulli_m"])
+            .unwrap();
+        w
+    });
+    let mut next_out = 0.0;
     let mut m = Model::new(scene).expect("valid scene");
     let mut at = [0.0; 3];
     let mut peak: f64 = 0.0;
@@ -39,6 +53,15 @@ fn run(scene: &Scene) -> ([f64; 3], f64, f64) {
     while m.time < 4e-3 - 1e-12 {
         m.step();
         let d = m.deflection();
+        if let (Some(w), Some((_, eb))) = (writer.as_mut(), csv) {
+            if m.time >= next_out {
+                w.write_record(
+                    [m.time, d, eb.deflection(scene.length, m.time)].map(|v| format!("{v:.9e}")),
+                )
+                .unwrap();
+                next_out += 10e-6;
+            }
+        }
         if d.abs() > peak.abs() {
             peak = d;
         }
@@ -78,7 +101,7 @@ fn reference() -> (Cantilever, [f64; 3], f64) {
 
 fn main() {
     let args = Args::parse();
-    let (_, eb_at, eb_peak) = reference();
+    let (eb, eb_at, eb_peak) = reference();
     println!(
         "Euler-Bernoulli (10 modes): u_A(1,2,3 ms) = {:.4}, {:.4}, {:.4} mm, peak {:.4} mm",
         eb_at[0] * 1e3,
@@ -131,7 +154,11 @@ fn main() {
             s.penalty_scale = g;
         }
         let counts = Model::new(&s).unwrap().counts;
-        let (at, peak, wall) = run(&s);
+        let path = args
+            .csv
+            .as_ref()
+            .map(|p| format!("{p}_w{}.csv", (w * 1e3).round()));
+        let (at, peak, wall) = run_with_history(&s, path.as_deref().map(|p| (p, &eb)));
         let rel = |a: f64, b: f64| (a / b - 1.0) * 100.0;
         println!(
             "| {} | {} | {} | {:+.2}% | {:+.2}% | {:+.2}% | {:+.2}% ({:.4} mm) | {wall:.1} |",

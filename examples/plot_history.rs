@@ -34,7 +34,7 @@ struct Args {
         default_value = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
     )]
     font: String,
-    /// Series as label=file.csv.
+    /// Series as label=file.csv, or label=file.csv:column to plot another column than --column.
     series: Vec<String>,
 }
 
@@ -75,8 +75,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     .map_err(|_| "bad font")?;
     let mut data = vec![];
     for s in &args.series {
-        let (label, file) = s.split_once('=').ok_or("series must be label=file.csv")?;
-        data.push((label.to_string(), read(file, &args.column, args.scale)?));
+        let (label, file) = s.rsplit_once('=').ok_or("series must be label=file.csv")?;
+        let (file, column) = file.split_once(':').unwrap_or((file, args.column.as_str()));
+        data.push((label.to_string(), read(file, column, args.scale)?));
     }
     let (mut t1, mut y0, mut y1) = (0.0f64, f64::INFINITY, f64::NEG_INFINITY);
     for (_, d) in &data {
