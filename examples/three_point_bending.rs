@@ -1,6 +1,6 @@
-//! The elastic three-point bending beam of section 4.2 (125 g at 1 m/s): runs the scene with a
-//! progress bar and writes a CSV of time, contact force, deflection (bottom-centre
-//! y-displacement), probe stress and energies.
+//! The elastic three-point bending beam of section 4.2 (125 g at 1 m/s), or another preset with
+//! `--scene`: runs the scene with a progress bar and writes a CSV of time, contact force,
+//! deflection (the probe's y-displacement), probe stress and energies by effect.
 //!
 //!   cargo run --release --example three_point_bending -- --radius 1e-3 --coupling four_point
 //!   cargo run --release --example three_point_bending -- --fe-only --out fe.csv
@@ -13,6 +13,9 @@ use laminated_glass::solver::Model;
 
 #[derive(Parser)]
 struct Args {
+    /// Scene preset (three_point_bending, laminated_beam, cantilever).
+    #[arg(long, default_value = "three_point_bending")]
+    scene: String,
     /// DE radius r, m (the paper: 0.5e-3).
     #[arg(long, default_value_t = 0.5e-3)]
     radius: f64,
@@ -28,9 +31,9 @@ struct Args {
     /// Supports fixed in y instead of FE blocks in contact.
     #[arg(long)]
     fixed_supports: bool,
-    /// Simulated time, s.
-    #[arg(long, default_value_t = 5e-3)]
-    duration: f64,
+    /// Simulated time, s; default: the scene's (5 ms for three_point_bending).
+    #[arg(long)]
+    duration: Option<f64>,
     /// Output interval, s.
     #[arg(long, default_value_t = 5e-6)]
     interval: f64,
@@ -41,7 +44,7 @@ struct Args {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
-    let mut scene = Scene::three_point_bending();
+    let mut scene = Scene::preset(&args.scene)?;
     scene.de_radius = args.radius;
     scene.coupling = match args.coupling.as_str() {
         "four_point" => Coupling::FourPoint,
@@ -78,14 +81,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "external_work_J",
         "balance_J",
     ])?;
-    let total = (args.duration / model.dt).ceil() as u64;
+    let duration = args.duration.unwrap_or(scene.duration);
+    let total = (duration / model.dt).ceil() as u64;
     let bar = ProgressBar::new(total);
     bar.set_style(ProgressStyle::with_template(
         "{bar:40} {pos}/{len} steps, {elapsed} elapsed, eta {eta}",
     )?);
     let wall = std::time::Instant::now();
     let mut next_out = 0.0;
-    while model.time < args.duration - 0.5 * model.dt {
+    while model.time < duration - 0.5 * model.dt {
         if model.time >= next_out - 0.5 * model.dt {
             model.step_with_energy();
             let e = model.energy;
