@@ -95,7 +95,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let e = model.energy;
             let s = model.probe_stress().unwrap_or_default();
             w.write_record(
-                &[
+                [
                     e.time,
                     model.contact_force(),
                     model.deflection(),

@@ -11,7 +11,7 @@ use laminated_glass::coupling::four_point::link_force;
 use laminated_glass::coupling::surface_center::SurfaceCenterLinks;
 use laminated_glass::de::bond::bond_forces;
 use laminated_glass::fe::ElementType;
-use laminated_glass::scene::{DeZone, Material, Ply, Scene};
+use laminated_glass::scene::{DeZone, Material, Scene};
 use laminated_glass::solver::Model;
 use laminated_glass::{Mat3, Vec3};
 use nalgebra::{Rotation3, UnitQuaternion};
@@ -277,24 +277,13 @@ fn contact_forces_are_the_gradient_of_their_energy() {
 
 /// A free-floating combined DE/FE block (DE core, FE shell, links), no supports or loads.
 fn floating_block() -> Model {
-    let mut s = Scene::cantilever(0.0);
-    s.name = "floating block".into();
-    s.length = 12e-3;
-    s.width = 8e-3;
-    s.plies = vec![Ply {
-        thickness: 8e-3,
-        material: Material::GLASS,
-        glass: true,
-    }];
+    let mut s = Scene::glass_block("floating block", [12e-3, 8e-3, 8e-3], Material::GLASS);
     s.de_radius = 1e-3;
     s.de_zone = DeZone::Box {
         min: [4e-3, 2e-3, 2e-3],
         max: [8e-3, 6e-3, 6e-3],
     };
     s.penalty_scale = 0.5;
-    s.clamp_left_end = false;
-    s.force_patch = None;
-    s.probe = [6e-3, 4e-3, 4e-3];
     Model::new(&s).unwrap()
 }
 

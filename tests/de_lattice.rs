@@ -5,28 +5,18 @@
 //! 1e-7, so the relative tolerance 1e-6 covers them with margin).
 
 use laminated_glass::de::stress::von_mises;
-use laminated_glass::scene::{DeZone, Material, Ply, Scene, SceneError};
+use laminated_glass::scene::{DeZone, Material, Scene, SceneError};
 use laminated_glass::solver::Model;
 use laminated_glass::{Mat3, Vec3};
 
 fn lattice_block(nu: f64) -> Model {
-    let mut s = Scene::cantilever(0.0);
-    s.name = "lattice block".into();
-    s.length = 10e-3;
-    s.width = 10e-3;
-    s.plies = vec![Ply {
-        thickness: 10e-3,
-        material: Material {
-            poissons_ratio: nu,
-            ..Material::GLASS
-        },
-        glass: true,
-    }];
+    let glass = Material {
+        poissons_ratio: nu,
+        ..Material::GLASS
+    };
+    let mut s = Scene::glass_block("lattice block", [10e-3, 10e-3, 10e-3], glass);
     s.de_radius = 1e-3;
     s.de_zone = DeZone::Whole;
-    s.clamp_left_end = false;
-    s.force_patch = None;
-    s.probe = [5e-3, 5e-3, 5e-3];
     s.stress_probe = [5.5e-3, 5.5e-3, 5.5e-3];
     Model::new(&s).unwrap()
 }

@@ -46,6 +46,22 @@ impl Scene {
         }
     }
 
+    /// A free single-ply block of `material`, `size` = (length x, height y, width z) in m, FE
+    /// only, with no supports or loads, at r = 0.5 mm: the starting point of custom scenes.
+    pub fn glass_block(name: &str, size: [f64; 3], material: Material) -> Scene {
+        let mut s = Scene::base(name);
+        s.length = size[0];
+        s.width = size[2];
+        s.plies = vec![Ply {
+            thickness: size[1],
+            material,
+            glass: true,
+        }];
+        s.probe = [0.5 * size[0], 0.5 * size[1], 0.5 * size[2]];
+        s.stress_probe = s.probe;
+        s
+    }
+
     /// Section 4.1: cantilever 120 x 12 x 20 mm (x, y, z), clamped at x = 0, 147 N ramped over
     /// 2 ms on a line across the top surface 2 mm from the free end; point A is the top of the
     /// free end at mid-width. The DE layer of height `de_layer` (the paper's w: 2, 4 or 6 mm)
@@ -54,14 +70,7 @@ impl Scene {
     /// 4,800 DE + 24,000 FE.
     pub fn cantilever(de_layer: f64) -> Scene {
         let (l, h, b) = (120.0 * MM, 12.0 * MM, 20.0 * MM);
-        let mut s = Scene::base("cantilever");
-        s.length = l;
-        s.width = b;
-        s.plies = vec![Ply {
-            thickness: h,
-            material: Material::GLASS,
-            glass: true,
-        }];
+        let mut s = Scene::glass_block("cantilever", [l, h, b], Material::GLASS);
         s.de_zone = if de_layer > 0.0 {
             DeZone::Box {
                 min: [0.0, 0.5 * (h - de_layer), 0.0],
@@ -115,14 +124,7 @@ impl Scene {
     /// of the bottom face.
     pub fn three_point_bending() -> Scene {
         let (l, h, b) = (200.0 * MM, 20.0 * MM, 10.0 * MM);
-        let mut s = Scene::base("three_point_bending");
-        s.length = l;
-        s.width = b;
-        s.plies = vec![Ply {
-            thickness: h,
-            material: Material::GLASS,
-            glass: true,
-        }];
+        let mut s = Scene::glass_block("three_point_bending", [l, h, b], Material::GLASS);
         s.de_zone = DeZone::Box {
             min: [70.0 * MM, 0.0, 0.0],
             max: [130.0 * MM, h, b],
