@@ -90,3 +90,28 @@ fn undamped_run_keeps_its_energy_balance() {
     );
     assert!(worst < 5e-3, "energy balance drifted by {worst:e}");
 }
+
+#[test]
+fn work_of_the_force_patch_is_accounted_for() {
+    // Cantilever under the ramped load: it starts at rest, so E_kin + E_pot - W_ext stays at 0
+    // up to the scheme's O(dt^2) energy error.
+    let mut s = Scene::cantilever(2e-3);
+    s.de_radius = 1e-3;
+    let mut m = Model::new(&s).unwrap();
+    let (mut worst, mut work): (f64, f64) = (0.0, 0.0);
+    for i in 0..12_000 {
+        if i % 50 == 0 {
+            m.step_with_energy();
+            worst = worst.max(m.energy.balance().abs());
+            work = work.max(m.energy.external_work.abs());
+        } else {
+            m.step();
+        }
+    }
+    println!("force patch: |E_kin + E_pot - W_ext| <= {worst:.3e} J, W_ext up to {work:.3e} J");
+    assert!(work > 1e-3, "the load did work: {work}");
+    assert!(
+        worst < 5e-3 * work,
+        "balance off by {worst:e} J of {work:e} J"
+    );
+}
