@@ -40,8 +40,7 @@ fn run(scene: &Scene) -> ([f64; 3], f64, f64) {
 fn run_with_history(scene: &Scene, csv: Option<(&str, &Cantilever)>) -> ([f64; 3], f64, f64) {
     let mut writer = csv.map(|(path, _)| {
         let mut w = csv::Writer::from_path(path).expect("writable CSV path");
-        w.write_record(["time_s", "deflection_m", "euler_bernoulli_m"])
-            .unwrap();
+        w.write_record(["time_s", "deflection_m", "euler_bernoulli_m"]).unwrap();
         w
     });
     let mut next_out = 0.0;
@@ -55,10 +54,7 @@ fn run_with_history(scene: &Scene, csv: Option<(&str, &Cantilever)>) -> ([f64; 3
         let d = m.deflection();
         if let (Some(w), Some((_, eb))) = (writer.as_mut(), csv) {
             if m.time >= next_out {
-                w.write_record(
-                    [m.time, d, eb.deflection(scene.length, m.time)].map(|v| format!("{v:.9e}")),
-                )
-                .unwrap();
+                w.write_record([m.time, d, eb.deflection(scene.length, m.time)].map(|v| format!("{v:.9e}"))).unwrap();
                 next_out += 10e-6;
             }
         }
@@ -129,11 +125,7 @@ fn main() {
                 (peak / fe_peak - 1.0) * 100.0
             );
         }
-        println!(
-            "| FE only | {:.4} | {:.4} | 0 | | |",
-            fe_at[1] * 1e3,
-            fe_peak * 1e3
-        );
+        println!("| FE only | {:.4} | {:.4} | 0 | | |", fe_at[1] * 1e3, fe_peak * 1e3);
         return;
     }
     if args.de_only {
@@ -141,7 +133,14 @@ fn main() {
         s.de_radius = args.radius;
         s.de_zone = laminated_glass::scene::DeZone::Whole;
         let (at, peak, wall) = run(&s);
-        println!("DE only: u_A(1,2,3 ms) = {:.4}, {:.4}, {:.4} mm, peak {:.4} mm ({:+.2}% vs EB), {wall:.1} s", at[0] * 1e3, at[1] * 1e3, at[2] * 1e3, peak * 1e3, (peak / eb_peak - 1.0) * 100.0);
+        println!(
+            "DE only: u_A(1,2,3 ms) = {:.4}, {:.4}, {:.4} mm, peak {:.4} mm ({:+.2}% vs EB), {wall:.1} s",
+            at[0] * 1e3,
+            at[1] * 1e3,
+            at[2] * 1e3,
+            peak * 1e3,
+            (peak / eb_peak - 1.0) * 100.0
+        );
         return;
     }
     println!("| model | DE | FE | u_A(1 ms) | u_A(2 ms) | u_A(3 ms) | peak | wall s |");
@@ -154,19 +153,12 @@ fn main() {
             s.penalty_scale = g;
         }
         let counts = Model::new(&s).unwrap().counts;
-        let path = args
-            .csv
-            .as_ref()
-            .map(|p| format!("{p}_w{}.csv", (w * 1e3).round()));
+        let path = args.csv.as_ref().map(|p| format!("{p}_w{}.csv", (w * 1e3).round()));
         let (at, peak, wall) = run_with_history(&s, path.as_deref().map(|p| (p, &eb)));
         let rel = |a: f64, b: f64| (a / b - 1.0) * 100.0;
         println!(
             "| {} | {} | {} | {:+.2}% | {:+.2}% | {:+.2}% | {:+.2}% ({:.4} mm) | {wall:.1} |",
-            if w == 0.0 {
-                "FE only".to_string()
-            } else {
-                format!("four-point w = {} mm", w * 1e3)
-            },
+            if w == 0.0 { "FE only".to_string() } else { format!("four-point w = {} mm", w * 1e3) },
             counts.de,
             counts.glass_fe,
             rel(at[0], eb_at[0]),

@@ -29,37 +29,21 @@ struct Args {
     #[arg(long, default_value = "history.png")]
     out: String,
     /// TTF font file for the text.
-    #[arg(
-        long,
-        default_value = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
-    )]
+    #[arg(long, default_value = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")]
     font: String,
     /// Series as label=file.csv, or label=file.csv:column to plot another column than --column.
     series: Vec<String>,
 }
 
-fn read(
-    path: &str,
-    column: &str,
-    scale: f64,
-) -> Result<Vec<(f64, f64)>, Box<dyn std::error::Error>> {
+fn read(path: &str, column: &str, scale: f64) -> Result<Vec<(f64, f64)>, Box<dyn std::error::Error>> {
     let mut r = csv::Reader::from_path(path)?;
     let headers = r.headers()?.clone();
-    let ti = headers
-        .iter()
-        .position(|h| h == "time_s")
-        .ok_or("no time_s column")?;
-    let ci = headers
-        .iter()
-        .position(|h| h == column)
-        .ok_or_else(|| format!("no column {column} in {path}"))?;
+    let ti = headers.iter().position(|h| h == "time_s").ok_or("no time_s column")?;
+    let ci = headers.iter().position(|h| h == column).ok_or_else(|| format!("no column {column} in {path}"))?;
     let mut out = vec![];
     for rec in r.records() {
         let rec = rec?;
-        out.push((
-            rec[ti].parse::<f64>()? * 1e3,
-            rec[ci].parse::<f64>()? * scale,
-        ));
+        out.push((rec[ti].parse::<f64>()? * 1e3, rec[ci].parse::<f64>()? * scale));
     }
     Ok(out)
 }
@@ -67,12 +51,8 @@ fn read(
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     let font = std::fs::read(&args.font).map_err(|e| format!("font {}: {e}", args.font))?;
-    plotters::style::register_font(
-        "sans-serif",
-        FontStyle::Normal,
-        Box::leak(font.into_boxed_slice()),
-    )
-    .map_err(|_| "bad font")?;
+    plotters::style::register_font("sans-serif", FontStyle::Normal, Box::leak(font.into_boxed_slice()))
+        .map_err(|_| "bad font")?;
     let mut data = vec![];
     for s in &args.series {
         let (label, file) = s.rsplit_once('=').ok_or("series must be label=file.csv")?;
@@ -96,12 +76,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .x_label_area_size(45)
         .y_label_area_size(70)
         .build_cartesian_2d(0.0..t1, (y0 - pad)..(y1 + pad))?;
-    chart
-        .configure_mesh()
-        .x_desc("time (ms)")
-        .y_desc(&args.ylabel)
-        .label_style(("sans-serif", 15))
-        .draw()?;
+    chart.configure_mesh().x_desc("time (ms)").y_desc(&args.ylabel).label_style(("sans-serif", 15)).draw()?;
     let colors = [BLACK, RED, BLUE, GREEN, MAGENTA];
     for (k, (label, d)) in data.iter().enumerate() {
         let c = colors[k % colors.len()];

@@ -84,9 +84,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let duration = args.duration.unwrap_or(scene.duration);
     let total = (duration / model.dt).ceil() as u64;
     let bar = ProgressBar::new(total);
-    bar.set_style(ProgressStyle::with_template(
-        "{bar:40} {pos}/{len} steps, {elapsed} elapsed, eta {eta}",
-    )?);
+    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {elapsed} elapsed, eta {eta}")?);
     let wall = std::time::Instant::now();
     let mut next_out = 0.0;
     while model.time < duration - 0.5 * model.dt {
@@ -121,12 +119,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     bar.finish_and_clear();
     w.flush()?;
-    eprintln!(
-        "{} steps in {:.1} s; wrote {}",
-        model.steps,
-        wall.elapsed().as_secs_f64(),
-        args.out
-    );
+    eprintln!("{} steps in {:.1} s; wrote {}", model.steps, wall.elapsed().as_secs_f64(), args.out);
     let t = model.timings;
     eprintln!(
         "step time: FE {:.2} s, bonds {:.2} s, links {:.2} s, contact and loads {:.2} s, integration {:.2} s",

@@ -29,10 +29,7 @@ struct History {
 
 fn run(scene: &Scene) -> History {
     let mut m = Model::new(scene).unwrap();
-    let mut h = History {
-        at: [0.0; 3],
-        peak: 0.0,
-    };
+    let mut h = History { at: [0.0; 3], peak: 0.0 };
     let mut next = 0;
     run_until(&mut m, 4e-3, |m| {
         let d = m.deflection();
@@ -80,10 +77,7 @@ fn reference() -> History {
     // and it holds the static solution: the load is held after 2 ms, so the tip oscillates about
     // P a^2 (3L - a) / (6 EI)
     let st = eb.static_deflection(s.length);
-    assert!(
-        (0.5 * (peak + 0.0) / st - 1.0).abs() < 0.5,
-        "static {st}, peak {peak}"
-    );
+    assert!((0.5 * (peak + 0.0) / st - 1.0).abs() < 0.5, "static {st}, peak {peak}");
     History { at, peak }
 }
 
@@ -96,12 +90,8 @@ fn cantilever_deflection_matches_euler_bernoulli() {
         s.de_radius = R;
         s.penalty_scale = GAMMA_CONVERGED;
         let h = run(&s);
-        let errs = [
-            h.at[0] / eb.at[0] - 1.0,
-            h.at[1] / eb.at[1] - 1.0,
-            h.at[2] / eb.at[2] - 1.0,
-            h.peak / eb.peak - 1.0,
-        ];
+        let errs =
+            [h.at[0] / eb.at[0] - 1.0, h.at[1] / eb.at[1] - 1.0, h.at[2] / eb.at[2] - 1.0, h.peak / eb.peak - 1.0];
         println!(
             "w = {} mm: u_A / u_EB - 1 at 1, 2, 3 ms and peak: {:+.2}% {:+.2}% {:+.2}% {:+.2}%",
             w * 1e3,
@@ -114,11 +104,7 @@ fn cantilever_deflection_matches_euler_bernoulli() {
             worst = worst.max(e.abs());
         }
     }
-    assert!(
-        worst < 0.03,
-        "worst deviation from Euler-Bernoulli {:.2}%",
-        worst * 100.0
-    );
+    assert!(worst < 0.03, "worst deviation from Euler-Bernoulli {:.2}%", worst * 100.0);
 }
 
 #[test]
@@ -145,14 +131,7 @@ fn four_point_coupling_converges_in_the_penalty_scale() {
     // layer, so the first decade only has to decrease; the last three fall by 3x or more.
     for k in 0..errors.len() - 1 {
         let factor = if k == 0 { 1.0 } else { 3.0 };
-        assert!(
-            errors[k + 1] < errors[k] / factor,
-            "no convergence between decades {k} and {}: {errors:?}",
-            k + 1
-        );
+        assert!(errors[k + 1] < errors[k] / factor, "no convergence between decades {k} and {}: {errors:?}", k + 1);
     }
-    assert!(
-        errors[4] < 0.01,
-        "not converged at gamma = 0.1/mm: {errors:?}"
-    );
+    assert!(errors[4] < 0.01, "not converged at gamma = 0.1/mm: {errors:?}");
 }

@@ -26,10 +26,7 @@ fn rotated(r: &Mat3, axis: usize, angle: f64) -> Mat3 {
 
 fn check(name: &str, analytic: Vec3, fd: Vec3, scale: f64) {
     let err = (analytic - fd).norm();
-    assert!(
-        err <= REL * scale,
-        "{name}: analytic {analytic:?} vs FD {fd:?} (error {err:e}, scale {scale:e})"
-    );
+    assert!(err <= REL * scale, "{name}: analytic {analytic:?} vs FD {fd:?} (error {err:e}, scale {scale:e})");
 }
 
 fn random_rotation(rng: &mut Rng, size: f64) -> Mat3 {
@@ -69,10 +66,7 @@ fn hexahedron_forces_are_the_gradient_of_its_energy() {
         let q = random_rotation(&mut rng, 2.0);
         let xr: [Vec3; 8] = std::array::from_fn(|a| q * x[a]);
         let (e0, e1) = (ty.energy(&x), ty.energy(&xr));
-        assert!(
-            (e0 - e1).abs() <= 1e-9 * e0,
-            "energy not invariant: {e0} vs {e1}"
-        );
+        assert!((e0 - e1).abs() <= 1e-9 * e0, "energy not invariant: {e0} vs {e1}");
     }
 }
 
@@ -80,20 +74,14 @@ fn hexahedron_forces_are_the_gradient_of_its_energy() {
 fn bond_forces_and_moments_are_the_gradient_of_its_energy() {
     let mut rng = Rng(11);
     let r = 0.5e-3;
-    for half in [
-        Vec3::new(r, 0.0, 0.0),
-        Vec3::new(r, r, 0.0),
-        Vec3::new(0.0, -r, r),
-    ] {
+    for half in [Vec3::new(r, 0.0, 0.0), Vec3::new(r, r, 0.0), Vec3::new(0.0, -r, r)] {
         let xi = Vec3::new(rng.next(), rng.next(), rng.next()) * 1e-5;
         let xj = xi + half * 2.0 + Vec3::new(rng.next(), rng.next(), rng.next()) * 1e-5;
         let ri = random_rotation(&mut rng, 0.02);
         let rj = random_rotation(&mut rng, 0.02);
         let (kn, ks) = (2.7e7, 0.7e7);
         let b = bond_forces(&xi, &xj, &ri, &rj, &half, kn, ks);
-        let energy = |xi: &Vec3, xj: &Vec3, ri: &Mat3, rj: &Mat3| {
-            bond_forces(xi, xj, ri, rj, &half, kn, ks).energy
-        };
+        let energy = |xi: &Vec3, xj: &Vec3, ri: &Mat3, rj: &Mat3| bond_forces(xi, xj, ri, rj, &half, kn, ks).energy;
         let scale = b.attached.norm();
         let h = 1e-9;
         let (mut fi, mut fj) = (Vec3::zeros(), Vec3::zeros());
@@ -101,16 +89,12 @@ fn bond_forces_and_moments_are_the_gradient_of_its_energy() {
         for d in 0..3 {
             let mut e = Vec3::zeros();
             e[d] = h;
-            fi[d] =
-                -(energy(&(xi + e), &xj, &ri, &rj) - energy(&(xi - e), &xj, &ri, &rj)) / (2.0 * h);
-            fj[d] =
-                -(energy(&xi, &(xj + e), &ri, &rj) - energy(&xi, &(xj - e), &ri, &rj)) / (2.0 * h);
+            fi[d] = -(energy(&(xi + e), &xj, &ri, &rj) - energy(&(xi - e), &xj, &ri, &rj)) / (2.0 * h);
+            fj[d] = -(energy(&xi, &(xj + e), &ri, &rj) - energy(&xi, &(xj - e), &ri, &rj)) / (2.0 * h);
             let th = 1e-7;
-            mi[d] = -(energy(&xi, &xj, &rotated(&ri, d, th), &rj)
-                - energy(&xi, &xj, &rotated(&ri, d, -th), &rj))
+            mi[d] = -(energy(&xi, &xj, &rotated(&ri, d, th), &rj) - energy(&xi, &xj, &rotated(&ri, d, -th), &rj))
                 / (2.0 * th);
-            mj[d] = -(energy(&xi, &xj, &ri, &rotated(&rj, d, th))
-                - energy(&xi, &xj, &ri, &rotated(&rj, d, -th)))
+            mj[d] = -(energy(&xi, &xj, &ri, &rotated(&rj, d, th)) - energy(&xi, &xj, &ri, &rotated(&rj, d, -th)))
                 / (2.0 * th);
         }
         check("bond force on i", b.attached + b.center, fi, scale);
@@ -138,39 +122,23 @@ fn link_forces_and_moments_are_the_gradient_of_their_energy() {
         v[d] = h;
         fd_d[d] = -(e(&(xd + v), &rd, &xn) - e(&(xd - v), &rd, &xn)) / (2.0 * h);
         fd_n[d] = -(e(&xd, &rd, &(xn + v)) - e(&xd, &rd, &(xn - v))) / (2.0 * h);
-        md[d] =
-            -(e(&xd, &rotated(&rd, d, 1e-7), &xn) - e(&xd, &rotated(&rd, d, -1e-7), &xn)) / 2e-7;
+        md[d] = -(e(&xd, &rotated(&rd, d, 1e-7), &xn) - e(&xd, &rotated(&rd, d, -1e-7), &xn)) / 2e-7;
     }
     let scale = f.norm();
     check("four-point link force on the DE (Eq. 19)", f, fd_d, scale);
-    check(
-        "four-point link force on the node (Eq. 21)",
-        -f,
-        fd_n,
-        scale,
-    );
-    check(
-        "four-point link moment (Eq. 20)",
-        arm.cross(&f),
-        md,
-        scale * r,
-    );
+    check("four-point link force on the node (Eq. 21)", -f, fd_n, scale);
+    check("four-point link moment (Eq. 20)", arm.cross(&f), md, scale * r);
 
     // surface-centre link: a quarter of the force on each of the four nodes
-    let nodes_x: Vec<Vec3> = (0..4)
-        .map(|_| xd + Vec3::new(0.0, r, 0.0) + Vec3::new(rng.next(), rng.next(), rng.next()) * 1e-5)
-        .collect();
+    let nodes_x: Vec<Vec3> =
+        (0..4).map(|_| xd + Vec3::new(0.0, r, 0.0) + Vec3::new(rng.next(), rng.next(), rng.next()) * 1e-5).collect();
     let links = SurfaceCenterLinks {
         de: vec![0],
         nodes: vec![[0, 1, 2, 3]],
         offset: vec![Vec3::new(0.0, r, 0.0)],
         stiffness: vec![k],
     };
-    let (mut df, mut dm, mut nf) = (
-        vec![Vec3::zeros()],
-        vec![Vec3::zeros()],
-        vec![Vec3::zeros(); 4],
-    );
+    let (mut df, mut dm, mut nf) = (vec![Vec3::zeros()], vec![Vec3::zeros()], vec![Vec3::zeros(); 4]);
     links.accumulate::<true>(&[xd], &[rd], &nodes_x, &mut df, &mut dm, &mut nf);
     for a in 0..4 {
         let mut fd = Vec3::zeros();
@@ -182,12 +150,7 @@ fn link_forces_and_moments_are_the_gradient_of_their_energy() {
             let em = links.link_force(0, &[xd], &[rd], &m).2;
             fd[d] = -(ep - em) / (2.0 * h);
         }
-        check(
-            "surface-centre link force on a node",
-            nf[a],
-            fd,
-            df[0].norm(),
-        );
+        check("surface-centre link force on a node", nf[a], fd, df[0].norm());
     }
 }
 
@@ -214,8 +177,7 @@ fn contact_forces_are_the_gradient_of_their_energy() {
     let (_, nf, df, force) = eval(&mut imp, &nodes, &des);
     let h = 1e-10;
     let fd = |imp: &mut RigidImpactor, which: usize| {
-        let (mut np, mut nm, mut dp, mut dm) =
-            (nodes.clone(), nodes.clone(), des.clone(), des.clone());
+        let (mut np, mut nm, mut dp, mut dm) = (nodes.clone(), nodes.clone(), des.clone(), des.clone());
         if which == 0 {
             np[0].y += h;
             nm[0].y -= h;
@@ -225,37 +187,17 @@ fn contact_forces_are_the_gradient_of_their_energy() {
         }
         -(eval(imp, &np, &dp).0 - eval(imp, &nm, &dm).0) / (2.0 * h)
     };
-    check(
-        "impactor on a node",
-        nf,
-        Vec3::new(0.0, fd(&mut imp, 0), 0.0),
-        force,
-    );
-    check(
-        "impactor on a DE",
-        df,
-        Vec3::new(0.0, fd(&mut imp, 1), 0.0),
-        force,
-    );
+    check("impactor on a node", nf, Vec3::new(0.0, fd(&mut imp, 0), 0.0), force);
+    check("impactor on a DE", df, Vec3::new(0.0, fd(&mut imp, 1), 0.0), force);
     // the impactor feels the reaction: -dW/d(bottom)
     let e_at = |imp: &mut RigidImpactor, b: f64| {
         imp.bottom = b;
         eval(imp, &nodes, &des).0
     };
     let fd_imp = -(e_at(&mut imp, 1e-2 + h) - e_at(&mut imp, 1e-2 - h)) / (2.0 * h);
-    check(
-        "impactor reaction",
-        Vec3::new(0.0, force, 0.0),
-        Vec3::new(0.0, fd_imp, 0.0),
-        force,
-    );
+    check("impactor reaction", Vec3::new(0.0, force, 0.0), Vec3::new(0.0, fd_imp, 0.0), force);
 
-    let sup = SupportContacts {
-        lower: vec![0],
-        upper: vec![1],
-        stiffness: vec![2e7],
-        gap_bias: 0.0,
-    };
+    let sup = SupportContacts { lower: vec![0], upper: vec![1], stiffness: vec![2e7], gap_bias: 0.0 };
     let x = vec![Vec3::new(0.0, 1e-6, 0.0), Vec3::new(0.0, 0.0, 0.0)];
     let mut f = vec![Vec3::zeros(); 2];
     sup.accumulate::<true>(&x, &mut f);
@@ -266,12 +208,7 @@ fn contact_forces_are_the_gradient_of_their_energy() {
         let mut scratch = vec![Vec3::zeros(); 2];
         let e = |x: &[Vec3], s: &mut Vec<Vec3>| sup.accumulate::<true>(x, s);
         let fdy = -(e(&p, &mut scratch) - e(&m, &mut scratch)) / (2.0 * h);
-        check(
-            "support contact",
-            f[n],
-            Vec3::new(0.0, fdy, 0.0),
-            f[0].norm(),
-        );
+        check("support contact", f[n], Vec3::new(0.0, fdy, 0.0), f[0].norm());
     }
 }
 
@@ -279,10 +216,7 @@ fn contact_forces_are_the_gradient_of_their_energy() {
 fn floating_block() -> Model {
     let mut s = Scene::glass_block("floating block", [12e-3, 8e-3, 8e-3], Material::GLASS);
     s.de_radius = 1e-3;
-    s.de_zone = DeZone::Box {
-        min: [4e-3, 2e-3, 2e-3],
-        max: [8e-3, 6e-3, 6e-3],
-    };
+    s.de_zone = DeZone::Box { min: [4e-3, 2e-3, 2e-3], max: [8e-3, 6e-3, 6e-3] };
     s.penalty_scale = 0.5;
     Model::new(&s).unwrap()
 }
@@ -296,8 +230,7 @@ fn free_body_conserves_linear_and_angular_momentum() {
     let spin = Vec3::new(0.3, 1.0, -0.5) * 2000.0;
     let c = Vec3::new(6e-3, 4e-3, 4e-3);
     for n in 0..m.node_v.len() {
-        m.node_v[n] =
-            spin.cross(&(m.node_x[n] - c)) + Vec3::new(rng.next(), rng.next(), rng.next());
+        m.node_v[n] = spin.cross(&(m.node_x[n] - c)) + Vec3::new(rng.next(), rng.next(), rng.next());
     }
     for d in 0..m.de_v.len() {
         m.de_v[d] = spin.cross(&(m.de_x[d] - c)) + Vec3::new(rng.next(), rng.next(), rng.next());
@@ -311,14 +244,8 @@ fn free_body_conserves_linear_and_angular_momentum() {
     }
     let (p1, l1) = (m.linear_momentum(), m.angular_momentum());
     // round-off: 2000 steps x ~1e4 terms x 1e-16 relative
-    assert!(
-        (p1 - p0).norm() < 1e-11 * p_scale,
-        "linear momentum drifted: {p0:?} -> {p1:?}"
-    );
-    assert!(
-        (l1 - l0).norm() < 1e-11 * l_scale,
-        "angular momentum drifted: {l0:?} -> {l1:?}"
-    );
+    assert!((p1 - p0).norm() < 1e-11 * p_scale, "linear momentum drifted: {p0:?} -> {p1:?}");
+    assert!((l1 - l0).norm() < 1e-11 * l_scale, "angular momentum drifted: {l0:?} -> {l1:?}");
     // the body did turn: the check is not vacuous
     let turned = m.de_q[0].angle();
     assert!(turned > 0.1, "the block turned only {turned} rad");

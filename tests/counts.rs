@@ -6,11 +6,7 @@ use laminated_glass::scene::Scene;
 #[test]
 fn cantilever_counts_match_section_4_1() {
     // Paper: w = 2 / 4 / 6 mm -> 4,800 + 24,000 / 9,600 + 19,200 / 14,400 + 14,400 (DE + FE).
-    for (w, de, fe) in [
-        (2e-3, 4_800, 24_000),
-        (4e-3, 9_600, 19_200),
-        (6e-3, 14_400, 14_400),
-    ] {
+    for (w, de, fe) in [(2e-3, 4_800, 24_000), (4e-3, 9_600, 19_200), (6e-3, 14_400, 14_400)] {
         let m = mesh::build(&Scene::cantilever(w)).unwrap();
         assert_eq!((m.counts.de, m.counts.glass_fe), (de, fe), "w = {w}");
     }
@@ -21,10 +17,7 @@ fn cantilever_counts_match_section_4_1() {
 #[test]
 fn three_point_bending_counts_match_section_4_2() {
     let m = mesh::build(&Scene::three_point_bending()).unwrap();
-    assert_eq!(
-        (m.counts.de, m.counts.glass_fe, m.counts.interlayer_fe),
-        (12_000, 28_000, 0)
-    );
+    assert_eq!((m.counts.de, m.counts.glass_fe, m.counts.interlayer_fe), (12_000, 28_000, 0));
     assert!(m.counts.support_fe > 0, "supports are FE blocks in contact");
 }
 
@@ -46,8 +39,5 @@ fn four_point_coupling_has_four_links_per_interface_face() {
     let mut s = Scene::cantilever(2e-3);
     s.coupling = Coupling::SurfaceCenter;
     let m = mesh::build(&s).unwrap();
-    assert_eq!(
-        (m.four_point.len(), m.surface_center.len()),
-        (0, 2 * 120 * 20)
-    );
+    assert_eq!((m.four_point.len(), m.surface_center.len()), (0, 2 * 120 * 20));
 }

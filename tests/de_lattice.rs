@@ -10,10 +10,7 @@ use laminated_glass::solver::Model;
 use laminated_glass::{Mat3, Vec3};
 
 fn lattice_block(nu: f64) -> Model {
-    let glass = Material {
-        poissons_ratio: nu,
-        ..Material::GLASS
-    };
+    let glass = Material { poissons_ratio: nu, ..Material::GLASS };
     let mut s = Scene::glass_block("lattice block", [10e-3, 10e-3, 10e-3], glass);
     s.de_radius = 1e-3;
     s.de_zone = DeZone::Whole;
@@ -26,12 +23,7 @@ fn strained(model: &mut Model, eps: &Mat3) -> (f64, Mat3) {
     for d in 0..model.de_x.len() {
         model.de_x[d] = model.de_x0[d] + eps * model.de_x0[d];
     }
-    let e = model.bonds.accumulate::<true>(
-        &model.de_x,
-        &model.de_rot,
-        &mut model.de_f,
-        &mut model.de_m,
-    );
+    let e = model.bonds.accumulate::<true>(&model.de_x, &model.de_rot, &mut model.de_f, &mut model.de_m);
     (e, model.probe_stress().unwrap())
 }
 
@@ -46,26 +38,13 @@ fn homogeneous_strain_reproduces_isotropic_elasticity() {
             Mat3::new(h, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
             Mat3::new(h, 0.0, 0.0, 0.0, h, 0.0, 0.0, 0.0, 0.0),
             Mat3::new(0.0, h, 0.0, h, 0.0, 0.0, 0.0, 0.0, 0.0),
-            Mat3::new(
-                0.3 * h,
-                -0.2 * h,
-                0.5 * h,
-                -0.2 * h,
-                -0.7 * h,
-                0.1 * h,
-                0.5 * h,
-                0.1 * h,
-                0.4 * h,
-            ),
+            Mat3::new(0.3 * h, -0.2 * h, 0.5 * h, -0.2 * h, -0.7 * h, 0.1 * h, 0.5 * h, 0.1 * h, 0.4 * h),
         ];
         for eps in cases {
             let sigma = Mat3::identity() * (lambda * eps.trace()) + eps * (2.0 * mu);
             let (_, stress) = strained(&mut model, &eps);
             let err = (stress - sigma).norm() / sigma.norm();
-            assert!(
-                err < 1e-6,
-                "nu = {nu}: Eq. (9) stress {stress} vs C:eps {sigma} (rel. error {err:e})"
-            );
+            assert!(err < 1e-6, "nu = {nu}: Eq. (9) stress {stress} vs C:eps {sigma} (rel. error {err:e})");
         }
     }
 }
@@ -77,18 +56,12 @@ fn de_material_with_nu_at_least_a_quarter_is_rejected() {
     match s.validate() {
         Err(SceneError::Invalid { field, allowed, .. }) => {
             assert_eq!(field, "plies[0].material.poissons_ratio");
-            assert!(
-                allowed.contains("1 - 4 nu"),
-                "message explains why: {allowed}"
-            );
+            assert!(allowed.contains("1 - 4 nu"), "message explains why: {allowed}");
         }
         other => panic!("expected a validation error, got {other:?}"),
     }
     let msg = s.validate().unwrap_err().to_string();
-    assert!(
-        msg.contains("0.25") || msg.contains("2.5e-1") || msg.contains("2.5000000000000000e-1"),
-        "{msg}"
-    );
+    assert!(msg.contains("0.25") || msg.contains("2.5e-1") || msg.contains("2.5000000000000000e-1"), "{msg}");
 }
 
 #[test]

@@ -13,11 +13,7 @@ fn check(scene: &Scene) {
     let m = Model::new(scene).unwrap();
     let w200 = max_frequency(&m, 200);
     let w400 = max_frequency(&m, 400);
-    assert!(
-        (w400 - w200).abs() < 0.01 * w400,
-        "{}: power iteration not settled: {w200:e} -> {w400:e}",
-        scene.name
-    );
+    assert!((w400 - w200).abs() < 0.01 * w400, "{}: power iteration not settled: {w200:e} -> {w400:e}", scene.name);
     let limit = 2.0 / w400;
     assert!(
         m.dt < 0.9 * limit,
@@ -78,16 +74,8 @@ fn undamped_run_keeps_its_energy_balance() {
     // the impact really happened: the impactor gave energy to the beam
     let imp = m.impactor.as_ref().unwrap();
     let ke_imp = 0.5 * imp.mass * imp.velocity * imp.velocity;
-    assert!(
-        ke_imp < 0.9 * e0.unwrap(),
-        "impactor kept {ke_imp} of {} J",
-        e0.unwrap()
-    );
-    println!(
-        "energy balance drift over 20,000 steps: {:.3e} of {:.4e} J",
-        worst,
-        e0.unwrap()
-    );
+    assert!(ke_imp < 0.9 * e0.unwrap(), "impactor kept {ke_imp} of {} J", e0.unwrap());
+    println!("energy balance drift over 20,000 steps: {:.3e} of {:.4e} J", worst, e0.unwrap());
     assert!(worst < 5e-3, "energy balance drifted by {worst:e}");
 }
 
@@ -110,8 +98,5 @@ fn work_of_the_force_patch_is_accounted_for() {
     }
     println!("force patch: |E_kin + E_pot - W_ext| <= {worst:.3e} J, W_ext up to {work:.3e} J");
     assert!(work > 1e-3, "the load did work: {work}");
-    assert!(
-        worst < 5e-3 * work,
-        "balance off by {worst:e} J of {work:e} J"
-    );
+    assert!(worst < 5e-3 * work, "balance off by {worst:e} J of {work:e} J");
 }

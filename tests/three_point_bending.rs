@@ -35,17 +35,12 @@ fn run(de: bool, coupling: Coupling) -> Run {
         s.de_zone = DeZone::None;
     }
     let mut m = Model::new(&s).unwrap();
-    let mut out = Run {
-        deflection: vec![],
-        peak_von_mises: 0.0,
-    };
+    let mut out = Run { deflection: vec![], peak_von_mises: 0.0 };
     let mut next = 0.0;
     run_until(&mut m, 5e-3, |m| {
         if m.time >= next {
             out.deflection.push(m.deflection());
-            out.peak_von_mises = out
-                .peak_von_mises
-                .max(von_mises(&m.probe_stress().unwrap()));
+            out.peak_von_mises = out.peak_von_mises.max(von_mises(&m.probe_stress().unwrap()));
             next += 5e-6;
         }
     });
@@ -54,13 +49,7 @@ fn run(de: bool, coupling: Coupling) -> Run {
 
 fn rms_difference(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
-    (a.iter()
-        .zip(b)
-        .take(n)
-        .map(|(x, y)| (x - y).powi(2))
-        .sum::<f64>()
-        / n as f64)
-        .sqrt()
+    (a.iter().zip(b).take(n).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / n as f64).sqrt()
 }
 
 #[test]
@@ -72,23 +61,14 @@ fn four_point_beats_surface_centre_and_de_stress_matches_fe() {
         (fe.join().unwrap(), fp.join().unwrap(), sc)
     });
     let scale = fe.deflection.iter().map(|d| d.abs()).fold(0.0, f64::max);
-    let (rms_fp, rms_sc) = (
-        rms_difference(&fp.deflection, &fe.deflection),
-        rms_difference(&sc.deflection, &fe.deflection),
-    );
+    let (rms_fp, rms_sc) =
+        (rms_difference(&fp.deflection, &fe.deflection), rms_difference(&sc.deflection, &fe.deflection));
     println!("RMS deviation from FE over 0-5 ms: four-point {rms_fp:.3e} m, surface-centre {rms_sc:.3e} m (peak |u| {scale:.3e} m)");
-    assert!(
-        rms_fp < rms_sc,
-        "four-point {rms_fp:e} is not closer to FE than surface-centre {rms_sc:e}"
-    );
+    assert!(rms_fp < rms_sc, "four-point {rms_fp:e} is not closer to FE than surface-centre {rms_sc:e}");
     let ratio = fp.peak_von_mises / fe.peak_von_mises;
     println!(
         "peak von Mises at the bottom centre: DE {:.4e} Pa, FE {:.4e} Pa (ratio {ratio:.4})",
         fp.peak_von_mises, fe.peak_von_mises
     );
-    assert!(
-        (ratio - 1.0).abs() < 0.10,
-        "DE stress peak off by {:.1}%",
-        (ratio - 1.0) * 100.0
-    );
+    assert!((ratio - 1.0).abs() < 0.10, "DE stress peak off by {:.1}%", (ratio - 1.0) * 100.0);
 }

@@ -27,21 +27,13 @@ fn kernels(c: &mut Criterion) {
     g.throughput(Throughput::Elements(m.hexes.len() as u64));
     g.bench_function("fe_element_step", |b| {
         b.iter(|| {
-            black_box(
-                m.hexes
-                    .accumulate::<false>(black_box(&m.node_x), &mut m.node_f),
-            );
+            black_box(m.hexes.accumulate::<false>(black_box(&m.node_x), &mut m.node_f));
         })
     });
     g.throughput(Throughput::Elements(m.bonds.len() as u64));
     g.bench_function("de_bond_step", |b| {
         b.iter(|| {
-            black_box(m.bonds.accumulate::<false>(
-                black_box(&m.de_x),
-                &m.de_rot,
-                &mut m.de_f,
-                &mut m.de_m,
-            ));
+            black_box(m.bonds.accumulate::<false>(black_box(&m.de_x), &m.de_rot, &mut m.de_f, &mut m.de_m));
         })
     });
     g.throughput(Throughput::Elements(m.four_point.len() as u64));

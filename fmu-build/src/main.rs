@@ -4,8 +4,6 @@
 //! binary only states that, so nobody mistakes it for a working packager.
 
 fn main() {
-    eprintln!(
-        "fmu-build: packaging is not implemented yet (see the FMU issue); nothing was written"
-    );
+    eprintln!("fmu-build: packaging is not implemented yet (see the FMU issue); nothing was written");
     std::process::exit(2);
 }

@@ -52,13 +52,7 @@ impl FourPointLinks {
         let mut energy = 0.0;
         for l in 0..self.de.len() {
             let (d, n) = (self.de[l] as usize, self.node[l] as usize);
-            let (f, arm, e) = link_force(
-                &de_x[d],
-                &de_rot[d],
-                &self.offset[l],
-                &node_x[n],
-                self.stiffness[l],
-            );
+            let (f, arm, e) = link_force(&de_x[d], &de_rot[d], &self.offset[l], &node_x[n], self.stiffness[l]);
             de_f[d] += f;
             de_m[d] += arm.cross(&f);
             node_f[n] -= f;

@@ -34,13 +34,7 @@ impl SurfaceCenterLinks {
 
     /// Force on the DE's linked point, its arm and the energy of link `l`.
     #[inline(always)]
-    pub fn link_force(
-        &self,
-        l: usize,
-        de_x: &[Vec3],
-        de_rot: &[Mat3],
-        node_x: &[Vec3],
-    ) -> (Vec3, Vec3, f64) {
+    pub fn link_force(&self, l: usize, de_x: &[Vec3], de_rot: &[Mat3], node_x: &[Vec3]) -> (Vec3, Vec3, f64) {
         let d = self.de[l] as usize;
         let nodes = &self.nodes[l];
         let center = (node_x[nodes[0] as usize]
@@ -48,13 +42,7 @@ impl SurfaceCenterLinks {
             + node_x[nodes[2] as usize]
             + node_x[nodes[3] as usize])
             * 0.25;
-        super::four_point::link_force(
-            &de_x[d],
-            &de_rot[d],
-            &self.offset[l],
-            &center,
-            self.stiffness[l],
-        )
+        super::four_point::link_force(&de_x[d], &de_rot[d], &self.offset[l], &center, self.stiffness[l])
     }
 
     /// Adds link forces to DEs and nodes; returns the energy if `ENERGY`.

@@ -52,15 +52,7 @@ pub struct BondForces {
 /// Evaluates one bond.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn bond_forces(
-    xi: &Vec3,
-    xj: &Vec3,
-    ri: &Mat3,
-    rj: &Mat3,
-    half: &Vec3,
-    kn: f64,
-    ks: f64,
-) -> BondForces {
+pub fn bond_forces(xi: &Vec3, xj: &Vec3, ri: &Mat3, rj: &Mat3, half: &Vec3, kn: f64, ks: f64) -> BondForces {
     let arm_i = ri * half;
     let arm_j = -(rj * half);
     let d = xj - xi;
@@ -94,25 +86,11 @@ impl Bonds {
     }
 
     /// Adds all bond forces and moments; returns the energy if `ENERGY`.
-    pub fn accumulate<const ENERGY: bool>(
-        &self,
-        x: &[Vec3],
-        rot: &[Mat3],
-        f: &mut [Vec3],
-        m: &mut [Vec3],
-    ) -> f64 {
+    pub fn accumulate<const ENERGY: bool>(&self, x: &[Vec3], rot: &[Mat3], f: &mut [Vec3], m: &mut [Vec3]) -> f64 {
         let mut energy = 0.0;
         for b in 0..self.i.len() {
             let (i, j) = (self.i[b] as usize, self.j[b] as usize);
-            let r = bond_forces(
-                &x[i],
-                &x[j],
-                &rot[i],
-                &rot[j],
-                &self.half[b],
-                self.normal[b],
-                self.shear[b],
-            );
+            let r = bond_forces(&x[i], &x[j], &rot[i], &rot[j], &self.half[b], self.normal[b], self.shear[b]);
             let total = r.attached + r.center;
             f[i] += total;
             f[j] -= total;

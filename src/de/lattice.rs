@@ -32,20 +32,14 @@ pub struct SpringConstants {
 pub fn kind1(material: &Material, r: f64) -> SpringConstants {
     let c = prefactor(material, r);
     let nu = material.poissons_ratio;
-    SpringConstants {
-        normal: c * (1.0 - nu),
-        shear: c * (1.0 - 4.0 * nu),
-    }
+    SpringConstants { normal: c * (1.0 - nu), shear: c * (1.0 - 4.0 * nu) }
 }
 
 /// Eq. (2) for kind 2 (edge neighbours), before the share among the diagonals of an edge.
 pub fn kind2(material: &Material, r: f64) -> SpringConstants {
     let c = prefactor(material, r);
     let nu = material.poissons_ratio;
-    SpringConstants {
-        normal: c * (1.0 + 2.0 * nu),
-        shear: c * (1.0 - 4.0 * nu),
-    }
+    SpringConstants { normal: c * (1.0 + 2.0 * nu), shear: c * (1.0 - 4.0 * nu) }
 }
 
 /// What a kind-1 bond adds for `missing` edges of its face that no diagonal crosses.
@@ -60,10 +54,7 @@ pub fn kind2(material: &Material, r: f64) -> SpringConstants {
 /// free surface leaves unloaded) are compensated only in part.
 pub fn surface_compensation(kind2: &SpringConstants, missing: u32) -> SpringConstants {
     let m = missing as f64;
-    SpringConstants {
-        normal: m * 0.25 * (kind2.normal + kind2.shear),
-        shear: m * 0.5 * kind2.shear,
-    }
+    SpringConstants { normal: m * 0.25 * (kind2.normal + kind2.shear), shear: m * 0.5 * kind2.shear }
 }
 
 /// E V / (12 r^2 (1 + nu)(1 - 2 nu)) with V = 8 r^3.

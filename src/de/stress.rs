@@ -35,11 +35,7 @@ impl StressSum {
 
 /// Von Mises equivalent stress of a symmetric tensor, Pa.
 pub fn von_mises(s: &Mat3) -> f64 {
-    let d = [
-        s[(0, 0)] - s[(1, 1)],
-        s[(1, 1)] - s[(2, 2)],
-        s[(2, 2)] - s[(0, 0)],
-    ];
+    let d = [s[(0, 0)] - s[(1, 1)], s[(1, 1)] - s[(2, 2)], s[(2, 2)] - s[(0, 0)]];
     (0.5 * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
         + 3.0 * (s[(0, 1)].powi(2) + s[(1, 2)].powi(2) + s[(2, 0)].powi(2)))
     .sqrt()

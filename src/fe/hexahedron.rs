@@ -58,11 +58,7 @@ impl ElementType {
         let mu = material.shear_modulus();
         let mut grad = [Vec3::zeros(); 8];
         for (a, s) in NODE_SIGNS.iter().enumerate() {
-            grad[a] = Vec3::new(
-                s[0] / (4.0 * size[0]),
-                s[1] / (4.0 * size[1]),
-                s[2] / (4.0 * size[2]),
-            );
+            grad[a] = Vec3::new(s[0] / (4.0 * size[0]), s[1] / (4.0 * size[1]), s[2] / (4.0 * size[2]));
         }
         let h = hourglass_vectors();
         let mut gamma = [[0.0; 8]; 4];

@@ -117,9 +117,7 @@ pub fn incompatible_mode_stiffness(size: [f64; 3], lambda: f64, mu: f64) -> DMat
             }
         }
     }
-    let kaa_inv = kaa
-        .try_inverse()
-        .expect("incompatible-mode block is positive definite");
+    let kaa_inv = kaa.try_inverse().expect("incompatible-mode block is positive definite");
     kuu - &kua * kaa_inv * kua.transpose()
 }
 

@@ -31,14 +31,7 @@ impl Grid {
             ply_of_layer.extend(std::iter::repeat_n(p as u16, n(ply.thickness)));
         }
         let ny = ply_of_layer.len();
-        let mut g = Grid {
-            h,
-            nx,
-            ny,
-            nz,
-            cell_ply: vec![0; nx * ny * nz],
-            cell_is_de: vec![false; nx * ny * nz],
-        };
+        let mut g = Grid { h, nx, ny, nz, cell_ply: vec![0; nx * ny * nz], cell_is_de: vec![false; nx * ny * nz] };
         let tol = 1e-9 * h;
         for c in 0..g.cell_count() {
             let (i, j, k) = g.cell_ijk(c);
@@ -50,9 +43,7 @@ impl Grid {
                 && match &scene.de_zone {
                     DeZone::None => false,
                     DeZone::Whole => true,
-                    DeZone::Box { min, max } => {
-                        (0..3).all(|d| center[d] >= min[d] - tol && center[d] < max[d] - tol)
-                    }
+                    DeZone::Box { min, max } => (0..3).all(|d| center[d] >= min[d] - tol && center[d] < max[d] - tol),
                 };
         }
         g
@@ -75,11 +66,7 @@ impl Grid {
 
     /// (i, j, k) of a cell index.
     pub fn cell_ijk(&self, c: usize) -> (usize, usize, usize) {
-        (
-            c / (self.ny * self.nz),
-            (c / self.nz) % self.ny,
-            c % self.nz,
-        )
+        (c / (self.ny * self.nz), (c / self.nz) % self.ny, c % self.nz)
     }
 
     /// Grid point index of (i, j, k).
@@ -104,13 +91,7 @@ impl Grid {
     pub fn neighbour(&self, c: usize, off: [i64; 3]) -> Option<usize> {
         let (i, j, k) = self.cell_ijk(c);
         let (i, j, k) = (i as i64 + off[0], j as i64 + off[1], k as i64 + off[2]);
-        if i < 0
-            || j < 0
-            || k < 0
-            || i >= self.nx as i64
-            || j >= self.ny as i64
-            || k >= self.nz as i64
-        {
+        if i < 0 || j < 0 || k < 0 || i >= self.nx as i64 || j >= self.ny as i64 || k >= self.nz as i64 {
             return None;
         }
         Some(self.cell_index(i as usize, j as usize, k as usize))
@@ -123,9 +104,7 @@ impl Grid {
             let s = x / self.h;
             let lo = (s - tol).floor().max(0.0) as usize;
             let hi = ((s + tol).ceil() as usize).min(n);
-            (lo..hi)
-                .filter(|&c| s >= c as f64 - tol && s <= (c + 1) as f64 + tol)
-                .collect()
+            (lo..hi).filter(|&c| s >= c as f64 - tol && s <= (c + 1) as f64 + tol).collect()
         };
         let mut out = vec![];
         for i in range(p.x, self.nx) {

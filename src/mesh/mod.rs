@@ -115,11 +115,7 @@ pub fn build(scene: &Scene) -> Result<Mesh, SceneError> {
     let grid = Grid::new(scene);
     let h = grid.h;
     let r = scene.de_radius;
-    let mut mesh = Mesh {
-        cell: h,
-        radius: r,
-        ..Default::default()
-    };
+    let mut mesh = Mesh { cell: h, radius: r, ..Default::default() };
 
     // --- cells -> FE nodes and elements of the beam
     let mut node_id = vec![u32::MAX; grid.point_count()];
@@ -149,11 +145,7 @@ pub fn build(scene: &Scene) -> Result<Mesh, SceneError> {
         let kind = type_of(&mat, &mut types);
         let mut conn = [0u32; 8];
         for (a, s) in crate::fe::incompatible_modes::NODE_SIGNS.iter().enumerate() {
-            let p = grid.point_index(
-                i + (s[0] > 0.0) as usize,
-                j + (s[1] > 0.0) as usize,
-                k + (s[2] > 0.0) as usize,
-            );
+            let p = grid.point_index(i + (s[0] > 0.0) as usize, j + (s[1] > 0.0) as usize, k + (s[2] > 0.0) as usize);
             if node_id[p] == u32::MAX {
                 node_id[p] = mesh.node_x.len() as u32;
                 mesh.node_x.push(grid.point_position(p));
@@ -202,23 +194,13 @@ pub fn build(scene: &Scene) -> Result<Mesh, SceneError> {
 }
 
 /// The 9 "forward" neighbour offsets: 3 faces (kind 1), 6 edges (kind 2).
-const FORWARD: [[i64; 3]; 9] = [
-    [1, 0, 0],
-    [0, 1, 0],
-    [0, 0, 1],
-    [1, 1, 0],
-    [1, -1, 0],
-    [1, 0, 1],
-    [1, 0, -1],
-    [0, 1, 1],
-    [0, 1, -1],
-];
+const FORWARD: [[i64; 3]; 9] =
+    [[1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 0], [1, -1, 0], [1, 0, 1], [1, 0, -1], [0, 1, 1], [0, 1, -1]];
 
 fn build_bonds(grid: &Grid, de_id: &[u32], scene: &Scene, mesh: &mut Mesh) {
     let r = scene.de_radius;
-    let same_ply_de = |a: usize, b: Option<usize>| {
-        b.is_some_and(|b| grid.cell_is_de[b] && grid.cell_ply[b] == grid.cell_ply[a])
-    };
+    let same_ply_de =
+        |a: usize, b: Option<usize>| b.is_some_and(|b| grid.cell_is_de[b] && grid.cell_ply[b] == grid.cell_ply[a]);
     for c in 0..grid.cell_count() {
         if !grid.cell_is_de[c] {
             continue;
@@ -244,9 +226,7 @@ fn build_bonds(grid: &Grid, de_id: &[u32], scene: &Scene, mesh: &mut Mesh) {
                         side[d] = sign;
                         let mut beyond = side;
                         beyond[axis] = 1;
-                        if !same_ply_de(c, grid.neighbour(c, side))
-                            && !same_ply_de(c, grid.neighbour(c, beyond))
-                        {
+                        if !same_ply_de(c, grid.neighbour(c, side)) && !same_ply_de(c, grid.neighbour(c, beyond)) {
                             missing += 1;
                         }
                     }
@@ -261,17 +241,14 @@ fn build_bonds(grid: &Grid, de_id: &[u32], scene: &Scene, mesh: &mut Mesh) {
                 let nz: Vec<usize> = (0..3).filter(|&d| off[d] != 0).collect();
                 a[nz[1]] = 0;
                 b[nz[0]] = 0;
-                let other =
-                    same_ply_de(c, grid.neighbour(c, a)) && same_ply_de(c, grid.neighbour(c, b));
+                let other = same_ply_de(c, grid.neighbour(c, a)) && same_ply_de(c, grid.neighbour(c, b));
                 let share = if other { 0.5 } else { 1.0 };
                 (k2.normal * share, k2.shear * share)
             };
             let (i, j) = (de_id[c], de_id[nb]);
             mesh.bonds.i.push(i);
             mesh.bonds.j.push(j);
-            mesh.bonds
-                .half
-                .push((mesh.de_x[j as usize] - mesh.de_x[i as usize]) * 0.5);
+            mesh.bonds.half.push((mesh.de_x[j as usize] - mesh.de_x[i as usize]) * 0.5);
             mesh.bonds.normal.push(kn);
             mesh.bonds.shear.push(ks);
         }
@@ -344,11 +321,7 @@ fn build_links(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, mesh:
                         }
                     }
                     Coupling::SurfaceCenter => {
-                        let face_center = corners
-                            .iter()
-                            .map(|&p| grid.point_position(p))
-                            .sum::<Vec3>()
-                            * 0.25;
+                        let face_center = corners.iter().map(|&p| grid.point_position(p)).sum::<Vec3>() * 0.25;
                         mesh.surface_center.de.push(d);
                         mesh.surface_center.nodes.push(corners.map(|p| node_id[p]));
                         mesh.surface_center.offset.push(face_center - center);
@@ -384,22 +357,13 @@ fn build_supports(
                         field: format!("supports[{si}].x"),
                         value: format!("[{:e}, {:e}]", s.x[0], s.x[1]),
                         unit: "m",
-                        allowed:
-                            "a footprint over FE cells (supports against DE cells are not modelled)"
-                                .into(),
+                        allowed: "a footprint over FE cells (supports against DE cells are not modelled)".into(),
                     });
                 }
             }
         }
-        let beam_mat = &scene.plies[if beam_j == 0 {
-            0
-        } else {
-            scene.plies.len() - 1
-        }]
-        .material;
-        let e_min = beam_mat
-            .youngs_modulus
-            .min(scene.support_material.youngs_modulus);
+        let beam_mat = &scene.plies[if beam_j == 0 { 0 } else { scene.plies.len() - 1 }].material;
+        let e_min = beam_mat.youngs_modulus.min(scene.support_material.youngs_modulus);
         match scene.support_mode {
             SupportMode::Fixed => {
                 for i in i0..=i1 {
@@ -415,10 +379,7 @@ fn build_supports(
                     Side::Below => -s.height,
                     Side::Above => grid.ny as f64 * h,
                 };
-                let kind = match types
-                    .iter()
-                    .position(|t| t.material == scene.support_material)
-                {
+                let kind = match types.iter().position(|t| t.material == scene.support_material) {
                     Some(t) => t as u16,
                     None => {
                         types.push(ElementType::new([h, h, h], scene.support_material));
@@ -426,17 +387,11 @@ fn build_supports(
                     }
                 };
                 let first = mesh.node_x.len() as u32;
-                let local = |a: usize, b: usize, c: usize| {
-                    first + ((a * (nyl + 1) + b) * (grid.nz + 1) + c) as u32
-                };
+                let local = |a: usize, b: usize, c: usize| first + ((a * (nyl + 1) + b) * (grid.nz + 1) + c) as u32;
                 for a in 0..=nxl {
                     for b in 0..=nyl {
                         for c in 0..=grid.nz {
-                            mesh.node_x.push(Vec3::new(
-                                (i0 + a) as f64 * h,
-                                base_y + b as f64 * h,
-                                c as f64 * h,
-                            ));
+                            mesh.node_x.push(Vec3::new((i0 + a) as f64 * h, base_y + b as f64 * h, c as f64 * h));
                             mesh.node_mass.push(0.0);
                             let far = match s.side {
                                 Side::Below => b == 0,
@@ -451,9 +406,7 @@ fn build_supports(
                     for b in 0..nyl {
                         for c in 0..grid.nz {
                             let mut conn = [0u32; 8];
-                            for (q, sg) in
-                                crate::fe::incompatible_modes::NODE_SIGNS.iter().enumerate()
-                            {
+                            for (q, sg) in crate::fe::incompatible_modes::NODE_SIGNS.iter().enumerate() {
                                 conn[q] = local(
                                     a + (sg[0] > 0.0) as usize,
                                     b + (sg[1] > 0.0) as usize,
@@ -503,16 +456,11 @@ fn build_impactor(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, me
     let Some(imp) = &scene.impactor else { return };
     let h = grid.h;
     let top = grid.ny as f64 * h;
-    let (fx0, fx1) = (
-        imp.center_x - 0.5 * imp.size[0],
-        imp.center_x + 0.5 * imp.size[0],
-    );
+    let (fx0, fx1) = (imp.center_x - 0.5 * imp.size[0], imp.center_x + 0.5 * imp.size[0]);
     let zc = 0.5 * scene.width;
     let (fz0, fz1) = (zc - 0.5 * imp.size[2], zc + 0.5 * imp.size[2]);
     let ply = &scene.plies[scene.plies.len() - 1].material;
-    let e_min = ply
-        .youngs_modulus
-        .min(crate::scene::Material::IMPACTOR.youngs_modulus);
+    let e_min = ply.youngs_modulus.min(crate::scene::Material::IMPACTOR.youngs_modulus);
     let mut node_area = vec![0.0; mesh.node_x.len()];
     let mut out = RigidImpactor {
         mass: imp.mass,
@@ -531,12 +479,7 @@ fn build_impactor(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, me
                 let a = overlap(x0, x0 + h, fx0, fx1) * overlap(z0, z0 + h, fz0, fz1);
                 if a > 0.0 {
                     out.des.push(de_id[c]);
-                    out.de_stiffness.push(point_stiffness(
-                        scene.contact_stiffness_scale,
-                        e_min,
-                        a,
-                        h,
-                    ));
+                    out.de_stiffness.push(point_stiffness(scene.contact_stiffness_scale, e_min, a, h));
                 }
             } else {
                 // each quarter of the FE top face goes to its corner node
@@ -544,8 +487,7 @@ fn build_impactor(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, me
                     for b in 0..2 {
                         let qx = x0 + 0.5 * h * a as f64;
                         let qz = z0 + 0.5 * h * b as f64;
-                        let area = overlap(qx, qx + 0.5 * h, fx0, fx1)
-                            * overlap(qz, qz + 0.5 * h, fz0, fz1);
+                        let area = overlap(qx, qx + 0.5 * h, fx0, fx1) * overlap(qz, qz + 0.5 * h, fz0, fz1);
                         if area > 0.0 {
                             let n = node_id[grid.point_index(i + a, grid.ny, k + b)];
                             node_area[n as usize] += area;
@@ -558,8 +500,7 @@ fn build_impactor(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, me
     for (n, &a) in node_area.iter().enumerate() {
         if a > 0.0 {
             out.nodes.push(n as u32);
-            out.node_stiffness
-                .push(point_stiffness(scene.contact_stiffness_scale, e_min, a, h));
+            out.node_stiffness.push(point_stiffness(scene.contact_stiffness_scale, e_min, a, h));
         }
     }
     mesh.impactor = Some(out);
@@ -596,10 +537,7 @@ fn build_patch(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, mesh:
 }
 
 fn point_probe(grid: &Grid, de_id: &[u32], node_id: &[u32], mesh: &Mesh, p: Vec3) -> PointProbe {
-    let mut probe = PointProbe {
-        position: p,
-        ..Default::default()
-    };
+    let mut probe = PointProbe { position: p, ..Default::default() };
     let cells = grid.cells_containing(&p);
     if let Some(&c) = cells.iter().find(|&&c| !grid.cell_is_de[c]) {
         let (i, j, k) = grid.cell_ijk(c);
@@ -612,24 +550,16 @@ fn point_probe(grid: &Grid, de_id: &[u32], node_id: &[u32], mesh: &Mesh, p: Vec3
                         * (if b == 0 { 1.0 - t.y } else { t.y })
                         * (if cc == 0 { 1.0 - t.z } else { t.z });
                     if w > 1e-12 {
-                        probe
-                            .nodes
-                            .push((node_id[grid.point_index(i + a, j + b, k + cc)], w));
+                        probe.nodes.push((node_id[grid.point_index(i + a, j + b, k + cc)], w));
                     }
                 }
             }
         }
     } else {
-        let des: Vec<usize> = cells
-            .iter()
-            .copied()
-            .filter(|&c| grid.cell_is_de[c])
-            .collect();
+        let des: Vec<usize> = cells.iter().copied().filter(|&c| grid.cell_is_de[c]).collect();
         for &c in &des {
             let d = de_id[c];
-            probe
-                .des
-                .push((d, p - mesh.de_x[d as usize], 1.0 / des.len() as f64));
+            probe.des.push((d, p - mesh.de_x[d as usize], 1.0 / des.len() as f64));
         }
     }
     probe

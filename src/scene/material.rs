@@ -17,30 +17,14 @@ pub struct Material {
 
 impl Material {
     /// Glass, Table 1: rho = 2500 kg/m^3, E = 74.09 GPa, nu = 0.2.
-    pub const GLASS: Material = Material {
-        density: 2500.0,
-        youngs_modulus: 74.09e9,
-        poissons_ratio: 0.2,
-    };
+    pub const GLASS: Material = Material { density: 2500.0, youngs_modulus: 74.09e9, poissons_ratio: 0.2 };
     /// PVB interlayer, section 4.3 as printed: rho = 100 kg/m^3, E = 50 MPa, nu = 0.48.
-    pub const PVB: Material = Material {
-        density: 100.0,
-        youngs_modulus: 50.0e6,
-        poissons_ratio: 0.48,
-    };
+    pub const PVB: Material = Material { density: 100.0, youngs_modulus: 50.0e6, poissons_ratio: 0.48 };
     /// Support blocks, Table 1: rho = 2400 kg/m^3, E = 5 GPa, nu = 0.4.
-    pub const SUPPORT: Material = Material {
-        density: 2400.0,
-        youngs_modulus: 5.0e9,
-        poissons_ratio: 0.4,
-    };
+    pub const SUPPORT: Material = Material { density: 2400.0, youngs_modulus: 5.0e9, poissons_ratio: 0.4 };
     /// Impactor, Table 1 (the impactor is rigid; E enters only the contact stiffness bound):
     /// E = 210 GPa, nu = 0.269.
-    pub const IMPACTOR: Material = Material {
-        density: 7850.0,
-        youngs_modulus: 210.0e9,
-        poissons_ratio: 0.269,
-    };
+    pub const IMPACTOR: Material = Material { density: 7850.0, youngs_modulus: 210.0e9, poissons_ratio: 0.269 };
 
     /// Lame's first parameter lambda = E nu / ((1 + nu)(1 - 2 nu)), Pa.
     pub fn lame_lambda(&self) -> f64 {

@@ -169,13 +169,7 @@ pub struct Scene {
 pub enum SceneError {
     /// A field is outside its allowed range.
     #[error("scene '{scene}': {field} = {value} {unit} is invalid: {allowed}")]
-    Invalid {
-        scene: String,
-        field: String,
-        value: String,
-        unit: &'static str,
-        allowed: String,
-    },
+    Invalid { scene: String, field: String, value: String, unit: &'static str, allowed: String },
     /// No preset of that name.
     #[error("unknown scene preset '{0}' (known: three_point_bending, laminated_beam, cantilever)")]
     UnknownPreset(String),
@@ -192,13 +186,7 @@ impl Scene {
         2.0 * self.de_radius
     }
 
-    fn invalid(
-        &self,
-        field: &str,
-        value: f64,
-        unit: &'static str,
-        allowed: impl Into<String>,
-    ) -> SceneError {
+    fn invalid(&self, field: &str, value: f64, unit: &'static str, allowed: impl Into<String>) -> SceneError {
         SceneError::Invalid {
             scene: self.name.clone(),
             field: field.to_string(),
@@ -221,12 +209,7 @@ impl Scene {
         };
         for (name, v) in [("length", self.length), ("width", self.width)] {
             if !finite_pos(v) || !divides(v) {
-                return Err(self.invalid(
-                    name,
-                    v,
-                    "m",
-                    format!("a positive multiple of the cell size 2r = {h:e} m"),
-                ));
+                return Err(self.invalid(name, v, "m", format!("a positive multiple of the cell size 2r = {h:e} m")));
             }
         }
         if self.plies.is_empty() {
@@ -259,23 +242,13 @@ impl Scene {
         }
         self.validate_material("support_material", &self.support_material)?;
         if !finite_pos(self.penalty_scale) {
-            return Err(self.invalid(
-                "penalty_scale",
-                self.penalty_scale,
-                "1/mm",
-                "finite and > 0",
-            ));
+            return Err(self.invalid("penalty_scale", self.penalty_scale, "1/mm", "finite and > 0"));
         }
         if !(self.time_step_safety > 0.0 && self.time_step_safety <= 1.0) {
             return Err(self.invalid("time_step_safety", self.time_step_safety, "-", "in (0, 1]"));
         }
         if !finite_pos(self.contact_stiffness_scale) {
-            return Err(self.invalid(
-                "contact_stiffness_scale",
-                self.contact_stiffness_scale,
-                "-",
-                "finite and > 0",
-            ));
+            return Err(self.invalid("contact_stiffness_scale", self.contact_stiffness_scale, "-", "finite and > 0"));
         }
         if !(self.mass_damping.is_finite() && self.mass_damping >= 0.0) {
             return Err(self.invalid("mass_damping", self.mass_damping, "1/s", "finite and >= 0"));
@@ -288,57 +261,27 @@ impl Scene {
                 return Err(self.invalid("impactor.mass", imp.mass, "kg", "finite and > 0"));
             }
             if !imp.initial_velocity.is_finite() {
-                return Err(self.invalid(
-                    "impactor.initial_velocity",
-                    imp.initial_velocity,
-                    "m/s",
-                    "finite",
-                ));
+                return Err(self.invalid("impactor.initial_velocity", imp.initial_velocity, "m/s", "finite"));
             }
             let half = 0.5 * imp.size[0];
             if !(imp.center_x - half >= -1e-12 && imp.center_x + half <= self.length + 1e-12) {
-                return Err(self.invalid(
-                    "impactor.center_x",
-                    imp.center_x,
-                    "m",
-                    "footprint inside the beam length",
-                ));
+                return Err(self.invalid("impactor.center_x", imp.center_x, "m", "footprint inside the beam length"));
             }
         }
         if let Some(p) = &self.force_patch {
             if !(p.x >= 0.0 && p.x <= self.length) {
-                return Err(self.invalid(
-                    "force_patch.x",
-                    p.x,
-                    "m",
-                    format!("in [0, {}]", self.length),
-                ));
+                return Err(self.invalid("force_patch.x", p.x, "m", format!("in [0, {}]", self.length)));
             }
             if !finite_pos(p.rise_time) {
-                return Err(self.invalid(
-                    "force_patch.rise_time",
-                    p.rise_time,
-                    "s",
-                    "finite and > 0",
-                ));
+                return Err(self.invalid("force_patch.rise_time", p.rise_time, "s", "finite and > 0"));
             }
         }
         for (i, s) in self.supports.iter().enumerate() {
             if !(s.x[0] >= -1e-12 && s.x[1] <= self.length + 1e-12 && s.x[1] > s.x[0]) {
-                return Err(self.invalid(
-                    &format!("supports[{i}].x[0]"),
-                    s.x[0],
-                    "m",
-                    "0 <= x[0] < x[1] <= length",
-                ));
+                return Err(self.invalid(&format!("supports[{i}].x[0]"), s.x[0], "m", "0 <= x[0] < x[1] <= length"));
             }
             if !finite_pos(s.height) || !divides(s.height) {
-                return Err(self.invalid(
-                    &format!("supports[{i}].height"),
-                    s.height,
-                    "m",
-                    "a positive multiple of 2r",
-                ));
+                return Err(self.invalid(&format!("supports[{i}].height"), s.height, "m", "a positive multiple of 2r"));
             }
         }
         Ok(())
@@ -346,28 +289,13 @@ impl Scene {
 
     fn validate_material(&self, field: &str, m: &Material) -> Result<(), SceneError> {
         if !(m.density.is_finite() && m.density > 0.0) {
-            return Err(self.invalid(
-                &format!("{field}.density"),
-                m.density,
-                "kg/m^3",
-                "finite and > 0",
-            ));
+            return Err(self.invalid(&format!("{field}.density"), m.density, "kg/m^3", "finite and > 0"));
         }
         if !(m.youngs_modulus.is_finite() && m.youngs_modulus > 0.0) {
-            return Err(self.invalid(
-                &format!("{field}.youngs_modulus"),
-                m.youngs_modulus,
-                "Pa",
-                "finite and > 0",
-            ));
+            return Err(self.invalid(&format!("{field}.youngs_modulus"), m.youngs_modulus, "Pa", "finite and > 0"));
         }
         if !(m.poissons_ratio > -1.0 && m.poissons_ratio < 0.5) {
-            return Err(self.invalid(
-                &format!("{field}.poissons_ratio"),
-                m.poissons_ratio,
-                "-",
-                "in (-1, 0.5)",
-            ));
+            return Err(self.invalid(&format!("{field}.poissons_ratio"), m.poissons_ratio, "-", "in (-1, 0.5)"));
         }
         Ok(())
     }

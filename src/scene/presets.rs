@@ -3,10 +3,7 @@
 //! Where the paper's figures carry information the text does not (support positions of Fig. 12,
 //! the DE layer of Fig. 7), the choice made here is stated on the field.
 
-use super::{
-    Coupling, DeZone, ForcePatch, Impactor, Material, Ply, Scene, SceneError, Side, Support,
-    SupportMode,
-};
+use super::{Coupling, DeZone, ForcePatch, Impactor, Material, Ply, Scene, SceneError, Side, Support, SupportMode};
 
 const MM: f64 = 1e-3;
 
@@ -52,11 +49,7 @@ impl Scene {
         let mut s = Scene::base(name);
         s.length = size[0];
         s.width = size[2];
-        s.plies = vec![Ply {
-            thickness: size[1],
-            material,
-            glass: true,
-        }];
+        s.plies = vec![Ply { thickness: size[1], material, glass: true }];
         s.probe = [0.5 * size[0], 0.5 * size[1], 0.5 * size[2]];
         s.stress_probe = s.probe;
         s
@@ -72,19 +65,12 @@ impl Scene {
         let (l, h, b) = (120.0 * MM, 12.0 * MM, 20.0 * MM);
         let mut s = Scene::glass_block("cantilever", [l, h, b], Material::GLASS);
         s.de_zone = if de_layer > 0.0 {
-            DeZone::Box {
-                min: [0.0, 0.5 * (h - de_layer), 0.0],
-                max: [l, 0.5 * (h + de_layer), b],
-            }
+            DeZone::Box { min: [0.0, 0.5 * (h - de_layer), 0.0], max: [l, 0.5 * (h + de_layer), b] }
         } else {
             DeZone::None
         };
         s.clamp_left_end = true;
-        s.force_patch = Some(ForcePatch {
-            x: l - 2.0 * MM,
-            peak: -147.0,
-            rise_time: 2e-3,
-        });
+        s.force_patch = Some(ForcePatch { x: l - 2.0 * MM, peak: -147.0, rise_time: 2e-3 });
         s.probe = [l, h, 0.5 * b];
         s.stress_probe = [0.5 * MM, 0.0, 0.5 * b];
         s.duration = 4e-3;
@@ -95,27 +81,14 @@ impl Scene {
         // Fig. 12: 10 mm x 4 mm x 10 mm blocks; we put them flush with the beam ends.
         let mut v = vec![];
         for &side in sides {
-            v.push(Support {
-                x: [0.0, 10.0 * MM],
-                height,
-                side,
-            });
-            v.push(Support {
-                x: [190.0 * MM, 200.0 * MM],
-                height,
-                side,
-            });
+            v.push(Support { x: [0.0, 10.0 * MM], height, side });
+            v.push(Support { x: [190.0 * MM, 200.0 * MM], height, side });
         }
         v
     }
 
     fn impactor_block(mass: f64, v0: f64) -> Impactor {
-        Impactor {
-            size: [4.0 * MM, 4.0 * MM, 10.0 * MM],
-            center_x: 100.0 * MM,
-            mass,
-            initial_velocity: v0,
-        }
+        Impactor { size: [4.0 * MM, 4.0 * MM, 10.0 * MM], center_x: 100.0 * MM, mass, initial_velocity: v0 }
     }
 
     /// Section 4.2: glass beam 200 x 20 x 10 mm on two supports, hit at mid-span by a 125 g
@@ -125,10 +98,7 @@ impl Scene {
     pub fn three_point_bending() -> Scene {
         let (l, h, b) = (200.0 * MM, 20.0 * MM, 10.0 * MM);
         let mut s = Scene::glass_block("three_point_bending", [l, h, b], Material::GLASS);
-        s.de_zone = DeZone::Box {
-            min: [70.0 * MM, 0.0, 0.0],
-            max: [130.0 * MM, h, b],
-        };
+        s.de_zone = DeZone::Box { min: [70.0 * MM, 0.0, 0.0], max: [130.0 * MM, h, b] };
         s.penalty_scale = 0.013;
         s.supports = Scene::beam_supports(4.0 * MM, &[Side::Below]);
         s.impactor = Some(Scene::impactor_block(0.125, -1.0));
@@ -148,26 +118,11 @@ impl Scene {
         s.length = l;
         s.width = b;
         s.plies = vec![
-            Ply {
-                thickness: 10.0 * MM,
-                material: Material::GLASS,
-                glass: true,
-            },
-            Ply {
-                thickness: 4.0 * MM,
-                material: Material::PVB,
-                glass: false,
-            },
-            Ply {
-                thickness: 10.0 * MM,
-                material: Material::GLASS,
-                glass: true,
-            },
+            Ply { thickness: 10.0 * MM, material: Material::GLASS, glass: true },
+            Ply { thickness: 4.0 * MM, material: Material::PVB, glass: false },
+            Ply { thickness: 10.0 * MM, material: Material::GLASS, glass: true },
         ];
-        s.de_zone = DeZone::Box {
-            min: [50.0 * MM, 0.0, 0.0],
-            max: [150.0 * MM, 24.0 * MM, b],
-        };
+        s.de_zone = DeZone::Box { min: [50.0 * MM, 0.0, 0.0], max: [150.0 * MM, 24.0 * MM, b] };
         s.penalty_scale = 0.013;
         s.supports = Scene::beam_supports(4.0 * MM, &[Side::Below, Side::Above]);
         s.impactor = Some(Scene::impactor_block(1.0, -3.13));

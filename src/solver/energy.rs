@@ -27,8 +27,11 @@ impl Potential {
 pub struct Energy {
     /// Time of the last evaluation, s.
     pub time: f64,
-    /// Kinetic energy at that time (mean of the two half-step values), J.
+    /// Kinetic energy at that time (mean of the two half-step values), translation and
+    /// rotation, J.
     pub kinetic: f64,
+    /// The part of `kinetic` in the rotation of the DEs, J.
+    pub kinetic_rotation: f64,
     /// Elastic energy at that time, by effect, J.
     pub potential: Potential,
     /// Work done by external loads up to the current step, J.
@@ -44,13 +47,14 @@ impl Energy {
     pub(crate) fn record(
         &mut self,
         time: f64,
-        kinetic: f64,
+        kinetic: [f64; 2],
         potential: Potential,
         step_work: f64,
         step_damping: f64,
     ) {
         self.time = time;
-        self.kinetic = kinetic;
+        self.kinetic = kinetic[0];
+        self.kinetic_rotation = kinetic[1];
         self.potential = potential;
         self.work_at_record = self.external_work + step_work;
         self.damping_at_record = self.damping + step_damping;

@@ -139,18 +139,10 @@ impl Model {
             .zip(&m.node_fixed)
             .map(|(&mass, fixed)| Vec3::from_fn(|d, _| if fixed[d] { 0.0 } else { 1.0 / mass }))
             .collect();
-        let de_inv_mass = m
-            .de_mass
-            .iter()
-            .zip(&m.de_fixed)
-            .map(|(&mass, &f)| if f { 0.0 } else { 1.0 / mass })
-            .collect();
-        let de_inv_inertia = m
-            .de_inertia
-            .iter()
-            .zip(&m.de_fixed)
-            .map(|(&i, &f)| if f { 0.0 } else { 1.0 / i })
-            .collect();
+        let de_inv_mass =
+            m.de_mass.iter().zip(&m.de_fixed).map(|(&mass, &f)| if f { 0.0 } else { 1.0 / mass }).collect();
+        let de_inv_inertia =
+            m.de_inertia.iter().zip(&m.de_fixed).map(|(&i, &f)| if f { 0.0 } else { 1.0 / i }).collect();
         let mut model = Model {
             counts: m.counts,
             time: 0.0,
@@ -209,19 +201,10 @@ impl Model {
         self.node_f.fill(Vec3::zeros());
         self.de_f.fill(Vec3::zeros());
         self.de_m.fill(Vec3::zeros());
-        let mut e = Potential {
-            fe: self
-                .hexes
-                .accumulate::<ENERGY>(&self.node_x, &mut self.node_f),
-            ..Default::default()
-        };
+        let mut e =
+            Potential { fe: self.hexes.accumulate::<ENERGY>(&self.node_x, &mut self.node_f), ..Default::default() };
         let t_fe = clock.elapsed().as_secs_f64();
-        e.bonds = self.bonds.accumulate::<ENERGY>(
-            &self.de_x,
-            &self.de_rot,
-            &mut self.de_f,
-            &mut self.de_m,
-        );
+        e.bonds = self.bonds.accumulate::<ENERGY>(&self.de_x, &self.de_rot, &mut self.de_f, &mut self.de_m);
         let t_bonds = clock.elapsed().as_secs_f64();
         e.links = self.four_point.accumulate::<ENERGY>(
             &self.de_x,
@@ -240,16 +223,9 @@ impl Model {
         );
         let t_links = clock.elapsed().as_secs_f64();
         if let Some(imp) = &mut self.impactor {
-            e.contact += imp.accumulate::<ENERGY>(
-                &self.node_x,
-                &mut self.node_f,
-                &self.de_x,
-                &mut self.de_f,
-            );
+            e.contact += imp.accumulate::<ENERGY>(&self.node_x, &mut self.node_f, &self.de_x, &mut self.de_f);
         }
-        e.contact += self
-            .supports
-            .accumulate::<ENERGY>(&self.node_x, &mut self.node_f);
+        e.contact += self.supports.accumulate::<ENERGY>(&self.node_x, &mut self.node_f);
         let p = self.patch_force(self.time);
         for &(n, w) in &self.patch_nodes {
             self.node_f[n as usize].y += p * w;
@@ -294,43 +270,21 @@ impl Model {
         let clock = std::time::Instant::now();
         let patch = self.patch_force(self.time);
         let mut work = 0.5 * dt * self.patch_power(patch);
-        let kinetic_before = if ENERGY {
-            self.kinetic_energy_half_step()
+        let kinetic_before = if ENERGY { self.kinetic_energy_half_step() } else { (0.0, 0.0) };
+        let dissipated = if self.scene.mass_damping > 0.0 {
+            self.update_velocities::<true>()
         } else {
-            0.0
+            self.update_velocities::<false>()
         };
-        let damping = self.scene.mass_damping;
-        // v_{n+1/2} = ((1 - c dt/2) v_{n-1/2} + dt f / m) / (1 + c dt/2)
-        let (a, b) = ((1.0 - 0.5 * damping * dt), 1.0 / (1.0 + 0.5 * damping * dt));
-        let mut dissipated = 0.0;
-        for n in 0..self.node_v.len() {
-            let v_old = self.node_v[n];
-            let v_new = (v_old * a + self.node_f[n].component_mul(&self.node_inv_mass[n]) * dt) * b;
-            self.node_v[n] = v_new;
-            if damping > 0.0 {
-                let vm = (v_old + v_new) * 0.5;
-                dissipated += damping * self.node_mass[n] * vm.norm_squared() * dt;
-            }
-        }
-        for d in 0..self.de_v.len() {
-            let v_old = self.de_v[d];
-            let v_new = (v_old * a + self.de_f[d] * (self.de_inv_mass[d] * dt)) * b;
-            self.de_v[d] = v_new;
-            self.de_omega[d] += self.de_m[d] * (self.de_inv_inertia[d] * dt);
-            if damping > 0.0 {
-                let vm = (v_old + v_new) * 0.5;
-                dissipated += damping * self.de_mass[d] * vm.norm_squared() * dt;
-            }
-        }
         if let Some(imp) = &mut self.impactor {
             imp.velocity += dt * imp.force / imp.mass;
         }
         work += 0.5 * dt * self.patch_power(patch);
         if ENERGY {
             // the mean kinetic energy of the two half steps pairs with half of this step's work
-            let kinetic = 0.5 * (kinetic_before + self.kinetic_energy_half_step());
-            self.energy
-                .record(self.time, kinetic, potential, 0.5 * work, 0.5 * dissipated);
+            let after = self.kinetic_energy_half_step();
+            let kinetic = [0.5 * (kinetic_before.0 + after.0), 0.5 * (kinetic_before.1 + after.1)];
+            self.energy.record(self.time, kinetic, potential, 0.5 * work, 0.5 * dissipated);
         }
         self.energy.external_work += work;
         self.energy.damping += dissipated;
@@ -349,20 +303,50 @@ impl Model {
         self.timings.integrate += clock.elapsed().as_secs_f64();
     }
 
-    /// Kinetic energy with the stored (half-step) velocities, J.
-    pub fn kinetic_energy_half_step(&self) -> f64 {
+    /// v_{n+1/2} = ((1 - c dt/2) v_{n-1/2} + dt f / m) / (1 + c dt/2) and
+    /// omega_{n+1/2} = omega_{n-1/2} + dt M / I; returns the energy dissipated by the mass
+    /// damping c if `DAMPED` (the undamped loop has no damping terms at all).
+    fn update_velocities<const DAMPED: bool>(&mut self) -> f64 {
+        let (dt, c) = (self.dt, self.scene.mass_damping);
+        let (a, b) = if DAMPED { (1.0 - 0.5 * c * dt, 1.0 / (1.0 + 0.5 * c * dt)) } else { (1.0, 1.0) };
+        let mut dissipated = 0.0;
+        for n in 0..self.node_v.len() {
+            let v_old = self.node_v[n];
+            let accel = self.node_f[n].component_mul(&self.node_inv_mass[n]);
+            let v_new = if DAMPED { (v_old * a + accel * dt) * b } else { v_old + accel * dt };
+            self.node_v[n] = v_new;
+            if DAMPED {
+                dissipated += c * self.node_mass[n] * ((v_old + v_new) * 0.5).norm_squared() * dt;
+            }
+        }
+        for d in 0..self.de_v.len() {
+            let v_old = self.de_v[d];
+            let accel = self.de_f[d] * self.de_inv_mass[d];
+            let v_new = if DAMPED { (v_old * a + accel * dt) * b } else { v_old + accel * dt };
+            self.de_v[d] = v_new;
+            self.de_omega[d] += self.de_m[d] * (self.de_inv_inertia[d] * dt);
+            if DAMPED {
+                dissipated += c * self.de_mass[d] * ((v_old + v_new) * 0.5).norm_squared() * dt;
+            }
+        }
+        dissipated
+    }
+
+    /// Kinetic energy with the stored (half-step) velocities: (total, of which DE rotation), J.
+    pub fn kinetic_energy_half_step(&self) -> (f64, f64) {
         let mut k = 0.0;
+        let mut rot = 0.0;
         for n in 0..self.node_v.len() {
             k += self.node_mass[n] * self.node_v[n].norm_squared();
         }
         for d in 0..self.de_v.len() {
-            k += self.de_mass[d] * self.de_v[d].norm_squared()
-                + self.de_inertia[d] * self.de_omega[d].norm_squared();
+            k += self.de_mass[d] * self.de_v[d].norm_squared();
+            rot += self.de_inertia[d] * self.de_omega[d].norm_squared();
         }
         if let Some(imp) = &self.impactor {
             k += imp.mass * imp.velocity * imp.velocity;
         }
-        0.5 * k
+        (0.5 * (k + rot), 0.5 * rot)
     }
 
     /// Total linear momentum, N s.
@@ -384,8 +368,7 @@ impl Model {
             l += self.node_x[n].cross(&self.node_v[n]) * self.node_mass[n];
         }
         for d in 0..self.de_v.len() {
-            l += self.de_x[d].cross(&self.de_v[d]) * self.de_mass[d]
-                + self.de_omega[d] * self.de_inertia[d];
+            l += self.de_x[d].cross(&self.de_v[d]) * self.de_mass[d] + self.de_omega[d] * self.de_inertia[d];
         }
         l
     }
@@ -425,10 +408,7 @@ impl Model {
     /// The averaged stress of DE `d`, Eq. (9), Pa.
     pub fn de_stress(&self, d: usize) -> Mat3 {
         let mut sum = StressSum::default();
-        let (s, e) = (
-            self.de_bond_start[d] as usize,
-            self.de_bond_start[d + 1] as usize,
-        );
+        let (s, e) = (self.de_bond_start[d] as usize, self.de_bond_start[d + 1] as usize);
         for &b in &self.de_bond_list[s..e] {
             let b = b as usize;
             let (i, j) = (self.bonds.i[b] as usize, self.bonds.j[b] as usize);
@@ -462,9 +442,7 @@ impl Model {
         }
         for l in 0..self.surface_center.len() {
             if self.surface_center.de[l] as usize == d {
-                let (f, arm, _) =
-                    self.surface_center
-                        .link_force(l, &self.de_x, &self.de_rot, &self.node_x);
+                let (f, arm, _) = self.surface_center.link_force(l, &self.de_x, &self.de_rot, &self.node_x);
                 sum.add(&arm, &f);
             }
         }

@@ -42,12 +42,7 @@ impl StableStep {
 
 /// Evaluates Eq. (23)-(25) and the contact terms for a model.
 pub fn stable_step(m: &Model) -> StableStep {
-    let mut s = StableStep {
-        fe: f64::INFINITY,
-        de: f64::INFINITY,
-        coupling: f64::INFINITY,
-        contact: f64::INFINITY,
-    };
+    let mut s = StableStep { fe: f64::INFINITY, de: f64::INFINITY, coupling: f64::INFINITY, contact: f64::INFINITY };
     for t in &m.hexes.types {
         let l_min = t.size.iter().copied().fold(f64::INFINITY, f64::min);
         s.fe = s.fe.min(l_min / t.material.wave_speed());
@@ -67,17 +62,11 @@ pub fn stable_step(m: &Model) -> StableStep {
             links_at_node[n as usize] += 1;
         }
     }
-    let eq24 =
-        |mn: f64, md: f64, ni: u32, kc: f64| (2.0 * mn * md / (ni as f64 * kc * (mn + md))).sqrt();
+    let eq24 = |mn: f64, md: f64, ni: u32, kc: f64| (2.0 * mn * md / (ni as f64 * kc * (mn + md))).sqrt();
     for l in 0..m.four_point.len() {
         let n = m.four_point.node[l] as usize;
         let d = m.four_point.de[l] as usize;
-        s.coupling = s.coupling.min(eq24(
-            m.node_mass[n],
-            m.de_mass[d],
-            links_at_node[n],
-            m.four_point.stiffness[l],
-        ));
+        s.coupling = s.coupling.min(eq24(m.node_mass[n], m.de_mass[d], links_at_node[n], m.four_point.stiffness[l]));
     }
     for l in 0..m.surface_center.len() {
         let d = m.surface_center.de[l] as usize;
@@ -101,8 +90,7 @@ pub fn stable_step(m: &Model) -> StableStep {
         }
     }
     for p in 0..m.supports.lower.len() {
-        let mn = m.node_mass[m.supports.lower[p] as usize]
-            .min(m.node_mass[m.supports.upper[p] as usize]);
+        let mn = m.node_mass[m.supports.lower[p] as usize].min(m.node_mass[m.supports.upper[p] as usize]);
         s.contact = s.contact.min((mn / m.supports.stiffness[p]).sqrt());
     }
     s
@@ -133,19 +121,12 @@ pub fn max_frequency(model: &Model, iterations: usize) -> f64 {
         (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     };
     let mut zn: Vec<Vec3> = (0..nn)
-        .map(|n| {
-            Vec3::new(rnd(), rnd(), rnd())
-                .component_mul(&m.node_inv_mass[n].map(|v| (v > 0.0) as u8 as f64))
-        })
+        .map(|n| Vec3::new(rnd(), rnd(), rnd()).component_mul(&m.node_inv_mass[n].map(|v| (v > 0.0) as u8 as f64)))
         .collect();
-    let mut zd: Vec<Vec3> = (0..nd)
-        .map(|d| Vec3::new(rnd(), rnd(), rnd()) * (m.de_inv_mass[d] > 0.0) as u8 as f64)
-        .collect();
+    let mut zd: Vec<Vec3> =
+        (0..nd).map(|d| Vec3::new(rnd(), rnd(), rnd()) * (m.de_inv_mass[d] > 0.0) as u8 as f64).collect();
     let mut zr: Vec<Vec3> = (0..nd)
-        .map(|d| {
-            Vec3::new(rnd(), rnd(), rnd()) * (m.de_inv_inertia[d] > 0.0) as u8 as f64
-                / m.scene.de_radius
-        })
+        .map(|d| Vec3::new(rnd(), rnd(), rnd()) * (m.de_inv_inertia[d] > 0.0) as u8 as f64 / m.scene.de_radius)
         .collect();
     let mut lambda = 0.0;
     for _ in 0..iterations {
@@ -158,17 +139,10 @@ pub fn max_frequency(model: &Model, iterations: usize) -> f64 {
             norm += m.de_mass[d] * zd[d].norm_squared() + m.de_inertia[d] * zr[d].norm_squared();
         }
         let s = 1.0 / norm.sqrt();
-        zn.iter_mut()
-            .chain(zd.iter_mut())
-            .chain(zr.iter_mut())
-            .for_each(|z| *z *= s);
+        zn.iter_mut().chain(zd.iter_mut()).chain(zr.iter_mut()).for_each(|z| *z *= s);
         // K z by a finite difference of the forces
         let eps = 1e-9 * m.scene.cell_size()
-            / zn.iter()
-                .chain(zd.iter())
-                .map(|z| z.amax())
-                .fold(1e-300, f64::max)
-                .max(1e-300);
+            / zn.iter().chain(zd.iter()).map(|z| z.amax()).fold(1e-300, f64::max).max(1e-300);
         for n in 0..nn {
             m.node_x[n] = x0[n] + zn[n] * eps;
         }
