@@ -9,6 +9,7 @@
 //! forces derived from a rigid-motion-invariant energy the scheme conserves linear and angular
 //! momentum exactly (up to round-off).
 
+pub mod drive;
 pub mod energy;
 pub mod time_step;
 
@@ -21,6 +22,7 @@ use crate::fe::HexForces;
 use crate::mesh::{self, CellRef, Counts, Mesh, PointProbe};
 use crate::scene::{ForcePatch, Scene, SceneError};
 use crate::{Mat3, Vec3};
+pub use drive::{Drive, DriveError, Inputs};
 pub use energy::{Energy, Potential};
 use nalgebra::UnitQuaternion;
 pub use time_step::StableStep;
@@ -105,6 +107,15 @@ pub struct Model {
     pub energy: Energy,
     /// Wall time spent in each stage of the step, accumulated over all steps.
     pub timings: StageTimes,
+    /// How the run is driven.
+    pub drive: Drive,
+    /// The current inputs.
+    pub inputs: Inputs,
+    /// Time at which the inputs were set (start of the communication step), s.
+    input_time: f64,
+    /// Length of the previous step, s (0 before the first: the first kick is a half step
+    /// from the initial velocities at t = 0).
+    prev_dt: f64,
 }
 
 /// Where step time goes: wall time per stage, summed over the steps taken, s.
@@ -182,6 +193,10 @@ impl Model {
             stress_probe: m.stress_probe,
             energy: Energy::default(),
             timings: StageTimes::default(),
+            drive: Drive::Scene,
+            inputs: Inputs::default(),
+            input_time: 0.0,
+            prev_dt: 0.0,
             scene,
         };
         model.stable = time_step::stable_step(&model);
@@ -191,7 +206,84 @@ impl Model {
 
     /// Total force of the force patch at time t, N.
     fn patch_force(&self, t: f64) -> f64 {
-        self.patch.as_ref().map_or(0.0, |p| p.force(t))
+        match self.drive {
+            Drive::Force => self.inputs.force,
+            _ => self.patch.as_ref().map_or(0.0, |p| p.force(t)),
+        }
+    }
+
+    /// Length of the last step taken, s (the stored velocities are half of it behind
+    /// [`Model::time`]).
+    pub fn last_step(&self) -> f64 {
+        self.prev_dt
+    }
+
+    /// Chooses how the run is driven; only before the first step.
+    pub fn set_drive(&mut self, drive: Drive) -> Result<(), DriveError> {
+        if self.steps > 0 {
+            return Err(DriveError::AlreadyRunning { time: self.time });
+        }
+        let unsupported = |needs| DriveError::Unsupported { mode: drive, needs, scene: self.scene.name.clone() };
+        match drive {
+            Drive::Scene => {}
+            Drive::Force => {
+                if self.patch_nodes.is_empty() && self.patch_des.is_empty() {
+                    // the impactor's footprint becomes the load patch
+                    let imp = self.impactor.take().ok_or_else(|| unsupported("a force patch or an impactor"))?;
+                    let total: f64 = imp.node_stiffness.iter().chain(&imp.de_stiffness).sum();
+                    self.patch_nodes =
+                        imp.nodes.iter().zip(&imp.node_stiffness).map(|(&n, &k)| (n, k / total)).collect();
+                    self.patch_des = imp.des.iter().zip(&imp.de_stiffness).map(|(&d, &k)| (d, k / total)).collect();
+                } else {
+                    self.impactor = None;
+                }
+                self.patch = None;
+            }
+            Drive::Motion | Drive::Free => {
+                if self.impactor.is_none() {
+                    return Err(unsupported("an impactor"));
+                }
+                if drive == Drive::Motion {
+                    self.patch = None;
+                }
+            }
+        }
+        self.drive = drive;
+        Ok(())
+    }
+
+    /// Advances by one communication step h with `inputs` held, landing exactly on t + h (the
+    /// last internal step shortened). On an invalid h or input nothing changes; a non-finite
+    /// state afterwards is reported as [`DriveError::Diverged`].
+    pub fn advance(&mut self, h: f64, inputs: &Inputs) -> Result<(), DriveError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(DriveError::InvalidInput { what: "communication step size h (s)", value: h });
+        }
+        for (what, v) in [
+            ("impactor_force (N)", inputs.force),
+            ("impactor_position (m)", inputs.position),
+            ("impactor_velocity (m/s)", inputs.velocity),
+        ] {
+            if !v.is_finite() {
+                return Err(DriveError::InvalidInput { what, value: v });
+            }
+        }
+        self.inputs = *inputs;
+        self.input_time = self.time;
+        if let Some(imp) = self.impactor.as_mut().filter(|_| self.drive == Drive::Motion) {
+            imp.bottom = imp.initial_bottom + inputs.position;
+            imp.velocity = inputs.velocity;
+        }
+        let t_end = self.time + h;
+        self.advance_to(t_end);
+        self.time = t_end;
+        let finite = self.node_x.iter().chain(&self.de_x).all(|x| x.iter().all(|v| v.is_finite()))
+            && self.impactor.as_ref().is_none_or(|i| i.bottom.is_finite() && i.force.is_finite());
+        if finite {
+            Ok(())
+        } else {
+            Err(DriveError::Diverged { time: self.time })
+        }
     }
 
     /// Zeroes and recomputes all forces and moments at the current configuration; returns the
@@ -265,19 +357,35 @@ impl Model {
     }
 
     fn step_impl<const ENERGY: bool>(&mut self) {
+        // Central differences with variable steps: positions advance by dt, velocities (the
+        // kick at t_n) by the mean of the steps on either side of t_n.
         let dt = self.dt;
+        let dt_prev = self.prev_dt;
+        let kick = 0.5 * (dt_prev + dt);
         let potential = self.compute_forces::<ENERGY>();
         let clock = std::time::Instant::now();
         let patch = self.patch_force(self.time);
-        let mut work = 0.5 * dt * self.patch_power(patch);
+        // work F_n . (x_{n+1} - x_{n-1}) / 2
+        let mut work = 0.5 * dt_prev * self.patch_power(patch);
         let kinetic_before = if ENERGY { self.kinetic_energy_half_step() } else { (0.0, 0.0) };
         let dissipated = if self.scene.mass_damping > 0.0 {
-            self.update_velocities::<true>()
+            self.update_velocities::<true>(kick)
         } else {
-            self.update_velocities::<false>()
+            self.update_velocities::<false>(kick)
         };
         if let Some(imp) = &mut self.impactor {
-            imp.velocity += dt * imp.force / imp.mass;
+            match self.drive {
+                Drive::Motion => {
+                    // the prescribed body does work -F dy on the glass
+                    work -= imp.force * self.inputs.velocity * kick;
+                }
+                Drive::Free => {
+                    let v_old = imp.velocity;
+                    imp.velocity += kick * (imp.force + self.inputs.force) / imp.mass;
+                    work += self.inputs.force * 0.5 * (v_old * dt_prev + imp.velocity * dt);
+                }
+                Drive::Scene | Drive::Force => imp.velocity += kick * imp.force / imp.mass,
+            }
         }
         work += 0.5 * dt * self.patch_power(patch);
         if ENERGY {
@@ -296,18 +404,26 @@ impl Model {
             self.de_rot[d] = rotation::advance(&mut self.de_q[d], &self.de_omega[d], dt);
         }
         if let Some(imp) = &mut self.impactor {
-            imp.bottom += imp.velocity * dt;
+            if self.drive == Drive::Motion {
+                imp.velocity = self.inputs.velocity;
+                imp.bottom = imp.initial_bottom
+                    + self.inputs.position
+                    + self.inputs.velocity * (self.time + dt - self.input_time);
+            } else {
+                imp.bottom += imp.velocity * dt;
+            }
         }
         self.time += dt;
+        self.prev_dt = dt;
         self.steps += 1;
         self.timings.integrate += clock.elapsed().as_secs_f64();
     }
 
-    /// v_{n+1/2} = ((1 - c dt/2) v_{n-1/2} + dt f / m) / (1 + c dt/2) and
+    /// The kick over `dt`: v_{n+1/2} = ((1 - c dt/2) v_{n-1/2} + dt f / m) / (1 + c dt/2) and
     /// omega_{n+1/2} = omega_{n-1/2} + dt M / I; returns the energy dissipated by the mass
     /// damping c if `DAMPED` (the undamped loop has no damping terms at all).
-    fn update_velocities<const DAMPED: bool>(&mut self) -> f64 {
-        let (dt, c) = (self.dt, self.scene.mass_damping);
+    fn update_velocities<const DAMPED: bool>(&mut self, dt: f64) -> f64 {
+        let c = self.scene.mass_damping;
         let (a, b) = if DAMPED { (1.0 - 0.5 * c * dt, 1.0 / (1.0 + 0.5 * c * dt)) } else { (1.0, 1.0) };
         let mut dissipated = 0.0;
         for n in 0..self.node_v.len() {
@@ -343,7 +459,7 @@ impl Model {
             k += self.de_mass[d] * self.de_v[d].norm_squared();
             rot += self.de_inertia[d] * self.de_omega[d].norm_squared();
         }
-        if let Some(imp) = &self.impactor {
+        if let Some(imp) = self.impactor.as_ref().filter(|_| self.drive != Drive::Motion) {
             k += imp.mass * imp.velocity * imp.velocity;
         }
         (0.5 * (k + rot), 0.5 * rot)
