@@ -16,6 +16,7 @@ pub mod contact;
 pub mod coupling;
 pub mod de;
 pub mod fe;
+pub mod fmi2;
 pub mod mesh;
 pub mod scene;
 pub mod solver;

@@ -1,0 +1,160 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedGlass" guid="{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d01}" description="Laminated glass under impact: four-point combined DE/FE model of Xu &amp; Zang (2014)" generationTool="laminated-glass 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="LaminatedGlass" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
+    <Unit name="m"><BaseUnit m="1"/></Unit>
+    <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
+    <Unit name="s"><BaseUnit s="1"/></Unit>
+    <Unit name="kg"><BaseUnit kg="1"/></Unit>
+    <Unit name="Pa"><BaseUnit kg="1" m="-1" s="-2"/></Unit>
+    <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
+    <Unit name="1/mm"><BaseUnit m="-1" factor="1000"/></Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Errors: wrong calls, invalid values, failed steps"/>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logEvents" description="Instance life cycle and communication steps"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="0.005" stepSize="1e-05"/>
+  <ModelVariables>
+    <!-- 1 -->
+    <ScalarVariable name="scene" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="Scene preset: three_point_bending, laminated_beam or cantilever">
+      <String start="three_point_bending"/>
+    </ScalarVariable>
+    <!-- 2 -->
+    <ScalarVariable name="input_mode" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="1 force: impactor_force acts over the load patch; 2 motion: the rigid impactor follows impactor_position and impactor_velocity; 3 free: the impactor is integrated from impactor_mass and impactor_initial_velocity, impactor_force acting on it too">
+      <Integer start="3"/>
+    </ScalarVariable>
+    <!-- 3 -->
+    <ScalarVariable name="impactor_force" valueReference="0" causality="input" variability="continuous" description="y-force: on the load patch (force mode) or on the impactor (free mode); negative pushes down">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <!-- 4 -->
+    <ScalarVariable name="impactor_position" valueReference="1" causality="input" variability="continuous" description="y-displacement of the impactor from its start position (motion mode)">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <!-- 5 -->
+    <ScalarVariable name="impactor_velocity" valueReference="2" causality="input" variability="continuous" description="y-velocity of the impactor (motion mode)">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <!-- 6 -->
+    <ScalarVariable name="contact_force" valueReference="3" causality="output" variability="continuous" initial="calculated" description="y-force the glass exerts on the impactor (positive pushes it up)">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <!-- 7 -->
+    <ScalarVariable name="deflection" valueReference="4" causality="output" variability="continuous" initial="calculated" description="y-displacement of the scene's probe point (negative = downward)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- 8 -->
+    <ScalarVariable name="crack" valueReference="0" causality="output" variability="discrete" initial="calculated" description="true once any glass bond has left the intact (connective) state">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- 9 -->
+    <ScalarVariable name="crack_time" valueReference="5" causality="output" variability="continuous" initial="calculated" description="time at which crack first became true; -1 before that">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- 10 -->
+    <ScalarVariable name="cracked_plies" valueReference="1" causality="output" variability="discrete" initial="calculated" description="number of glass plies with at least one fully broken bond">
+      <Integer/>
+    </ScalarVariable>
+    <!-- 11 -->
+    <ScalarVariable name="broken_bonds" valueReference="2" causality="output" variability="discrete" initial="calculated" description="number of fully broken DE bonds">
+      <Integer/>
+    </ScalarVariable>
+    <!-- 12 -->
+    <ScalarVariable name="de_radius" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="DE sphere radius r (cell and FE size 2r); overrides the scene's">
+      <Real unit="m" start="0.0005"/>
+    </ScalarVariable>
+    <!-- 13 -->
+    <ScalarVariable name="penalty_scale" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="gamma of Eq. (17) per mm: alpha = gamma K / 1 mm; overrides the scene's">
+      <Real unit="1/mm" start="0.013"/>
+    </ScalarVariable>
+    <!-- 14 -->
+    <ScalarVariable name="coupling" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="DE/FE coupling: four_point or surface_center">
+      <String start="four_point"/>
+    </ScalarVariable>
+    <!-- 15 -->
+    <ScalarVariable name="fracture" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="cohesive fracture of the DE bonds (not available yet: true is refused)">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- 16 -->
+    <ScalarVariable name="impactor_mass" valueReference="8" causality="parameter" variability="fixed" initial="exact" description="rigid impactor mass; overrides the scene's">
+      <Real unit="kg" start="0.125"/>
+    </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="impactor_initial_velocity" valueReference="9" causality="parameter" variability="fixed" initial="exact" description="impactor y-velocity at t = 0 (negative = downward); overrides the scene's">
+      <Real unit="m/s" start="-1"/>
+    </ScalarVariable>
+    <!-- 18 -->
+    <ScalarVariable name="time_step_safety" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="factor on the stable step of Eq. (22)-(25), in (0, 1]">
+      <Real start="0.5"/>
+    </ScalarVariable>
+    <!-- 19 -->
+    <ScalarVariable name="von_mises_stress" valueReference="10" causality="output" variability="continuous" initial="calculated" description="von Mises stress of the scene's stress-probe cell (Eq. 9 for a DE)">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <!-- 20 -->
+    <ScalarVariable name="max_principal_stress" valueReference="11" causality="output" variability="continuous" initial="calculated" description="largest principal stress of the stress-probe cell">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <!-- 21 -->
+    <ScalarVariable name="kinetic_energy" valueReference="12" causality="output" variability="continuous" initial="calculated" description="kinetic energy (translation and DE rotation; the impactor unless prescribed)">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- 22 -->
+    <ScalarVariable name="elastic_energy" valueReference="13" causality="output" variability="continuous" initial="calculated" description="elastic energy of hexahedra, bonds, links and contacts">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- 23 -->
+    <ScalarVariable name="external_work" valueReference="14" causality="output" variability="continuous" initial="calculated" description="work done by the inputs on the model">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- 24 -->
+    <ScalarVariable name="energy_balance" valueReference="15" causality="output" variability="continuous" initial="calculated" description="kinetic + elastic - external work (+ damping): constant in a correct run">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- 25 -->
+    <ScalarVariable name="stable_time_step" valueReference="16" causality="output" variability="continuous" initial="calculated" description="internal step: time_step_safety x min(Eq. 22-25)">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <!-- 26 -->
+    <ScalarVariable name="impactor_displacement" valueReference="17" causality="output" variability="continuous" initial="calculated" description="y-displacement of the impactor from its start position">
+      <Real unit="m"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

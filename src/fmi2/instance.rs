@@ -1,0 +1,491 @@
+//! One FMU instance: its state machine, parameters, inputs and the model, with safe methods the
+//! C ABI ([`super::abi`]) calls. Nothing here is global: every instance owns all it uses.
+
+use super::logging::Logger;
+use super::types::fmi2Status;
+use super::variables::{find, vr, Causality, VarType};
+use crate::de::stress::{max_principal, von_mises};
+use crate::scene::{Coupling, Scene};
+use crate::solver::{Drive, DriveError, Inputs, Model};
+use std::ffi::CString;
+use std::path::PathBuf;
+
+/// Instance states, as bit flags for the per-function masks (Reference FMUs).
+pub mod state {
+    pub const INSTANTIATED: u32 = 1 << 0;
+    pub const INITIALIZATION_MODE: u32 = 1 << 1;
+    pub const STEP_COMPLETE: u32 = 1 << 2;
+    pub const STEP_FAILED: u32 = 1 << 3;
+    pub const TERMINATED: u32 = 1 << 4;
+    pub const ERROR: u32 = 1 << 5;
+    pub const FATAL: u32 = 1 << 6;
+
+    /// Human-readable state name.
+    pub fn name(s: u32) -> &'static str {
+        match s {
+            INSTANTIATED => "Instantiated",
+            INITIALIZATION_MODE => "InitializationMode",
+            STEP_COMPLETE => "StepComplete",
+            STEP_FAILED => "StepFailed",
+            TERMINATED => "Terminated",
+            ERROR => "Error",
+            FATAL => "Fatal",
+            _ => "unknown",
+        }
+    }
+}
+
+/// Parameters as set by the importer (None: the scene's value).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Parameters {
+    pub scene: String,
+    pub coupling: String,
+    pub input_mode: i32,
+    pub de_radius: Option<f64>,
+    pub penalty_scale: Option<f64>,
+    pub impactor_mass: Option<f64>,
+    pub impactor_initial_velocity: Option<f64>,
+    pub time_step_safety: Option<f64>,
+    pub fracture: bool,
+}
+
+impl Default for Parameters {
+    fn default() -> Parameters {
+        Parameters {
+            scene: "three_point_bending".into(),
+            coupling: "four_point".into(),
+            input_mode: 3,
+            de_radius: None,
+            penalty_scale: None,
+            impactor_mass: None,
+            impactor_initial_velocity: None,
+            time_step_safety: None,
+            fracture: false,
+        }
+    }
+}
+
+/// Output values at the current communication point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outputs {
+    pub contact_force: f64,
+    pub deflection: f64,
+    pub von_mises: f64,
+    pub max_principal: f64,
+    pub kinetic: f64,
+    pub elastic: f64,
+    pub external_work: f64,
+    pub balance: f64,
+    pub stable_time_step: f64,
+    pub impactor_displacement: f64,
+}
+
+/// What an FMU state snapshot holds (fmi2GetFMUstate): everything that evolves.
+#[derive(Clone)]
+pub struct Snapshot {
+    state: u32,
+    params: Parameters,
+    inputs: Inputs,
+    start_time: f64,
+    stop_time: Option<f64>,
+    time: f64,
+    model: Option<Box<Model>>,
+    outputs: Outputs,
+    terminated: bool,
+}
+
+/// An FMU instance.
+pub struct Instance {
+    /// The importer's logger.
+    pub logger: Logger,
+    /// Directory of resources/, if the importer gave one.
+    pub resources: Option<PathBuf>,
+    /// Current state (one of [`state`]).
+    pub state: u32,
+    params: Parameters,
+    inputs: Inputs,
+    start_time: f64,
+    stop_time: Option<f64>,
+    time: f64,
+    model: Option<Box<Model>>,
+    outputs: Outputs,
+    terminated: bool,
+    /// Strings handed out by fmi2GetString, valid until the next call.
+    pub(crate) string_buffer: Vec<CString>,
+}
+
+type Res<T = ()> = Result<T, String>;
+
+impl Instance {
+    /// A fresh instance.
+    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Instance {
+        Instance {
+            logger,
+            resources,
+            state: state::INSTANTIATED,
+            params: Parameters::default(),
+            inputs: Inputs::default(),
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            model: None,
+            outputs: Outputs::default(),
+            terminated: false,
+            string_buffer: vec![],
+        }
+    }
+
+    /// Back to the just-instantiated state (fmi2Reset).
+    pub fn reset(&mut self) {
+        let logger = self.logger.clone();
+        let resources = self.resources.take();
+        *self = Instance::new(logger, resources);
+    }
+
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Res {
+        if !start.is_finite() {
+            return Err(format!("startTime = {start} is not finite"));
+        }
+        if let Some(s) = stop {
+            if !(s.is_finite() && s >= start) {
+                return Err(format!("stopTime = {s:.16e} s must be finite and >= startTime = {start:.16e} s"));
+            }
+        }
+        self.start_time = start;
+        self.time = start;
+        self.stop_time = stop;
+        Ok(())
+    }
+
+    /// The scene the parameters describe.
+    fn scene(&self) -> Res<Scene> {
+        let p = &self.params;
+        let mut scene = Scene::preset(&p.scene).map_err(|e| format!("parameter scene = '{}': {e}", p.scene))?;
+        if let Some(r) = p.de_radius {
+            scene.de_radius = r;
+        }
+        if let Some(g) = p.penalty_scale {
+            scene.penalty_scale = g;
+        }
+        if let Some(s) = p.time_step_safety {
+            scene.time_step_safety = s;
+        }
+        scene.coupling = match p.coupling.as_str() {
+            "four_point" => Coupling::FourPoint,
+            "surface_center" => Coupling::SurfaceCenter,
+            other => return Err(format!("parameter coupling = '{other}' is not four_point or surface_center")),
+        };
+        if p.fracture {
+            return Err("parameter fracture = true: the cohesive fracture model is not available in this version".into());
+        }
+        if p.impactor_mass.is_some() || p.impactor_initial_velocity.is_some() {
+            let imp = scene.impactor.as_mut().ok_or_else(|| format!("impactor_mass / impactor_initial_velocity were set but scene '{}' has no impactor", p.scene))?;
+            if let Some(m) = p.impactor_mass {
+                imp.mass = m;
+            }
+            if let Some(v) = p.impactor_initial_velocity {
+                imp.initial_velocity = v;
+            }
+        }
+        Ok(scene)
+    }
+
+    fn drive(&self) -> Res<Drive> {
+        match self.params.input_mode {
+            1 => Ok(Drive::Force),
+            2 => Ok(Drive::Motion),
+            3 => Ok(Drive::Free),
+            m => Err(format!("parameter input_mode = {m} is not 1 (force), 2 (motion) or 3 (free)")),
+        }
+    }
+
+    /// Builds the model from the parameters if it is not built yet.
+    fn model(&mut self) -> Res<&mut Model> {
+        if self.model.is_none() {
+            let scene = self.scene()?;
+            let mut m = Model::new(&scene).map_err(|e| e.to_string())?;
+            m.set_drive(self.drive()?).map_err(|e| e.to_string())?;
+            self.logger.log(fmi2Status::fmi2OK, "logEvents", &format!("built scene '{}': {:?}, dt = {:.6e} s", scene.name, m.counts, m.dt));
+            self.model = Some(Box::new(m));
+            self.refresh_outputs();
+        }
+        Ok(self.model.as_mut().unwrap())
+    }
+
+    fn refresh_outputs(&mut self) {
+        let Some(m) = self.model.as_mut() else { return };
+        let (kinetic, _) = m.kinetic_energy_half_step();
+        let elastic = m.compute_forces::<true>().total();
+        let stress = m.probe_stress().unwrap_or_default();
+        self.outputs = Outputs {
+            contact_force: m.contact_force(),
+            deflection: m.deflection(),
+            von_mises: von_mises(&stress),
+            max_principal: max_principal(&stress),
+            kinetic,
+            elastic,
+            external_work: m.energy.external_work,
+            balance: kinetic + elastic - m.energy.external_work + m.energy.damping,
+            stable_time_step: m.dt,
+            impactor_displacement: m.impactor.as_ref().map_or(0.0, |i| i.bottom - i.initial_bottom),
+        };
+    }
+
+    /// fmi2ExitInitializationMode: the model is built here at the latest.
+    pub fn exit_initialization(&mut self) -> Res {
+        self.model()?;
+        Ok(())
+    }
+
+    /// fmi2DoStep.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Res<fmi2Status> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("communicationStepSize = {h:.16e} s must be finite and > 0"));
+        }
+        let tol = 1e-9 * self.time.abs().max(h).max(1e-12);
+        if !t.is_finite() || (t - self.time).abs() > tol {
+            return Err(format!("currentCommunicationPoint = {t:.16e} s does not match the instance's time {:.16e} s", self.time));
+        }
+        if let Some(stop) = self.stop_time {
+            if t + h > stop + tol {
+                return Err(format!("the step to {:.16e} s passes stopTime = {stop:.16e} s", t + h));
+            }
+        }
+        let inputs = self.inputs;
+        let model = self.model()?;
+        match model.advance(h, &inputs) {
+            Ok(()) => {
+                self.time = t + h;
+                self.refresh_outputs();
+                Ok(fmi2Status::fmi2OK)
+            }
+            Err(DriveError::Diverged { time }) => {
+                self.terminated = true;
+                self.state = state::STEP_FAILED;
+                self.logger.log(
+                    fmi2Status::fmi2Discard,
+                    "logStatusError",
+                    &format!("fmi2DoStep: the solution diverged at model time {time:.16e} s; the simulation cannot continue (Terminated)"),
+                );
+                Ok(fmi2Status::fmi2Discard)
+            }
+            Err(e) => Err(e.to_string()),
+        }
+    }
+
+    /// Time of the last completed communication point, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Whether the simulation cannot go on (fmi2Terminated status).
+    pub fn terminated(&self) -> bool {
+        self.terminated
+    }
+
+    fn check_settable(&self, name: &str, causality: Causality) -> Res {
+        let ok = match causality {
+            Causality::Parameter => self.state & (state::INSTANTIATED | state::INITIALIZATION_MODE) != 0,
+            Causality::Input => self.state & (state::INSTANTIATED | state::INITIALIZATION_MODE | state::STEP_COMPLETE) != 0,
+            Causality::Output => false,
+        };
+        if ok {
+            Ok(())
+        } else if causality == Causality::Output {
+            Err(format!("variable {name} is an output and cannot be set"))
+        } else {
+            Err(format!("variable {name} ({causality:?}) cannot be set in state {}", state::name(self.state)))
+        }
+    }
+
+    fn variable(ty: VarType, r: u32) -> Res<&'static super::variables::Variable> {
+        find(ty, r).ok_or_else(|| format!("unknown value reference {r} for type {ty:?}"))
+    }
+
+    /// Sets Real variables; all or nothing.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Res {
+        for (&r, &v) in vrs.iter().zip(values) {
+            let var = Self::variable(VarType::Real, r)?;
+            self.check_settable(var.name, var.causality)?;
+            if !v.is_finite() {
+                return Err(format!("{} = {v} is not finite", var.name));
+            }
+            let positive = matches!(r, vr::DE_RADIUS | vr::PENALTY_SCALE | vr::IMPACTOR_MASS | vr::TIME_STEP_SAFETY);
+            if positive && v <= 0.0 {
+                return Err(format!("{} = {v:.16e} {} must be > 0", var.name, var.unit.unwrap_or("")));
+            }
+            if r == vr::TIME_STEP_SAFETY && v > 1.0 {
+                return Err(format!("time_step_safety = {v:.16e} must be in (0, 1]"));
+            }
+        }
+        for (&r, &v) in vrs.iter().zip(values) {
+            match r {
+                vr::IMPACTOR_FORCE => self.inputs.force = v,
+                vr::IMPACTOR_POSITION => self.inputs.position = v,
+                vr::IMPACTOR_VELOCITY => self.inputs.velocity = v,
+                _ => {
+                    match r {
+                        vr::DE_RADIUS => self.params.de_radius = Some(v),
+                        vr::PENALTY_SCALE => self.params.penalty_scale = Some(v),
+                        vr::IMPACTOR_MASS => self.params.impactor_mass = Some(v),
+                        vr::IMPACTOR_INITIAL_VELOCITY => self.params.impactor_initial_velocity = Some(v),
+                        vr::TIME_STEP_SAFETY => self.params.time_step_safety = Some(v),
+                        _ => unreachable!("checked above"),
+                    }
+                    self.model = None;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Gets Real variables.
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Res {
+        for (&r, v) in vrs.iter().zip(values.iter_mut()) {
+            Self::variable(VarType::Real, r)?;
+            let needs_model = !matches!(r, vr::IMPACTOR_FORCE | vr::IMPACTOR_POSITION | vr::IMPACTOR_VELOCITY);
+            if needs_model {
+                self.model()?;
+            }
+            let o = &self.outputs;
+            let scene_value = |f: fn(&Scene) -> f64, s: &Instance| s.scene().map(|sc| f(&sc));
+            *v = match r {
+                vr::IMPACTOR_FORCE => self.inputs.force,
+                vr::IMPACTOR_POSITION => self.inputs.position,
+                vr::IMPACTOR_VELOCITY => self.inputs.velocity,
+                vr::CONTACT_FORCE => o.contact_force,
+                vr::DEFLECTION => o.deflection,
+                vr::CRACK_TIME => -1.0,
+                vr::VON_MISES_STRESS => o.von_mises,
+                vr::MAX_PRINCIPAL_STRESS => o.max_principal,
+                vr::KINETIC_ENERGY => o.kinetic,
+                vr::ELASTIC_ENERGY => o.elastic,
+                vr::EXTERNAL_WORK => o.external_work,
+                vr::ENERGY_BALANCE => o.balance,
+                vr::STABLE_TIME_STEP => o.stable_time_step,
+                vr::IMPACTOR_DISPLACEMENT => o.impactor_displacement,
+                vr::DE_RADIUS => scene_value(|s| s.de_radius, self)?,
+                vr::PENALTY_SCALE => scene_value(|s| s.penalty_scale, self)?,
+                vr::TIME_STEP_SAFETY => scene_value(|s| s.time_step_safety, self)?,
+                vr::IMPACTOR_MASS => scene_value(|s| s.impactor.as_ref().map_or(0.0, |i| i.mass), self)?,
+                vr::IMPACTOR_INITIAL_VELOCITY => scene_value(|s| s.impactor.as_ref().map_or(0.0, |i| i.initial_velocity), self)?,
+                _ => unreachable!("checked above"),
+            };
+        }
+        Ok(())
+    }
+
+    /// Sets Integer variables.
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Res {
+        for (&r, &v) in vrs.iter().zip(values) {
+            let var = Self::variable(VarType::Integer, r)?;
+            self.check_settable(var.name, var.causality)?;
+            if r == vr::INPUT_MODE && !(1..=3).contains(&v) {
+                return Err(format!("input_mode = {v} is not 1 (force), 2 (motion) or 3 (free)"));
+            }
+        }
+        for (_, &v) in vrs.iter().zip(values) {
+            self.params.input_mode = v;
+            self.model = None;
+        }
+        Ok(())
+    }
+
+    /// Gets Integer variables.
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Res {
+        for (&r, v) in vrs.iter().zip(values.iter_mut()) {
+            Self::variable(VarType::Integer, r)?;
+            *v = match r {
+                vr::INPUT_MODE => self.params.input_mode,
+                // elastic bonds only: none breaks
+                _ => 0,
+            };
+        }
+        Ok(())
+    }
+
+    /// Sets Boolean variables.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Res {
+        for (&r, &v) in vrs.iter().zip(values) {
+            let var = Self::variable(VarType::Boolean, r)?;
+            self.check_settable(var.name, var.causality)?;
+            if r == vr::FRACTURE && v {
+                return Err("fracture = true: the cohesive fracture model is not available in this version".into());
+            }
+        }
+        Ok(())
+    }
+
+    /// Gets Boolean variables.
+    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Res {
+        for (&r, v) in vrs.iter().zip(values.iter_mut()) {
+            Self::variable(VarType::Boolean, r)?;
+            *v = match r {
+                vr::FRACTURE => self.params.fracture,
+                _ => false,
+            };
+        }
+        Ok(())
+    }
+
+    /// Sets String variables.
+    pub fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Res {
+        for (&r, v) in vrs.iter().zip(values) {
+            let var = Self::variable(VarType::String, r)?;
+            self.check_settable(var.name, var.causality)?;
+            if r == vr::COUPLING && v != "four_point" && v != "surface_center" {
+                return Err(format!("coupling = '{v}' is not four_point or surface_center"));
+            }
+            if r == vr::SCENE {
+                Scene::preset(v).map_err(|e| format!("scene = '{v}': {e}"))?;
+            }
+        }
+        for (&r, v) in vrs.iter().zip(values) {
+            match r {
+                vr::SCENE => self.params.scene = v.clone(),
+                _ => self.params.coupling = v.clone(),
+            }
+            self.model = None;
+        }
+        Ok(())
+    }
+
+    /// Gets String variables.
+    pub fn get_string(&mut self, vrs: &[u32]) -> Res<Vec<String>> {
+        vrs.iter()
+            .map(|&r| {
+                Self::variable(VarType::String, r)?;
+                Ok(if r == vr::SCENE { self.params.scene.clone() } else { self.params.coupling.clone() })
+            })
+            .collect()
+    }
+
+    /// A deep copy of everything that evolves (fmi2GetFMUstate).
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            state: self.state,
+            params: self.params.clone(),
+            inputs: self.inputs,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            time: self.time,
+            model: self.model.clone(),
+            outputs: self.outputs,
+            terminated: self.terminated,
+        }
+    }
+
+    /// Restores a snapshot (fmi2SetFMUstate).
+    pub fn restore(&mut self, s: &Snapshot) {
+        self.state = s.state;
+        self.params = s.params.clone();
+        self.inputs = s.inputs;
+        self.start_time = s.start_time;
+        self.stop_time = s.stop_time;
+        self.time = s.time;
+        self.model = s.model.clone();
+        self.outputs = s.outputs;
+        self.terminated = s.terminated;
+    }
+}

@@ -1,0 +1,54 @@
+//! Logging through the importer's callback. Messages are formatted in Rust and passed as the
+//! format string with every '%' doubled, since importers hand them to printf.
+
+use super::types::*;
+use std::ffi::CString;
+
+/// Log categories, as declared in modelDescription.xml.
+pub const CATEGORIES: [(&str, &str); 3] = [
+    ("logStatusError", "Errors: wrong calls, invalid values, failed steps"),
+    ("logStatusWarning", "Warnings"),
+    ("logEvents", "Instance life cycle and communication steps"),
+];
+
+/// The importer's logger, with the instance name and environment it was instantiated with.
+#[derive(Clone)]
+pub struct Logger {
+    pub(crate) callback: fmi2CallbackLogger,
+    pub(crate) environment: fmi2ComponentEnvironment,
+    pub(crate) instance_name: CString,
+    /// Whether `logEvents` messages are passed on (fmi2SetDebugLogging).
+    pub events: bool,
+}
+
+// The environment pointer is the importer's; we only hand it back.
+unsafe impl Send for Logger {}
+
+fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', " ")).unwrap_or_default()
+}
+
+impl Logger {
+    /// A logger for `callback`.
+    pub fn new(callback: fmi2CallbackLogger, environment: fmi2ComponentEnvironment, instance_name: &str) -> Logger {
+        Logger { callback, environment, instance_name: c_string(instance_name), events: false }
+    }
+
+    /// Sends `message` with `status` in `category`.
+    pub fn log(&self, status: fmi2Status, category: &str, message: &str) {
+        if category == "logEvents" && !self.events {
+            return;
+        }
+        if let Some(cb) = self.callback {
+            let msg = c_string(&message.replace('%', "%%"));
+            let cat = c_string(category);
+            // SAFETY: the importer gave us this function for exactly this call.
+            unsafe { cb(self.environment, self.instance_name.as_ptr(), status, cat.as_ptr(), msg.as_ptr()) };
+        }
+    }
+
+    /// Logs an error.
+    pub fn error(&self, message: &str) {
+        self.log(fmi2Status::fmi2Error, "logStatusError", message);
+    }
+}

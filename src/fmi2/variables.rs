@@ -1,0 +1,223 @@
+//! The variable table: the one source of the FMU's interface. `modelDescription.xml` is
+//! generated from it ([`model_description_xml`]) and a test checks the committed file against
+//! it, so the two cannot drift. Names are the contract of `ARCHITECTURE.md`.
+
+use std::fmt::Write;
+
+/// FMI base type of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+/// FMI causality.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+/// One scalar variable.
+#[derive(Clone, Copy, Debug)]
+pub struct Variable {
+    pub name: &'static str,
+    pub vr: u32,
+    pub ty: VarType,
+    pub causality: Causality,
+    /// Unit (declared in UnitDefinitions), if any.
+    pub unit: Option<&'static str>,
+    /// Start value (parameters and inputs).
+    pub start: Option<&'static str>,
+    pub description: &'static str,
+}
+
+macro_rules! var {
+    ($name:literal, $vr:expr, $ty:ident, $caus:ident, $unit:expr, $start:expr, $desc:literal) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            ty: VarType::$ty,
+            causality: Causality::$caus,
+            unit: $unit,
+            start: $start,
+            description: $desc,
+        }
+    };
+}
+
+/// Value references (per type, as FMI 2.0 allows).
+pub mod vr {
+    // Real
+    pub const IMPACTOR_FORCE: u32 = 0;
+    pub const IMPACTOR_POSITION: u32 = 1;
+    pub const IMPACTOR_VELOCITY: u32 = 2;
+    pub const CONTACT_FORCE: u32 = 3;
+    pub const DEFLECTION: u32 = 4;
+    pub const CRACK_TIME: u32 = 5;
+    pub const DE_RADIUS: u32 = 6;
+    pub const PENALTY_SCALE: u32 = 7;
+    pub const IMPACTOR_MASS: u32 = 8;
+    pub const IMPACTOR_INITIAL_VELOCITY: u32 = 9;
+    pub const VON_MISES_STRESS: u32 = 10;
+    pub const MAX_PRINCIPAL_STRESS: u32 = 11;
+    pub const KINETIC_ENERGY: u32 = 12;
+    pub const ELASTIC_ENERGY: u32 = 13;
+    pub const EXTERNAL_WORK: u32 = 14;
+    pub const ENERGY_BALANCE: u32 = 15;
+    pub const STABLE_TIME_STEP: u32 = 16;
+    pub const IMPACTOR_DISPLACEMENT: u32 = 17;
+    pub const TIME_STEP_SAFETY: u32 = 18;
+    // Integer
+    pub const INPUT_MODE: u32 = 0;
+    pub const CRACKED_PLIES: u32 = 1;
+    pub const BROKEN_BONDS: u32 = 2;
+    // Boolean
+    pub const CRACK: u32 = 0;
+    pub const FRACTURE: u32 = 1;
+    // String
+    pub const SCENE: u32 = 0;
+    pub const COUPLING: u32 = 1;
+}
+
+/// All variables, in the order of ModelVariables.
+pub const VARIABLES: &[Variable] = &[
+    var!("scene", vr::SCENE, String, Parameter, None, Some("three_point_bending"), "Scene preset: three_point_bending, laminated_beam or cantilever"),
+    var!("input_mode", vr::INPUT_MODE, Integer, Parameter, None, Some("3"), "1 force: impactor_force acts over the load patch; 2 motion: the rigid impactor follows impactor_position and impactor_velocity; 3 free: the impactor is integrated from impactor_mass and impactor_initial_velocity, impactor_force acting on it too"),
+    var!("impactor_force", vr::IMPACTOR_FORCE, Real, Input, Some("N"), Some("0"), "y-force: on the load patch (force mode) or on the impactor (free mode); negative pushes down"),
+    var!("impactor_position", vr::IMPACTOR_POSITION, Real, Input, Some("m"), Some("0"), "y-displacement of the impactor from its start position (motion mode)"),
+    var!("impactor_velocity", vr::IMPACTOR_VELOCITY, Real, Input, Some("m/s"), Some("0"), "y-velocity of the impactor (motion mode)"),
+    var!("contact_force", vr::CONTACT_FORCE, Real, Output, Some("N"), None, "y-force the glass exerts on the impactor (positive pushes it up)"),
+    var!("deflection", vr::DEFLECTION, Real, Output, Some("m"), None, "y-displacement of the scene's probe point (negative = downward)"),
+    var!("crack", vr::CRACK, Boolean, Output, None, None, "true once any glass bond has left the intact (connective) state"),
+    var!("crack_time", vr::CRACK_TIME, Real, Output, Some("s"), None, "time at which crack first became true; -1 before that"),
+    var!("cracked_plies", vr::CRACKED_PLIES, Integer, Output, None, None, "number of glass plies with at least one fully broken bond"),
+    var!("broken_bonds", vr::BROKEN_BONDS, Integer, Output, None, None, "number of fully broken DE bonds"),
+    var!("de_radius", vr::DE_RADIUS, Real, Parameter, Some("m"), Some("0.0005"), "DE sphere radius r (cell and FE size 2r); overrides the scene's"),
+    var!("penalty_scale", vr::PENALTY_SCALE, Real, Parameter, Some("1/mm"), Some("0.013"), "gamma of Eq. (17) per mm: alpha = gamma K / 1 mm; overrides the scene's"),
+    var!("coupling", vr::COUPLING, String, Parameter, None, Some("four_point"), "DE/FE coupling: four_point or surface_center"),
+    var!("fracture", vr::FRACTURE, Boolean, Parameter, None, Some("false"), "cohesive fracture of the DE bonds (not available yet: true is refused)"),
+    var!("impactor_mass", vr::IMPACTOR_MASS, Real, Parameter, Some("kg"), Some("0.125"), "rigid impactor mass; overrides the scene's"),
+    var!("impactor_initial_velocity", vr::IMPACTOR_INITIAL_VELOCITY, Real, Parameter, Some("m/s"), Some("-1"), "impactor y-velocity at t = 0 (negative = downward); overrides the scene's"),
+    var!("time_step_safety", vr::TIME_STEP_SAFETY, Real, Parameter, None, Some("0.5"), "factor on the stable step of Eq. (22)-(25), in (0, 1]"),
+    var!("von_mises_stress", vr::VON_MISES_STRESS, Real, Output, Some("Pa"), None, "von Mises stress of the scene's stress-probe cell (Eq. 9 for a DE)"),
+    var!("max_principal_stress", vr::MAX_PRINCIPAL_STRESS, Real, Output, Some("Pa"), None, "largest principal stress of the stress-probe cell"),
+    var!("kinetic_energy", vr::KINETIC_ENERGY, Real, Output, Some("J"), None, "kinetic energy (translation and DE rotation; the impactor unless prescribed)"),
+    var!("elastic_energy", vr::ELASTIC_ENERGY, Real, Output, Some("J"), None, "elastic energy of hexahedra, bonds, links and contacts"),
+    var!("external_work", vr::EXTERNAL_WORK, Real, Output, Some("J"), None, "work done by the inputs on the model"),
+    var!("energy_balance", vr::ENERGY_BALANCE, Real, Output, Some("J"), None, "kinetic + elastic - external work (+ damping): constant in a correct run"),
+    var!("stable_time_step", vr::STABLE_TIME_STEP, Real, Output, Some("s"), None, "internal step: time_step_safety x min(Eq. 22-25)"),
+    var!("impactor_displacement", vr::IMPACTOR_DISPLACEMENT, Real, Output, Some("m"), None, "y-displacement of the impactor from its start position"),
+];
+
+/// Units: name, exponents of (kg, m, s), factor.
+const UNITS: &[(&str, [i32; 3], f64)] = &[
+    ("N", [1, 1, -2], 1.0),
+    ("m", [0, 1, 0], 1.0),
+    ("m/s", [0, 1, -1], 1.0),
+    ("s", [0, 0, 1], 1.0),
+    ("kg", [1, 0, 0], 1.0),
+    ("Pa", [1, -1, -2], 1.0),
+    ("J", [1, 2, -2], 1.0),
+    ("1/mm", [0, -1, 0], 1000.0),
+];
+
+/// The model's GUID; change it with the interface.
+pub const GUID: &str = "{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d01}";
+
+/// Looks up a variable by type and value reference.
+pub fn find(ty: VarType, vr: u32) -> Option<&'static Variable> {
+    VARIABLES.iter().find(|v| v.ty == ty && v.vr == vr)
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// modelDescription.xml for this build.
+pub fn model_description_xml() -> String {
+    let mut x = String::new();
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        r#"<fmiModelDescription fmiVersion="2.0" modelName="LaminatedGlass" guid="{GUID}" description="Laminated glass under impact: four-point combined DE/FE model of Xu &amp; Zang (2014)" generationTool="laminated-glass {}" variableNamingConvention="flat" numberOfEventIndicators="0">"#,
+        env!("CARGO_PKG_VERSION")
+    );
+    let _ = writeln!(
+        x,
+        r#"  <CoSimulation modelIdentifier="LaminatedGlass" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="false" providesDirectionalDerivative="false"/>"#
+    );
+    let _ = writeln!(x, "  <UnitDefinitions>");
+    for (name, e, factor) in UNITS {
+        let mut base = String::new();
+        for (k, sym) in ["kg", "m", "s"].iter().enumerate() {
+            if e[k] != 0 {
+                let _ = write!(base, r#" {sym}="{}""#, e[k]);
+            }
+        }
+        if *factor != 1.0 {
+            let _ = write!(base, r#" factor="{factor}""#);
+        }
+        let _ = writeln!(x, r#"    <Unit name="{}"><BaseUnit{base}/></Unit>"#, escape(name));
+    }
+    let _ = writeln!(x, "  </UnitDefinitions>");
+    let _ = writeln!(x, "  <LogCategories>");
+    for (name, desc) in super::logging::CATEGORIES {
+        let _ = writeln!(x, r#"    <Category name="{name}" description="{}"/>"#, escape(desc));
+    }
+    let _ = writeln!(x, "  </LogCategories>");
+    let _ = writeln!(x, r#"  <DefaultExperiment startTime="0" stopTime="0.005" stepSize="1e-05"/>"#);
+    let _ = writeln!(x, "  <ModelVariables>");
+    for (i, v) in VARIABLES.iter().enumerate() {
+        let (causality, variability, initial) = match (v.causality, v.ty) {
+            (Causality::Parameter, _) => ("parameter", "fixed", r#" initial="exact""#),
+            (Causality::Input, VarType::Real) => ("input", "continuous", ""),
+            (Causality::Input, _) => ("input", "discrete", ""),
+            (Causality::Output, VarType::Real) => ("output", "continuous", r#" initial="calculated""#),
+            (Causality::Output, _) => ("output", "discrete", r#" initial="calculated""#),
+        };
+        let _ = writeln!(x, "    <!-- {} -->", i + 1);
+        let _ = writeln!(
+            x,
+            r#"    <ScalarVariable name="{}" valueReference="{}" causality="{causality}" variability="{variability}"{initial} description="{}">"#,
+            v.name,
+            v.vr,
+            escape(v.description)
+        );
+        let ty = match v.ty {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        };
+        let mut attrs = String::new();
+        if let Some(u) = v.unit {
+            let _ = write!(attrs, r#" unit="{}""#, escape(u));
+        }
+        if let Some(s) = v.start {
+            let _ = write!(attrs, r#" start="{}""#, escape(s));
+        }
+        let _ = writeln!(x, "      <{ty}{attrs}/>");
+        let _ = writeln!(x, "    </ScalarVariable>");
+    }
+    let _ = writeln!(x, "  </ModelVariables>");
+    let _ = writeln!(x, "  <ModelStructure>");
+    let outputs: Vec<usize> =
+        VARIABLES.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).map(|(i, _)| i + 1).collect();
+    let _ = writeln!(x, "    <Outputs>");
+    for i in &outputs {
+        let _ = writeln!(x, r#"      <Unknown index="{i}"/>"#);
+    }
+    let _ = writeln!(x, "    </Outputs>");
+    let _ = writeln!(x, "    <InitialUnknowns>");
+    for i in &outputs {
+        let _ = writeln!(x, r#"      <Unknown index="{i}"/>"#);
+    }
+    let _ = writeln!(x, "    </InitialUnknowns>");
+    let _ = writeln!(x, "  </ModelStructure>");
+    let _ = writeln!(x, "</fmiModelDescription>");
+    x
+}

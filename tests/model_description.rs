@@ -1,0 +1,53 @@
+//! modelDescription/modelDescription.xml is the one generated from the variable table, and the
+//! table honours the interface contract of ARCHITECTURE.md.
+
+use laminated_glass::fmi2::variables::{Causality, VarType, VARIABLES};
+use laminated_glass::fmi2::model_description_xml;
+
+#[test]
+fn committed_model_description_matches_the_variable_table() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml");
+    let committed = std::fs::read_to_string(path).expect("modelDescription/modelDescription.xml exists");
+    assert!(
+        committed == model_description_xml(),
+        "modelDescription.xml drifted from the variable table: run `cargo run -p fmu-build -- --update-model-description`"
+    );
+}
+
+#[test]
+fn contract_variables_exist_with_their_causality_type_and_unit() {
+    use Causality::*;
+    use VarType::*;
+    let contract = [
+        ("scene", Parameter, String, None),
+        ("input_mode", Parameter, Integer, None),
+        ("impactor_force", Input, Real, Some("N")),
+        ("impactor_position", Input, Real, Some("m")),
+        ("impactor_velocity", Input, Real, Some("m/s")),
+        ("contact_force", Output, Real, Some("N")),
+        ("deflection", Output, Real, Some("m")),
+        ("crack", Output, Boolean, None),
+        ("crack_time", Output, Real, Some("s")),
+        ("cracked_plies", Output, Integer, None),
+        ("broken_bonds", Output, Integer, None),
+        ("de_radius", Parameter, Real, Some("m")),
+        ("penalty_scale", Parameter, Real, Some("1/mm")),
+        ("coupling", Parameter, String, None),
+        ("fracture", Parameter, Boolean, None),
+        ("impactor_mass", Parameter, Real, Some("kg")),
+        ("impactor_initial_velocity", Parameter, Real, Some("m/s")),
+    ];
+    for (name, causality, ty, unit) in contract {
+        let v = VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("{name} missing"));
+        assert_eq!((v.causality, v.ty, v.unit), (causality, ty, unit), "{name}");
+    }
+    // value references are unique per type, every variable is described, every parameter and
+    // input has a start value
+    for (i, a) in VARIABLES.iter().enumerate() {
+        assert!(!a.description.is_empty(), "{}", a.name);
+        assert_eq!(a.start.is_some(), a.causality != Output, "{}", a.name);
+        for b in &VARIABLES[i + 1..] {
+            assert!(!(a.ty == b.ty && a.vr == b.vr), "{} and {} share a value reference", a.name, b.name);
+        }
+    }
+}
