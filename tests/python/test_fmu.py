@@ -1,0 +1,148 @@
+"""The packaged FMU (target/fmu/LaminatedGlass.fmu, written by fmu-build) in fmpy."""
+
+import math
+import os
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi2 import FMU2Slave
+from fmpy.validation import validate_fmu
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+FMU = os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), "fmu", "LaminatedGlass.fmu")
+H = 1e-5
+
+
+@pytest.fixture(scope="module")
+def md():
+    return read_model_description(FMU)
+
+
+@pytest.fixture(scope="module")
+def unzipdir():
+    return extract(FMU)
+
+
+def vrs(md):
+    return {v.name: v.valueReference for v in md.modelVariables}
+
+
+def slave(md, unzipdir, name="a"):
+    s = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+    s.instantiate()
+    return s
+
+
+def start(s, v, radius=1e-3, scene=None, mode=None):
+    s.setReal([v["de_radius"]], [radius])
+    if scene:
+        s.setString([v["scene"]], [scene])
+    if mode:
+        s.setInteger([v["input_mode"]], [mode])
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+
+
+def run(s, v, n, force=0.0):
+    out = []
+    for k in range(n):
+        s.setReal([v["impactor_force"]], [force])
+        s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+        out.append(tuple(s.getReal([v["deflection"], v["contact_force"]])))
+    return out
+
+
+def test_validate_fmu_finds_no_problems():
+    assert validate_fmu(FMU) == []
+
+
+@pytest.mark.parametrize(
+    "scene,mode",
+    [("three_point_bending", 3), ("three_point_bending", 1), ("laminated_beam", 3), ("laminated_beam", 2), ("cantilever", 1)],
+)
+def test_simulate_fmu_each_preset_and_input_mode(scene, mode):
+    inputs = np.array([(0.0, -100.0, -0.5e-3 * 0.0, -0.5), (1e-4, -100.0, -0.5e-4, -0.5)],
+                      dtype=[("time", np.float64), ("impactor_force", np.float64), ("impactor_position", np.float64), ("impactor_velocity", np.float64)])
+    r = simulate_fmu(FMU, start_values={"scene": scene, "input_mode": mode, "de_radius": 1e-3}, stop_time=1e-4,
+                     output_interval=H, input=inputs, output=["deflection", "contact_force", "energy_balance"])
+    assert len(r) > 5
+    assert np.all(np.isfinite(r["deflection"]))
+    assert np.any(r["deflection"] != 0.0)
+
+
+def test_two_interleaved_instances_give_the_same_results_as_one(md, unzipdir):
+    v = vrs(md)
+    one = slave(md, unzipdir, "one")
+    start(one, v)
+    ref = run(one, v, 5)
+    one.terminate()
+    one.freeInstance()
+    a, b = slave(md, unzipdir, "a"), slave(md, unzipdir, "b")
+    start(a, v)
+    start(b, v)
+    ra = []
+    for k in range(5):
+        for i, s in enumerate((a, b)):
+            s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+            if i == 0:
+                ra.append(tuple(s.getReal([v["deflection"], v["contact_force"]])))
+    assert ra == ref
+    for s in (a, b):
+        s.terminate()
+        s.freeInstance()
+
+
+def test_reset_and_rerun_and_state_round_trip_are_bit_identical(md, unzipdir):
+    v = vrs(md)
+    s = slave(md, unzipdir)
+    start(s, v)
+    first = run(s, v, 3)
+    s.terminate()
+    s.reset()
+    start(s, v)
+    assert run(s, v, 3) == first
+    state = s.getFMUstate()
+    on = []
+    for k in range(3, 6):
+        s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+        on.append(s.getReal([v["deflection"]])[0])
+    s.setFMUstate(state)
+    again = []
+    for k in range(3, 6):
+        s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+        again.append(s.getReal([v["deflection"]])[0])
+    assert on == again
+    s.freeFMUstate(state)
+    s.terminate()
+    s.freeInstance()
+
+
+def test_wrong_calls_are_errors_not_crashes(md, unzipdir):
+    v = vrs(md)
+    s = slave(md, unzipdir)
+    with pytest.raises(Exception):
+        s.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
+    with pytest.raises(Exception):
+        s.setReal([9999], [1.0])
+    start(s, v)
+    with pytest.raises(Exception):
+        s.setReal([v["impactor_force"]], [math.nan])
+    with pytest.raises(Exception):
+        s.doStep(currentCommunicationPoint=0.0, communicationStepSize=-H)
+    # still usable
+    s.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
+    assert math.isfinite(s.getReal([v["deflection"]])[0])
+    s.terminate()
+    s.freeInstance()
+
+
+def test_load_run_unload_twenty_times(md):
+    for k in range(20):
+        d = extract(FMU)
+        s = slave(md, d, f"l{k}")
+        start(s, vrs(md), radius=1e-3)
+        s.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
+        s.terminate()
+        s.freeInstance()
