@@ -14,7 +14,9 @@ use std::path::PathBuf;
 
 /// The packaged FMU, unpacked by `fmu-build --simulate` (which `tests/run.sh` runs first).
 fn unpacked() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
     target.join("fmu/unpacked")
 }
 
@@ -27,7 +29,13 @@ fn fmu() -> Fmu {
 const H: f64 = 1e-5;
 
 /// Runs an instance at r = 1 mm for `n` communication steps; returns the deflection history.
-fn run_fmu(inst: &importer::Instance, scene: &str, mode: i32, n: usize, input: impl Fn(f64) -> (f64, f64, f64)) -> Vec<(f64, f64)> {
+fn run_fmu(
+    inst: &importer::Instance,
+    scene: &str,
+    mode: i32,
+    n: usize,
+    input: impl Fn(f64) -> (f64, f64, f64),
+) -> Vec<(f64, f64)> {
     assert_eq!(inst.set_string("scene", scene), OK);
     assert_eq!(inst.set_integer("input_mode", mode), OK);
     assert_eq!(inst.set_real("de_radius", 1e-3), OK);
@@ -187,7 +195,6 @@ fn wrong_calls_give_errors_with_messages_and_leave_the_instance_usable() {
     assert!(!i.get_boolean("crack"));
     assert_eq!(i.get_real("crack_time"), -1.0);
     assert_eq!(i.terminated_status(), (OK, false));
-    let _ = DISCARD;
 }
 
 #[test]
@@ -213,4 +220,36 @@ fn load_run_unload_twenty_times() {
         drop(i);
         drop(fmu);
     }
+}
+
+#[test]
+fn divergence_is_a_discard_with_terminated_set() {
+    // time_step_safety = 1 with a stiff penalty puts the step above the stability limit (the
+    // stability test measures 0.55 of the limit at 0.5): the run must blow up, and the FMU
+    // must say so instead of returning non-finite outputs.
+    let fmu = fmu();
+    let i = fmu.instantiate("d", None).unwrap();
+    assert_eq!(i.set_string("scene", "cantilever"), OK);
+    assert_eq!(i.set_integer("input_mode", 1), OK);
+    assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.set_real("penalty_scale", 10.0), OK);
+    assert_eq!(i.set_real("time_step_safety", 1.0), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), OK);
+    assert_eq!(i.set_real("impactor_force", -147.0), OK);
+    let mut discarded = None;
+    for k in 0..400 {
+        let s = i.do_step(k as f64 * H, H);
+        if s == DISCARD {
+            discarded = Some(k);
+            break;
+        }
+        assert_eq!(s, OK);
+        assert!(i.get_real("deflection").is_finite());
+    }
+    let k = discarded.expect("the unstable run diverged");
+    assert!(i.messages().iter().any(|m| m.contains("diverged")));
+    assert_eq!(i.terminated_status(), (OK, true));
+    assert_eq!(i.last_successful_time(), (OK, k as f64 * H));
+    assert_eq!(i.do_step(k as f64 * H, H), ERROR, "no step after a discard");
 }

@@ -1,8 +1,8 @@
 //! modelDescription/modelDescription.xml is the one generated from the variable table, and the
 //! table honours the interface contract of ARCHITECTURE.md.
 
-use laminated_glass::fmi2::variables::{Causality, VarType, VARIABLES};
 use laminated_glass::fmi2::model_description_xml;
+use laminated_glass::fmi2::variables::{Causality, VarType, VARIABLES};
 
 #[test]
 fn committed_model_description_matches_the_variable_table() {

@@ -55,7 +55,10 @@ pub fn read_model_description(xml: &str) -> Result<(String, HashMap<String, (Kin
             Event::Start(e) | Event::Empty(e) => {
                 let name = String::from_utf8_lossy(e.name().as_ref()).to_string();
                 let attr = |key: &str| {
-                    e.attributes().flatten().find(|a| a.key.as_ref() == key.as_bytes()).map(|a| String::from_utf8_lossy(&a.value).to_string())
+                    e.attributes()
+                        .flatten()
+                        .find(|a| a.key.as_ref() == key.as_bytes())
+                        .map(|a| String::from_utf8_lossy(&a.value).to_string())
                 };
                 match name.as_str() {
                     "fmiModelDescription" => guid = attr("guid").unwrap_or_default(),
@@ -87,9 +90,21 @@ pub fn read_model_description(xml: &str) -> Result<(String, HashMap<String, (Kin
 /// Messages the FMU logged, per instance.
 pub struct Log(pub Mutex<Vec<(c_int, String, String)>>);
 
-unsafe extern "C" fn log_message(env: *mut c_void, _name: *const c_char, status: c_int, category: *const c_char, message: *const c_char) {
+unsafe extern "C" fn log_message(
+    env: *mut c_void,
+    _name: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
     let log = unsafe { &*(env as *const Log) };
-    let s = |p: *const c_char| if p.is_null() { String::new() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy().to_string() };
+    let s = |p: *const c_char| {
+        if p.is_null() {
+            String::new()
+        } else {
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().to_string()
+        }
+    };
     // the FMU passes a printf format with '%' doubled and no arguments
     log.0.lock().unwrap().push((status, s(category), s(message).replace("%%", "%")));
 }
@@ -97,7 +112,8 @@ unsafe extern "C" fn log_message(env: *mut c_void, _name: *const c_char, status:
 impl Fmu {
     /// Loads `library` with the variables of `model_description`.
     pub fn load(library: &Path, model_description: &Path) -> Result<Fmu, String> {
-        let xml = std::fs::read_to_string(model_description).map_err(|e| format!("{}: {e}", model_description.display()))?;
+        let xml =
+            std::fs::read_to_string(model_description).map_err(|e| format!("{}: {e}", model_description.display()))?;
         let (guid, variables) = read_model_description(&xml)?;
         let lib = unsafe { libloading::Library::new(library) }.map_err(|e| format!("{}: {e}", library.display()))?;
         Ok(Fmu { lib, guid, variables })
@@ -115,9 +131,22 @@ impl Fmu {
     /// Instantiates a co-simulation slave.
     pub fn instantiate(&self, name: &str, guid: Option<&str>) -> Result<Instance<'_>, Vec<String>> {
         let log = Box::new(Log(Mutex::new(vec![])));
-        let callbacks = Box::new(Callbacks { logger: Some(log_message), allocate: None, free: None, step_finished: None, env: &*log as *const Log as *mut c_void });
-        let f: unsafe extern "C" fn(*const c_char, c_int, *const c_char, *const c_char, *const Callbacks, c_int, c_int) -> *mut c_void =
-            self.sym("fmi2Instantiate");
+        let callbacks = Box::new(Callbacks {
+            logger: Some(log_message),
+            allocate: None,
+            free: None,
+            step_finished: None,
+            env: &*log as *const Log as *mut c_void,
+        });
+        let f: unsafe extern "C" fn(
+            *const c_char,
+            c_int,
+            *const c_char,
+            *const c_char,
+            *const Callbacks,
+            c_int,
+            c_int,
+        ) -> *mut c_void = self.sym("fmi2Instantiate");
         let n = CString::new(name).unwrap();
         let g = CString::new(guid.unwrap_or(&self.guid)).unwrap();
         let res = CString::new("file:///tmp/resources").unwrap();
@@ -148,7 +177,8 @@ impl Instance<'_> {
     }
 
     pub fn setup(&self, start: f64, stop: Option<f64>) -> Status {
-        let f: unsafe extern "C" fn(*mut c_void, c_int, f64, f64, c_int, f64) -> c_int = self.fmu.sym("fmi2SetupExperiment");
+        let f: unsafe extern "C" fn(*mut c_void, c_int, f64, f64, c_int, f64) -> c_int =
+            self.fmu.sym("fmi2SetupExperiment");
         unsafe { f(self.c, 0, 0.0, start, stop.is_some() as c_int, stop.unwrap_or(0.0)) }
     }
 
@@ -201,13 +231,15 @@ impl Instance<'_> {
     }
 
     pub fn set_integer(&self, name: &str, v: i32) -> Status {
-        let f: unsafe extern "C" fn(*mut c_void, *const u32, usize, *const c_int) -> c_int = self.fmu.sym("fmi2SetInteger");
+        let f: unsafe extern "C" fn(*mut c_void, *const u32, usize, *const c_int) -> c_int =
+            self.fmu.sym("fmi2SetInteger");
         let vr = self.fmu.vr(name).1;
         unsafe { f(self.c, &vr, 1, &v) }
     }
 
     pub fn get_integer(&self, name: &str) -> i32 {
-        let f: unsafe extern "C" fn(*mut c_void, *const u32, usize, *mut c_int) -> c_int = self.fmu.sym("fmi2GetInteger");
+        let f: unsafe extern "C" fn(*mut c_void, *const u32, usize, *mut c_int) -> c_int =
+            self.fmu.sym("fmi2GetInteger");
         let vr = self.fmu.vr(name).1;
         let mut v = -999;
         assert_eq!(unsafe { f(self.c, &vr, 1, &mut v) }, OK);
@@ -215,7 +247,8 @@ impl Instance<'_> {
     }
 
     pub fn get_boolean(&self, name: &str) -> bool {
-        let f: unsafe extern "C" fn(*mut c_void, *const u32, usize, *mut c_int) -> c_int = self.fmu.sym("fmi2GetBoolean");
+        let f: unsafe extern "C" fn(*mut c_void, *const u32, usize, *mut c_int) -> c_int =
+            self.fmu.sym("fmi2GetBoolean");
         let vr = self.fmu.vr(name).1;
         let mut v = -1;
         assert_eq!(unsafe { f(self.c, &vr, 1, &mut v) }, OK);
@@ -223,7 +256,8 @@ impl Instance<'_> {
     }
 
     pub fn set_string(&self, name: &str, v: &str) -> Status {
-        let f: unsafe extern "C" fn(*mut c_void, *const u32, usize, *const *const c_char) -> c_int = self.fmu.sym("fmi2SetString");
+        let f: unsafe extern "C" fn(*mut c_void, *const u32, usize, *const *const c_char) -> c_int =
+            self.fmu.sym("fmi2SetString");
         let vr = self.fmu.vr(name).1;
         let s = CString::new(v).unwrap();
         let p = s.as_ptr();

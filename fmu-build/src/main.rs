@@ -32,7 +32,8 @@ struct Args {
     step: f64,
 }
 
-const ALLOWED: [&str; 7] = ["libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "libgcc_s.so.1", "ld-linux-x86-64.so.2", "librt.so.1"];
+const ALLOWED: [&str; 7] =
+    ["libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "libgcc_s.so.1", "ld-linux-x86-64.so.2", "librt.so.1"];
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
@@ -115,7 +116,13 @@ fn simulate(fmu_path: &Path, stop: f64, h: f64) -> Result<(), String> {
     zip::ZipArchive::new(file).map_err(|e| e.to_string())?.extract(&dir).map_err(|e| e.to_string())?;
     let fmu = importer::Fmu::load(&dir.join("binaries/linux64/LaminatedGlass.so"), &dir.join("modelDescription.xml"))?;
     let inst = fmu.instantiate("default", None).map_err(|m| m.join("; "))?;
-    let check = |s: i32, what: &str| if s == importer::OK { Ok(()) } else { Err(format!("{what} returned {s}: {:?}", inst.messages())) };
+    let check = |s: i32, what: &str| {
+        if s == importer::OK {
+            Ok(())
+        } else {
+            Err(format!("{what} returned {s}: {:?}", inst.messages()))
+        }
+    };
     check(inst.setup(0.0, Some(stop)), "fmi2SetupExperiment")?;
     check(inst.enter_initialization(), "fmi2EnterInitializationMode")?;
     check(inst.exit_initialization(), "fmi2ExitInitializationMode")?;
@@ -161,7 +168,10 @@ fn run(args: &Args) -> Result<(), String> {
     }
     let committed = std::fs::read_to_string(&md_path).map_err(|e| format!("{}: {e}", md_path.display()))?;
     if committed != xml {
-        return Err(format!("{} differs from the variable table; rerun with --update-model-description", md_path.display()));
+        return Err(format!(
+            "{} differs from the variable table; rerun with --update-model-description",
+            md_path.display()
+        ));
     }
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(cargo)

@@ -27,11 +27,19 @@ const STATUS: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED;
 const FMU_STATE: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
 
 fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
-    p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned()).unwrap_or_else(|| "unknown panic".into())
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
 }
 
 /// Runs `f` on the instance behind `c` if its state is in `mask`.
-fn with_instance(c: fmi2Component, func: &str, mask: u32, f: impl FnOnce(&mut Instance) -> Result<fmi2Status, String>) -> fmi2Status {
+fn with_instance(
+    c: fmi2Component,
+    func: &str,
+    mask: u32,
+    f: impl FnOnce(&mut Instance) -> Result<fmi2Status, String>,
+) -> fmi2Status {
     if c.is_null() {
         return fmi2Status::fmi2Error;
     }
@@ -157,7 +165,12 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(c: fmi2Component, logging_on: fmi2Boolean, n: usize, categories: *const fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
     with_instance(c, "fmi2SetDebugLogging", ANY, |inst| {
         let cats = unsafe { slice(categories, n, "categories") }?;
         for &cat in cats {
@@ -220,7 +233,12 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     with_instance(c, "fmi2GetReal", GET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice_mut(value, n, "value")?) };
         inst.get_real(vr, value)?;
@@ -229,7 +247,12 @@ pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     with_instance(c, "fmi2GetInteger", GET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice_mut(value, n, "value")?) };
         inst.get_integer(vr, value)?;
@@ -238,7 +261,12 @@ pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueRe
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     with_instance(c, "fmi2GetBoolean", GET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice_mut(value, n, "value")?) };
         let mut b = vec![false; n];
@@ -251,7 +279,12 @@ pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueRe
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *mut fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
     with_instance(c, "fmi2GetString", GET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice_mut(value, n, "value")?) };
         let strings = inst.get_string(vr)?;
@@ -264,7 +297,12 @@ pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueRef
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
     with_instance(c, "fmi2SetReal", SET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice(value, n, "value")?) };
         inst.set_real(vr, value)?;
@@ -273,7 +311,12 @@ pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
     with_instance(c, "fmi2SetInteger", SET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice(value, n, "value")?) };
         inst.set_integer(vr, value)?;
@@ -282,7 +325,12 @@ pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueRe
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
     with_instance(c, "fmi2SetBoolean", SET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice(value, n, "value")?) };
         let b: Vec<bool> = value.iter().map(|&v| v != 0).collect();
@@ -292,7 +340,12 @@ pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueRe
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, n: usize, value: *const fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
     with_instance(c, "fmi2SetString", SET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice(value, n, "value")?) };
         let mut s = Vec::with_capacity(n);
@@ -357,17 +410,31 @@ fn unsupported(c: fmi2Component, func: &str, what: &str) -> fmi2Status {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, _s: fmi2FMUstate, _size: *mut usize) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    _s: fmi2FMUstate,
+    _size: *mut usize,
+) -> fmi2Status {
     unsupported(c, "fmi2SerializedFMUstateSize", "serializing the FMU state (canSerializeFMUstate = false)")
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, _s: fmi2FMUstate, _bytes: *mut fmi2Byte, _size: usize) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    _s: fmi2FMUstate,
+    _bytes: *mut fmi2Byte,
+    _size: usize,
+) -> fmi2Status {
     unsupported(c, "fmi2SerializeFMUstate", "serializing the FMU state (canSerializeFMUstate = false)")
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, _bytes: *const fmi2Byte, _size: usize, _s: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    _bytes: *const fmi2Byte,
+    _size: usize,
+    _s: *mut fmi2FMUstate,
+) -> fmi2Status {
     unsupported(c, "fmi2DeSerializeFMUstate", "deserializing an FMU state (canSerializeFMUstate = false)")
 }
 
@@ -385,17 +452,34 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize, _order: *const fmi2Integer, _value: *const fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _n: usize,
+    _order: *const fmi2Integer,
+    _value: *const fmi2Real,
+) -> fmi2Status {
     unsupported(c, "fmi2SetRealInputDerivatives", "input derivatives (canInterpolateInputs = false)")
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize, _order: *const fmi2Integer, _value: *mut fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _n: usize,
+    _order: *const fmi2Integer,
+    _value: *mut fmi2Real,
+) -> fmi2Status {
     unsupported(c, "fmi2GetRealOutputDerivatives", "output derivatives (maxOutputDerivativeOrder = 0)")
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(c: fmi2Component, t: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    t: fmi2Real,
+    h: fmi2Real,
+    _no_set_prior: fmi2Boolean,
+) -> fmi2Status {
     with_instance(c, "fmi2DoStep", DO_STEP, |inst| inst.do_step(t, h))
 }
 
@@ -424,12 +508,20 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, kind: fmi2StatusKin
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    _value: *mut fmi2Integer,
+) -> fmi2Status {
     unsupported(c, "fmi2GetIntegerStatus", "Integer status values")
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     with_instance(c, "fmi2GetBooleanStatus", STATUS, |inst| {
         if value.is_null() {
             return Err("value is a null pointer".into());
@@ -443,7 +535,10 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, kind: fmi2Status
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    _kind: fmi2StatusKind,
+    _value: *mut fmi2String,
+) -> fmi2Status {
     unsupported(c, "fmi2GetStringStatus", "String status values")
 }
-

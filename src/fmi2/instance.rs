@@ -177,10 +177,14 @@ impl Instance {
             other => return Err(format!("parameter coupling = '{other}' is not four_point or surface_center")),
         };
         if p.fracture {
-            return Err("parameter fracture = true: the cohesive fracture model is not available in this version".into());
+            return Err(
+                "parameter fracture = true: the cohesive fracture model is not available in this version".into()
+            );
         }
         if p.impactor_mass.is_some() || p.impactor_initial_velocity.is_some() {
-            let imp = scene.impactor.as_mut().ok_or_else(|| format!("impactor_mass / impactor_initial_velocity were set but scene '{}' has no impactor", p.scene))?;
+            let imp = scene.impactor.as_mut().ok_or_else(|| {
+                format!("impactor_mass / impactor_initial_velocity were set but scene '{}' has no impactor", p.scene)
+            })?;
             if let Some(m) = p.impactor_mass {
                 imp.mass = m;
             }
@@ -206,7 +210,11 @@ impl Instance {
             let scene = self.scene()?;
             let mut m = Model::new(&scene).map_err(|e| e.to_string())?;
             m.set_drive(self.drive()?).map_err(|e| e.to_string())?;
-            self.logger.log(fmi2Status::fmi2OK, "logEvents", &format!("built scene '{}': {:?}, dt = {:.6e} s", scene.name, m.counts, m.dt));
+            self.logger.log(
+                fmi2Status::fmi2OK,
+                "logEvents",
+                &format!("built scene '{}': {:?}, dt = {:.6e} s", scene.name, m.counts, m.dt),
+            );
             self.model = Some(Box::new(m));
             self.refresh_outputs();
         }
@@ -245,7 +253,10 @@ impl Instance {
         }
         let tol = 1e-9 * self.time.abs().max(h).max(1e-12);
         if !t.is_finite() || (t - self.time).abs() > tol {
-            return Err(format!("currentCommunicationPoint = {t:.16e} s does not match the instance's time {:.16e} s", self.time));
+            return Err(format!(
+                "currentCommunicationPoint = {t:.16e} s does not match the instance's time {:.16e} s",
+                self.time
+            ));
         }
         if let Some(stop) = self.stop_time {
             if t + h > stop + tol {
@@ -287,7 +298,9 @@ impl Instance {
     fn check_settable(&self, name: &str, causality: Causality) -> Res {
         let ok = match causality {
             Causality::Parameter => self.state & (state::INSTANTIATED | state::INITIALIZATION_MODE) != 0,
-            Causality::Input => self.state & (state::INSTANTIATED | state::INITIALIZATION_MODE | state::STEP_COMPLETE) != 0,
+            Causality::Input => {
+                self.state & (state::INSTANTIATED | state::INITIALIZATION_MODE | state::STEP_COMPLETE) != 0
+            }
             Causality::Output => false,
         };
         if ok {
@@ -369,7 +382,9 @@ impl Instance {
                 vr::PENALTY_SCALE => scene_value(|s| s.penalty_scale, self)?,
                 vr::TIME_STEP_SAFETY => scene_value(|s| s.time_step_safety, self)?,
                 vr::IMPACTOR_MASS => scene_value(|s| s.impactor.as_ref().map_or(0.0, |i| i.mass), self)?,
-                vr::IMPACTOR_INITIAL_VELOCITY => scene_value(|s| s.impactor.as_ref().map_or(0.0, |i| i.initial_velocity), self)?,
+                vr::IMPACTOR_INITIAL_VELOCITY => {
+                    scene_value(|s| s.impactor.as_ref().map_or(0.0, |i| i.initial_velocity), self)?
+                }
                 _ => unreachable!("checked above"),
             };
         }
