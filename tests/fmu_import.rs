@@ -28,6 +28,9 @@ fn fmu() -> Fmu {
 
 const H: f64 = 1e-5;
 
+/// Inputs (force, position, velocity) as a function of time.
+type InputFn = fn(f64) -> (f64, f64, f64);
+
 /// Runs an instance at r = 1 mm for `n` communication steps; returns the deflection history.
 fn run_fmu(
     inst: &importer::Instance,
@@ -74,7 +77,7 @@ fn run_model(scene: &str, drive: Drive, n: usize, input: impl Fn(f64) -> (f64, f
 #[test]
 fn presets_and_input_modes_match_the_rust_model_exactly() {
     let fmu = fmu();
-    let cases: [(&str, i32, Drive, fn(f64) -> (f64, f64, f64)); 4] = [
+    let cases: [(&str, i32, Drive, InputFn); 4] = [
         ("three_point_bending", 3, Drive::Free, |_| (0.0, 0.0, 0.0)),
         ("laminated_beam", 3, Drive::Free, |_| (-20.0, 0.0, 0.0)),
         ("cantilever", 1, Drive::Force, |t| (-147.0 * (t / 2e-3).min(1.0), 0.0, 0.0)),

@@ -36,15 +36,18 @@ struct Callbacks {
     env: *mut c_void,
 }
 
+/// Variables by name: base type and value reference.
+pub type Variables = HashMap<String, (Kind, u32)>;
+
 /// The parsed model description and the loaded binary.
 pub struct Fmu {
     lib: libloading::Library,
     pub guid: String,
-    pub variables: HashMap<String, (Kind, u32)>,
+    pub variables: Variables,
 }
 
 /// Reads `valueReference`s, types and the GUID from modelDescription.xml.
-pub fn read_model_description(xml: &str) -> Result<(String, HashMap<String, (Kind, u32)>), String> {
+pub fn read_model_description(xml: &str) -> Result<(String, Variables), String> {
     use quick_xml::events::Event;
     let mut reader = quick_xml::Reader::from_str(xml);
     let mut guid = String::new();
