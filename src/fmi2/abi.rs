@@ -45,8 +45,8 @@ fn with_instance(
     }
     // SAFETY: a non-null component is one we returned from fmi2Instantiate.
     let inst = unsafe { &mut *(c as *mut Instance) };
-    if inst.state & mask == 0 {
-        inst.logger.error(&format!("{func}: not allowed in state {}", super::instance::state::name(inst.state)));
+    if inst.run.state & mask == 0 {
+        inst.logger.error(&format!("{func}: not allowed in state {}", super::instance::state::name(inst.run.state)));
         return fmi2Status::fmi2Error;
     }
     match catch_unwind(AssertUnwindSafe(|| f(inst))) {
@@ -57,7 +57,7 @@ fn with_instance(
         }
         Err(p) => {
             let msg = panic_message(p.as_ref());
-            inst.state = FATAL;
+            inst.run.state = FATAL;
             inst.logger.log(fmi2Status::fmi2Fatal, "logStatusError", &format!("{func}: internal error: {msg}"));
             fmi2Status::fmi2Fatal
         }
@@ -202,7 +202,7 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     with_instance(c, "fmi2EnterInitializationMode", ENTER_INIT, |inst| {
-        inst.state = INITIALIZATION_MODE;
+        inst.run.state = INITIALIZATION_MODE;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -211,7 +211,7 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     with_instance(c, "fmi2ExitInitializationMode", EXIT_INIT, |inst| {
         inst.exit_initialization()?;
-        inst.state = STEP_COMPLETE;
+        inst.run.state = STEP_COMPLETE;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -219,7 +219,7 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     with_instance(c, "fmi2Terminate", TERMINATE, |inst| {
-        inst.state = TERMINATED;
+        inst.run.state = TERMINATED;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -363,7 +363,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, out: *mut fmi2FMUstat
         if out.is_null() {
             return Err("FMUstate is a null pointer".into());
         }
-        let snap = Box::new(inst.snapshot());
+        let snap = Box::new(inst.run.clone());
         // SAFETY: checked non-null. An existing state is overwritten in place.
         unsafe {
             if !(*out).is_null() {
@@ -383,7 +383,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> f
             return Err("FMUstate is a null pointer".into());
         }
         // SAFETY: a non-null state is one we returned from fmi2GetFMUstate.
-        inst.restore(unsafe { &*(s as *const Snapshot) });
+        inst.run = unsafe { &*(s as *const Snapshot) }.clone();
         Ok(fmi2Status::fmi2OK)
     })
 }

@@ -80,26 +80,9 @@ pub struct Outputs {
     pub impactor_displacement: f64,
 }
 
-/// What an FMU state snapshot holds (fmi2GetFMUstate): everything that evolves.
+/// Everything of an instance that evolves; an FMU state (fmi2GetFMUstate) is a deep copy of it.
 #[derive(Clone)]
 pub struct Snapshot {
-    state: u32,
-    params: Parameters,
-    inputs: Inputs,
-    start_time: f64,
-    stop_time: Option<f64>,
-    time: f64,
-    model: Option<Box<Model>>,
-    outputs: Outputs,
-    terminated: bool,
-}
-
-/// An FMU instance.
-pub struct Instance {
-    /// The importer's logger.
-    pub logger: Logger,
-    /// Directory of resources/, if the importer gave one.
-    pub resources: Option<PathBuf>,
     /// Current state (one of [`state`]).
     pub state: u32,
     params: Parameters,
@@ -110,18 +93,11 @@ pub struct Instance {
     model: Option<Box<Model>>,
     outputs: Outputs,
     terminated: bool,
-    /// Strings handed out by fmi2GetString, valid until the next call.
-    pub(crate) string_buffer: Vec<CString>,
 }
 
-type Res<T = ()> = Result<T, String>;
-
-impl Instance {
-    /// A fresh instance.
-    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Instance {
-        Instance {
-            logger,
-            resources,
+impl Snapshot {
+    fn new() -> Snapshot {
+        Snapshot {
             state: state::INSTANTIATED,
             params: Parameters::default(),
             inputs: Inputs::default(),
@@ -131,15 +107,33 @@ impl Instance {
             model: None,
             outputs: Outputs::default(),
             terminated: false,
-            string_buffer: vec![],
         }
+    }
+}
+
+/// An FMU instance.
+pub struct Instance {
+    /// The importer's logger.
+    pub logger: Logger,
+    /// Directory of resources/, if the importer gave one.
+    pub resources: Option<PathBuf>,
+    /// The evolving part.
+    pub run: Snapshot,
+    /// Strings handed out by fmi2GetString, valid until the next call.
+    pub(crate) string_buffer: Vec<CString>,
+}
+
+type Res<T = ()> = Result<T, String>;
+
+impl Instance {
+    /// A fresh instance.
+    pub fn new(logger: Logger, resources: Option<PathBuf>) -> Instance {
+        Instance { logger, resources, run: Snapshot::new(), string_buffer: vec![] }
     }
 
     /// Back to the just-instantiated state (fmi2Reset).
     pub fn reset(&mut self) {
-        let logger = self.logger.clone();
-        let resources = self.resources.take();
-        *self = Instance::new(logger, resources);
+        self.run = Snapshot::new();
     }
 
     /// fmi2SetupExperiment.
@@ -152,15 +146,15 @@ impl Instance {
                 return Err(format!("stopTime = {s:.16e} s must be finite and >= startTime = {start:.16e} s"));
             }
         }
-        self.start_time = start;
-        self.time = start;
-        self.stop_time = stop;
+        self.run.start_time = start;
+        self.run.time = start;
+        self.run.stop_time = stop;
         Ok(())
     }
 
     /// The scene the parameters describe.
     fn scene(&self) -> Res<Scene> {
-        let p = &self.params;
+        let p = &self.run.params;
         let mut scene = Scene::preset(&p.scene).map_err(|e| format!("parameter scene = '{}': {e}", p.scene))?;
         if let Some(r) = p.de_radius {
             scene.de_radius = r;
@@ -196,7 +190,7 @@ impl Instance {
     }
 
     fn drive(&self) -> Res<Drive> {
-        match self.params.input_mode {
+        match self.run.params.input_mode {
             1 => Ok(Drive::Force),
             2 => Ok(Drive::Motion),
             3 => Ok(Drive::Free),
@@ -206,7 +200,7 @@ impl Instance {
 
     /// Builds the model from the parameters if it is not built yet.
     fn model(&mut self) -> Res<&mut Model> {
-        if self.model.is_none() {
+        if self.run.model.is_none() {
             let scene = self.scene()?;
             let mut m = Model::new(&scene).map_err(|e| e.to_string())?;
             m.set_drive(self.drive()?).map_err(|e| e.to_string())?;
@@ -215,18 +209,18 @@ impl Instance {
                 "logEvents",
                 &format!("built scene '{}': {:?}, dt = {:.6e} s", scene.name, m.counts, m.dt),
             );
-            self.model = Some(Box::new(m));
+            self.run.model = Some(Box::new(m));
             self.refresh_outputs();
         }
-        Ok(self.model.as_mut().unwrap())
+        Ok(self.run.model.as_mut().unwrap())
     }
 
     fn refresh_outputs(&mut self) {
-        let Some(m) = self.model.as_mut() else { return };
+        let Some(m) = self.run.model.as_mut() else { return };
         let (kinetic, _) = m.kinetic_energy_half_step();
         let elastic = m.compute_forces::<true>().total();
         let stress = m.probe_stress().unwrap_or_default();
-        self.outputs = Outputs {
+        self.run.outputs = Outputs {
             contact_force: m.contact_force(),
             deflection: m.deflection(),
             von_mises: von_mises(&stress),
@@ -251,29 +245,29 @@ impl Instance {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!("communicationStepSize = {h:.16e} s must be finite and > 0"));
         }
-        let tol = 1e-9 * self.time.abs().max(h).max(1e-12);
-        if !t.is_finite() || (t - self.time).abs() > tol {
+        let tol = 1e-9 * self.run.time.abs().max(h).max(1e-12);
+        if !t.is_finite() || (t - self.run.time).abs() > tol {
             return Err(format!(
                 "currentCommunicationPoint = {t:.16e} s does not match the instance's time {:.16e} s",
-                self.time
+                self.run.time
             ));
         }
-        if let Some(stop) = self.stop_time {
+        if let Some(stop) = self.run.stop_time {
             if t + h > stop + tol {
                 return Err(format!("the step to {:.16e} s passes stopTime = {stop:.16e} s", t + h));
             }
         }
-        let inputs = self.inputs;
+        let inputs = self.run.inputs;
         let model = self.model()?;
         match model.advance(h, &inputs) {
             Ok(()) => {
-                self.time = t + h;
+                self.run.time = t + h;
                 self.refresh_outputs();
                 Ok(fmi2Status::fmi2OK)
             }
             Err(DriveError::Diverged { time }) => {
-                self.terminated = true;
-                self.state = state::STEP_FAILED;
+                self.run.terminated = true;
+                self.run.state = state::STEP_FAILED;
                 self.logger.log(
                     fmi2Status::fmi2Discard,
                     "logStatusError",
@@ -287,19 +281,19 @@ impl Instance {
 
     /// Time of the last completed communication point, s.
     pub fn time(&self) -> f64 {
-        self.time
+        self.run.time
     }
 
     /// Whether the simulation cannot go on (fmi2Terminated status).
     pub fn terminated(&self) -> bool {
-        self.terminated
+        self.run.terminated
     }
 
     fn check_settable(&self, name: &str, causality: Causality) -> Res {
         let ok = match causality {
-            Causality::Parameter => self.state & (state::INSTANTIATED | state::INITIALIZATION_MODE) != 0,
+            Causality::Parameter => self.run.state & (state::INSTANTIATED | state::INITIALIZATION_MODE) != 0,
             Causality::Input => {
-                self.state & (state::INSTANTIATED | state::INITIALIZATION_MODE | state::STEP_COMPLETE) != 0
+                self.run.state & (state::INSTANTIATED | state::INITIALIZATION_MODE | state::STEP_COMPLETE) != 0
             }
             Causality::Output => false,
         };
@@ -308,7 +302,7 @@ impl Instance {
         } else if causality == Causality::Output {
             Err(format!("variable {name} is an output and cannot be set"))
         } else {
-            Err(format!("variable {name} ({causality:?}) cannot be set in state {}", state::name(self.state)))
+            Err(format!("variable {name} ({causality:?}) cannot be set in state {}", state::name(self.run.state)))
         }
     }
 
@@ -334,19 +328,19 @@ impl Instance {
         }
         for (&r, &v) in vrs.iter().zip(values) {
             match r {
-                vr::IMPACTOR_FORCE => self.inputs.force = v,
-                vr::IMPACTOR_POSITION => self.inputs.position = v,
-                vr::IMPACTOR_VELOCITY => self.inputs.velocity = v,
+                vr::IMPACTOR_FORCE => self.run.inputs.force = v,
+                vr::IMPACTOR_POSITION => self.run.inputs.position = v,
+                vr::IMPACTOR_VELOCITY => self.run.inputs.velocity = v,
                 _ => {
                     match r {
-                        vr::DE_RADIUS => self.params.de_radius = Some(v),
-                        vr::PENALTY_SCALE => self.params.penalty_scale = Some(v),
-                        vr::IMPACTOR_MASS => self.params.impactor_mass = Some(v),
-                        vr::IMPACTOR_INITIAL_VELOCITY => self.params.impactor_initial_velocity = Some(v),
-                        vr::TIME_STEP_SAFETY => self.params.time_step_safety = Some(v),
+                        vr::DE_RADIUS => self.run.params.de_radius = Some(v),
+                        vr::PENALTY_SCALE => self.run.params.penalty_scale = Some(v),
+                        vr::IMPACTOR_MASS => self.run.params.impactor_mass = Some(v),
+                        vr::IMPACTOR_INITIAL_VELOCITY => self.run.params.impactor_initial_velocity = Some(v),
+                        vr::TIME_STEP_SAFETY => self.run.params.time_step_safety = Some(v),
                         _ => unreachable!("checked above"),
                     }
-                    self.model = None;
+                    self.run.model = None;
                 }
             }
         }
@@ -361,12 +355,12 @@ impl Instance {
             if needs_model {
                 self.model()?;
             }
-            let o = &self.outputs;
+            let o = &self.run.outputs;
             let scene_value = |f: fn(&Scene) -> f64, s: &Instance| s.scene().map(|sc| f(&sc));
             *v = match r {
-                vr::IMPACTOR_FORCE => self.inputs.force,
-                vr::IMPACTOR_POSITION => self.inputs.position,
-                vr::IMPACTOR_VELOCITY => self.inputs.velocity,
+                vr::IMPACTOR_FORCE => self.run.inputs.force,
+                vr::IMPACTOR_POSITION => self.run.inputs.position,
+                vr::IMPACTOR_VELOCITY => self.run.inputs.velocity,
                 vr::CONTACT_FORCE => o.contact_force,
                 vr::DEFLECTION => o.deflection,
                 vr::CRACK_TIME => -1.0,
@@ -401,8 +395,8 @@ impl Instance {
             }
         }
         for (_, &v) in vrs.iter().zip(values) {
-            self.params.input_mode = v;
-            self.model = None;
+            self.run.params.input_mode = v;
+            self.run.model = None;
         }
         Ok(())
     }
@@ -412,7 +406,7 @@ impl Instance {
         for (&r, v) in vrs.iter().zip(values.iter_mut()) {
             Self::variable(VarType::Integer, r)?;
             *v = match r {
-                vr::INPUT_MODE => self.params.input_mode,
+                vr::INPUT_MODE => self.run.params.input_mode,
                 // elastic bonds only: none breaks
                 _ => 0,
             };
@@ -437,7 +431,7 @@ impl Instance {
         for (&r, v) in vrs.iter().zip(values.iter_mut()) {
             Self::variable(VarType::Boolean, r)?;
             *v = match r {
-                vr::FRACTURE => self.params.fracture,
+                vr::FRACTURE => self.run.params.fracture,
                 _ => false,
             };
         }
@@ -458,10 +452,10 @@ impl Instance {
         }
         for (&r, v) in vrs.iter().zip(values) {
             match r {
-                vr::SCENE => self.params.scene = v.clone(),
-                _ => self.params.coupling = v.clone(),
+                vr::SCENE => self.run.params.scene = v.clone(),
+                _ => self.run.params.coupling = v.clone(),
             }
-            self.model = None;
+            self.run.model = None;
         }
         Ok(())
     }
@@ -471,36 +465,8 @@ impl Instance {
         vrs.iter()
             .map(|&r| {
                 Self::variable(VarType::String, r)?;
-                Ok(if r == vr::SCENE { self.params.scene.clone() } else { self.params.coupling.clone() })
+                Ok(if r == vr::SCENE { self.run.params.scene.clone() } else { self.run.params.coupling.clone() })
             })
             .collect()
-    }
-
-    /// A deep copy of everything that evolves (fmi2GetFMUstate).
-    pub fn snapshot(&self) -> Snapshot {
-        Snapshot {
-            state: self.state,
-            params: self.params.clone(),
-            inputs: self.inputs,
-            start_time: self.start_time,
-            stop_time: self.stop_time,
-            time: self.time,
-            model: self.model.clone(),
-            outputs: self.outputs,
-            terminated: self.terminated,
-        }
-    }
-
-    /// Restores a snapshot (fmi2SetFMUstate).
-    pub fn restore(&mut self, s: &Snapshot) {
-        self.state = s.state;
-        self.params = s.params.clone();
-        self.inputs = s.inputs;
-        self.start_time = s.start_time;
-        self.stop_time = s.stop_time;
-        self.time = s.time;
-        self.model = s.model.clone();
-        self.outputs = s.outputs;
-        self.terminated = s.terminated;
     }
 }
