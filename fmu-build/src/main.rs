@@ -24,8 +24,9 @@ struct Args {
     /// After packaging, run the default experiment through the packaged FMU.
     #[arg(long)]
     simulate: bool,
-    /// Stop time of the simulation, s (default: the DefaultExperiment's).
-    #[arg(long, default_value_t = 0.005)]
+    /// Stop time of the simulation, s (default 1 ms: the impact and the rebound; the
+    /// DefaultExperiment runs 5 ms).
+    #[arg(long, default_value_t = 0.001)]
     stop_time: f64,
     /// Communication step, s.
     #[arg(long, default_value_t = 1e-5)]
