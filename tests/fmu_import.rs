@@ -256,3 +256,36 @@ fn divergence_is_a_discard_with_terminated_set() {
     assert_eq!(i.last_successful_time(), (OK, k as f64 * H));
     assert_eq!(i.do_step(k as f64 * H, H), ERROR, "no step after a discard");
 }
+
+#[test]
+fn serialized_state_restores_bit_for_bit_in_another_instance() {
+    let fmu = fmu();
+    let a = fmu.instantiate("src", None).unwrap();
+    run_fmu(&a, "three_point_bending", 3, 3, |_| (0.0, 0.0, 0.0));
+    let (s, state) = a.get_state();
+    assert_eq!(s, OK);
+    let bytes = a.serialize_state(state).unwrap();
+    assert_eq!(a.free_state(state), OK);
+    let on = |i: &importer::Instance| {
+        (3..6)
+            .map(|k| {
+                assert_eq!(i.do_step(k as f64 * H, H), OK, "{:?}", i.messages());
+                (i.get_real("deflection"), i.get_real("contact_force"), i.get_real("energy_balance"))
+            })
+            .collect::<Vec<_>>()
+    };
+    let expected = on(&a);
+    // a fresh instance, restored from the bytes only
+    let b = fmu.instantiate("dst", None).unwrap();
+    let (s, restored) = b.deserialize_state(&bytes);
+    assert_eq!(s, OK, "{:?}", b.messages());
+    assert_eq!(b.set_state(restored), OK);
+    assert_eq!(on(&b), expected);
+    assert_eq!(b.free_state(restored), OK);
+    // corrupt or foreign bytes are refused with a message
+    assert_eq!(b.deserialize_state(b"not a state at all").0, ERROR);
+    assert!(b.messages().last().unwrap().contains("not a serialized LaminatedGlass FMU state"));
+    let mut truncated = bytes.clone();
+    truncated.truncate(bytes.len() / 2);
+    assert_eq!(b.deserialize_state(&truncated).0, ERROR);
+}

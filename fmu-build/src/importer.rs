@@ -284,6 +284,34 @@ impl Instance<'_> {
         unsafe { f(self.c, &mut s) }
     }
 
+    /// fmi2SerializedFMUstateSize + fmi2SerializeFMUstate.
+    pub fn serialize_state(&self, s: *mut c_void) -> Result<Vec<u8>, Status> {
+        let size_of: unsafe extern "C" fn(*mut c_void, *mut c_void, *mut usize) -> c_int =
+            self.fmu.sym("fmi2SerializedFMUstateSize");
+        let ser: unsafe extern "C" fn(*mut c_void, *mut c_void, *mut c_char, usize) -> c_int =
+            self.fmu.sym("fmi2SerializeFMUstate");
+        let mut n = 0usize;
+        let st = unsafe { size_of(self.c, s, &mut n) };
+        if st != OK {
+            return Err(st);
+        }
+        let mut buf = vec![0u8; n];
+        let st = unsafe { ser(self.c, s, buf.as_mut_ptr() as *mut c_char, n) };
+        if st != OK {
+            return Err(st);
+        }
+        Ok(buf)
+    }
+
+    /// fmi2DeSerializeFMUstate into a new state.
+    pub fn deserialize_state(&self, bytes: &[u8]) -> (Status, *mut c_void) {
+        let de: unsafe extern "C" fn(*mut c_void, *const c_char, usize, *mut *mut c_void) -> c_int =
+            self.fmu.sym("fmi2DeSerializeFMUstate");
+        let mut s = std::ptr::null_mut();
+        let st = unsafe { de(self.c, bytes.as_ptr() as *const c_char, bytes.len(), &mut s) };
+        (st, s)
+    }
+
     pub fn last_successful_time(&self) -> (Status, f64) {
         let f: unsafe extern "C" fn(*mut c_void, c_int, *mut f64) -> c_int = self.fmu.sym("fmi2GetRealStatus");
         let mut v = f64::NAN;

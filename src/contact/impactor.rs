@@ -4,7 +4,7 @@
 use crate::Vec3;
 
 /// A rigid block impactor in y.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct RigidImpactor {
     /// Mass, kg.
     pub mass: f64,

@@ -4,7 +4,7 @@
 use crate::Vec3;
 
 /// Contact pairs, each a lower and an upper node.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct SupportContacts {
     /// Node below the interface (support top for a support underneath, beam top for one above).
     pub lower: Vec<u32>,

@@ -7,7 +7,7 @@
 use crate::{Mat3, Vec3};
 
 /// All four-point links.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct FourPointLinks {
     /// DE index.
     pub de: Vec<u32>,

@@ -9,7 +9,7 @@
 use crate::{Mat3, Vec3};
 
 /// All surface-centre links.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct SurfaceCenterLinks {
     /// DE index.
     pub de: Vec<u32>,

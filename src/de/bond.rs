@@ -16,7 +16,7 @@
 use crate::{Mat3, Vec3};
 
 /// All bonds of a lattice, struct-of-arrays.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Bonds {
     /// First DE.
     pub i: Vec<u32>,

@@ -31,7 +31,7 @@ use nalgebra::{SMatrix, SVector};
 
 /// Everything the kernel needs about one shape and material of element; shared by all elements
 /// of that kind.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct ElementType {
     /// Edge lengths (x, y, z), m.
     pub size: [f64; 3],
@@ -145,7 +145,7 @@ impl ElementType {
 }
 
 /// All hexahedra of a model: connectivity and the element kinds.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct HexForces {
     /// Element kinds.
     pub types: Vec<ElementType>,

@@ -409,33 +409,70 @@ fn unsupported(c: fmi2Component, func: &str, what: &str) -> fmi2Status {
     with_instance(c, func, ANY | FATAL, |_| Err(format!("{what} is not supported by this FMU")))
 }
 
+/// The snapshot behind a state pointer.
+unsafe fn snapshot<'a>(s: fmi2FMUstate) -> Result<&'a Snapshot, String> {
+    if s.is_null() {
+        return Err("FMUstate is a null pointer".into());
+    }
+    // SAFETY: a non-null state is one we returned from fmi2GetFMUstate / fmi2DeSerializeFMUstate.
+    Ok(unsafe { &*(s as *const Snapshot) })
+}
+
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-    c: fmi2Component,
-    _s: fmi2FMUstate,
-    _size: *mut usize,
-) -> fmi2Status {
-    unsupported(c, "fmi2SerializedFMUstateSize", "serializing the FMU state (canSerializeFMUstate = false)")
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+    with_instance(c, "fmi2SerializedFMUstateSize", FMU_STATE, |_| {
+        if size.is_null() {
+            return Err("size is a null pointer".into());
+        }
+        let n = unsafe { snapshot(s) }?.to_bytes()?.len();
+        unsafe { *size = n };
+        Ok(fmi2Status::fmi2OK)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(
     c: fmi2Component,
-    _s: fmi2FMUstate,
-    _bytes: *mut fmi2Byte,
-    _size: usize,
+    s: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
 ) -> fmi2Status {
-    unsupported(c, "fmi2SerializeFMUstate", "serializing the FMU state (canSerializeFMUstate = false)")
+    with_instance(c, "fmi2SerializeFMUstate", FMU_STATE, |_| {
+        let data = unsafe { snapshot(s) }?.to_bytes()?;
+        if data.len() > size {
+            return Err(format!(
+                "the buffer holds {size} bytes, the state needs {} (fmi2SerializedFMUstateSize)",
+                data.len()
+            ));
+        }
+        let out = unsafe { slice_mut(bytes as *mut u8, data.len(), "serializedState") }?;
+        out.copy_from_slice(&data);
+        Ok(fmi2Status::fmi2OK)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     c: fmi2Component,
-    _bytes: *const fmi2Byte,
-    _size: usize,
-    _s: *mut fmi2FMUstate,
+    bytes: *const fmi2Byte,
+    size: usize,
+    s: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    unsupported(c, "fmi2DeSerializeFMUstate", "deserializing an FMU state (canSerializeFMUstate = false)")
+    with_instance(c, "fmi2DeSerializeFMUstate", FMU_STATE, |_| {
+        if s.is_null() {
+            return Err("FMUstate is a null pointer".into());
+        }
+        let data = unsafe { slice(bytes as *const u8, size, "serializedState") }?;
+        let snap = Box::new(Snapshot::from_bytes(data)?);
+        unsafe {
+            if !(*s).is_null() {
+                *((*s) as *mut Snapshot) = *snap;
+            } else {
+                *s = Box::into_raw(snap) as fmi2FMUstate;
+            }
+        }
+        Ok(fmi2Status::fmi2OK)
+    })
 }
 
 #[no_mangle]

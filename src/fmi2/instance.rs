@@ -36,7 +36,7 @@ pub mod state {
 }
 
 /// Parameters as set by the importer (None: the scene's value).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Parameters {
     pub scene: String,
     pub coupling: String,
@@ -66,7 +66,7 @@ impl Default for Parameters {
 }
 
 /// Output values at the current communication point.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Outputs {
     pub contact_force: f64,
     pub deflection: f64,
@@ -81,7 +81,7 @@ pub struct Outputs {
 }
 
 /// Everything of an instance that evolves; an FMU state (fmi2GetFMUstate) is a deep copy of it.
-#[derive(Clone)]
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
 pub struct Snapshot {
     /// Current state (one of [`state`]).
     pub state: u32,
@@ -95,7 +95,41 @@ pub struct Snapshot {
     terminated: bool,
 }
 
+/// First bytes of a serialized FMU state: magic and format version.
+const STATE_MAGIC: &[u8; 8] = b"LGFMUST\0";
+const STATE_VERSION: u32 = 1;
+
 impl Snapshot {
+    /// The serialized form (fmi2SerializeFMUstate): magic, format version (u32 LE), the crate
+    /// version string, then the state in bincode. It holds values only, no pointers.
+    pub fn to_bytes(&self) -> Result<Vec<u8>, String> {
+        let mut out = STATE_MAGIC.to_vec();
+        out.extend_from_slice(&STATE_VERSION.to_le_bytes());
+        let body = bincode::serialize(&(env!("CARGO_PKG_VERSION"), self)).map_err(|e| e.to_string())?;
+        out.extend_from_slice(&body);
+        Ok(out)
+    }
+
+    /// Parses [`Snapshot::to_bytes`]; refuses other formats and versions.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot, String> {
+        if bytes.len() < 12 || &bytes[..8] != STATE_MAGIC {
+            return Err("the bytes are not a serialized LaminatedGlass FMU state".into());
+        }
+        let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
+        if version != STATE_VERSION {
+            return Err(format!("serialized FMU state format {version} is not this binary's {STATE_VERSION}"));
+        }
+        let (crate_version, snap): (String, Snapshot) =
+            bincode::deserialize(&bytes[12..]).map_err(|e| format!("corrupt FMU state: {e}"))?;
+        if crate_version != env!("CARGO_PKG_VERSION") {
+            return Err(format!(
+                "FMU state written by laminated-glass {crate_version}, this is {}",
+                env!("CARGO_PKG_VERSION")
+            ));
+        }
+        Ok(snap)
+    }
+
     fn new() -> Snapshot {
         Snapshot {
             state: state::INSTANTIATED,

@@ -20,7 +20,7 @@ use crate::Vec3;
 pub use grid::Grid;
 
 /// A material point read as a weighted sum of FE nodes or of points attached to DEs.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct PointProbe {
     /// FE nodes and their (trilinear) weights.
     pub nodes: Vec<(u32, f64)>,
@@ -31,7 +31,7 @@ pub struct PointProbe {
 }
 
 /// The cell a stress probe reads.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum CellRef {
     /// FE element index.
     Fe(u32),
@@ -40,7 +40,7 @@ pub enum CellRef {
 }
 
 /// Element counts of a discretisation.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Counts {
     /// Discrete elements.
     pub de: usize,

@@ -11,7 +11,7 @@
 use thiserror::Error;
 
 /// The input mode of a run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Drive {
     /// The scene's own loading.
     #[default]
@@ -25,7 +25,7 @@ pub enum Drive {
 }
 
 /// Input values, held constant over a communication step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Inputs {
     /// y-force, N (force: on the patch; free: on the impactor).
     pub force: f64,

@@ -3,7 +3,7 @@
 //! balance E_kin + E_pot - W_ext + D, which stays at its initial value in a correct run.
 
 /// Stored elastic energy by effect, J.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Potential {
     /// Strain energy of the hexahedra (glass, interlayer, supports).
     pub fe: f64,
@@ -23,7 +23,7 @@ impl Potential {
 }
 
 /// Energies of a run, J.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Energy {
     /// Time of the last evaluation, s.
     pub time: f64,

@@ -28,7 +28,7 @@ use nalgebra::UnitQuaternion;
 pub use time_step::StableStep;
 
 /// The complete state of a run.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Model {
     /// The scene it was built from.
     pub scene: Scene,
@@ -119,7 +119,7 @@ pub struct Model {
 }
 
 /// Where step time goes: wall time per stage, summed over the steps taken, s.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StageTimes {
     /// Hexahedra internal forces.
     pub fe: f64,

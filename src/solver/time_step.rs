@@ -21,7 +21,7 @@ use super::Model;
 use crate::Vec3;
 
 /// The terms of Eq. (22), s.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StableStep {
     /// Eq. (25), hexahedra.
     pub fe: f64,

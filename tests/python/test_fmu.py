@@ -146,3 +146,28 @@ def test_load_run_unload_twenty_times(md):
         s.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
         s.terminate()
         s.freeInstance()
+
+
+def test_serialized_state_continues_bit_for_bit_in_a_fresh_process(md, unzipdir, tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    v = vrs(md)
+    s = slave(md, unzipdir)
+    start(s, v)
+    run(s, v, 3)
+    state = s.getFMUstate()
+    data = s.serializeFMUstate(state)
+    s.freeFMUstate(state)
+    (tmp_path / "state.bin").write_bytes(bytes(data))
+    here = []
+    for k in range(3, 6):
+        s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+        here.append([x.hex() for x in s.getReal([v["deflection"], v["contact_force"]])])
+    s.terminate()
+    s.freeInstance()
+    out = tmp_path / "out.json"
+    helper = os.path.join(os.path.dirname(os.path.abspath(__file__)), "restore_state.py")
+    subprocess.run([sys.executable, helper, FMU, str(tmp_path / "state.bin"), "3", "6", str(out)], check=True)
+    assert json.loads(out.read_text()) == here
