@@ -178,6 +178,10 @@ fn wrong_calls_give_errors_with_messages_and_leave_the_instance_usable() {
     assert_eq!(i.set_real("de_radius", -1.0), ERROR);
     assert_eq!(i.set_real("de_radius", 1e-3), OK);
     assert_eq!(i.set_string("coupling", "glue"), ERROR);
+    // '%' in a message reaches the importer escaped for printf, and reads back as itself
+    assert_eq!(i.set_string("coupling", "100%"), ERROR);
+    assert!(i.messages().last().unwrap().contains("coupling = '100%'"), "{:?}", i.messages());
+    assert!(i.messages().iter().all(|m| !m.starts_with("UNESCAPED")));
     assert_eq!(i.set_string("scene", "no_such_scene"), ERROR);
     assert_eq!(i.setup(0.0, Some(3.0 * H)), OK);
     assert_eq!(i.enter_initialization(), OK);
@@ -288,4 +292,42 @@ fn serialized_state_restores_bit_for_bit_in_another_instance() {
     let mut truncated = bytes.clone();
     truncated.truncate(bytes.len() / 2);
     assert_eq!(b.deserialize_state(&truncated).0, ERROR);
+}
+
+#[test]
+fn scene_files_absolute_and_relative_to_resources() {
+    let fmu = fmu();
+    // the packaged presets, by relative path, run exactly like the built-in ones
+    let by_name = {
+        let i = fmu.instantiate("n", None).unwrap();
+        run_fmu(&i, "cantilever", 1, 3, |_| (-147.0, 0.0, 0.0))
+    };
+    let by_file = {
+        let i = fmu.instantiate("f", None).unwrap();
+        run_fmu(&i, "cantilever.toml", 1, 3, |_| (-147.0, 0.0, 0.0))
+    };
+    assert_eq!(by_name, by_file);
+    // a scene of other dimensions, by absolute path, matches the Rust model of the same file
+    let mut s = Scene::cantilever(4e-3);
+    s.name = "long cantilever".into();
+    s.length = 160e-3;
+    s.force_patch.as_mut().unwrap().x = 158e-3;
+    s.probe = [160e-3, 12e-3, 10e-3];
+    let path = std::env::temp_dir().join(format!("lg-long-{}.toml", std::process::id()));
+    std::fs::write(&path, s.to_toml()).unwrap();
+    let i = fmu.instantiate("abs", None).unwrap();
+    let a = run_fmu(&i, path.to_str().unwrap(), 1, 3, |_| (-147.0, 0.0, 0.0));
+    s.de_radius = 1e-3;
+    let mut m = Model::new(&s).unwrap();
+    m.set_drive(Drive::Force).unwrap();
+    let mut b = vec![];
+    for _ in 0..3 {
+        m.advance(H, &Inputs { force: -147.0, ..Default::default() }).unwrap();
+        m.compute_forces::<false>();
+        b.push((m.deflection(), m.contact_force()));
+    }
+    assert_eq!(a, b);
+    let bad = fmu.instantiate("bad", None).unwrap();
+    assert_eq!(bad.set_string("scene", "missing.toml"), ERROR);
+    assert!(bad.messages().last().unwrap().contains("missing.toml"));
 }

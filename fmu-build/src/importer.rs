@@ -42,6 +42,8 @@ pub type Variables = HashMap<String, (Kind, u32)>;
 /// The parsed model description and the loaded binary.
 pub struct Fmu {
     lib: libloading::Library,
+    /// resources/ next to modelDescription.xml, passed as fmuResourceLocation.
+    pub resources: std::path::PathBuf,
     pub guid: String,
     pub variables: Variables,
 }
@@ -109,7 +111,15 @@ unsafe extern "C" fn log_message(
         }
     };
     // the FMU passes a printf format with '%' doubled and no arguments
-    log.0.lock().unwrap().push((status, s(category), s(message).replace("%%", "%")));
+    // the FMU passes a printf format with '%' doubled and no arguments; a lone '%' would be a
+    // conversion without an argument
+    let raw = s(message);
+    let lone = raw.replace("%%", "").contains('%');
+    log.0.lock().unwrap().push((
+        status,
+        s(category),
+        if lone { format!("UNESCAPED: {raw}") } else { raw.replace("%%", "%") },
+    ));
 }
 
 impl Fmu {
@@ -119,7 +129,8 @@ impl Fmu {
             std::fs::read_to_string(model_description).map_err(|e| format!("{}: {e}", model_description.display()))?;
         let (guid, variables) = read_model_description(&xml)?;
         let lib = unsafe { libloading::Library::new(library) }.map_err(|e| format!("{}: {e}", library.display()))?;
-        Ok(Fmu { lib, guid, variables })
+        let resources = model_description.parent().unwrap_or(Path::new(".")).join("resources");
+        Ok(Fmu { lib, resources, guid, variables })
     }
 
     fn sym<T: Copy>(&self, name: &str) -> T {
@@ -152,7 +163,7 @@ impl Fmu {
         ) -> *mut c_void = self.sym("fmi2Instantiate");
         let n = CString::new(name).unwrap();
         let g = CString::new(guid.unwrap_or(&self.guid)).unwrap();
-        let res = CString::new("file:///tmp/resources").unwrap();
+        let res = CString::new(format!("file://{}", self.resources.display())).unwrap();
         let c = unsafe { f(n.as_ptr(), 1, g.as_ptr(), res.as_ptr(), &*callbacks, 0, 0) };
         if c.is_null() {
             return Err(log.0.lock().unwrap().iter().map(|m| m.2.clone()).collect());

@@ -101,10 +101,10 @@ fn package(so: &Path, xml: &str, out: &Path) -> Result<(), String> {
     };
     add("modelDescription.xml", xml.as_bytes())?;
     add("binaries/linux64/LaminatedGlass.so", &std::fs::read(so).map_err(|e| e.to_string())?)?;
-    add(
-        "resources/README.txt",
-        b"Scene presets built into the binary: three_point_bending, laminated_beam, cantilever (parameter `scene`).\n",
-    )?;
+    for name in ["three_point_bending", "laminated_beam", "cantilever"] {
+        let scene = laminated_glass::scene::Scene::preset(name).map_err(|e| e.to_string())?;
+        add(&format!("resources/{name}.toml"), scene.to_toml().as_bytes())?;
+    }
     add("documentation/index.html", documentation().as_bytes())?;
     zip.finish().map_err(|e| e.to_string())?;
     Ok(())

@@ -579,3 +579,18 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 ) -> fmi2Status {
     unsupported(c, "fmi2GetStringStatus", "String status values")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::resource_dir;
+    use std::path::PathBuf;
+
+    #[test]
+    fn resource_locations_in_all_three_forms() {
+        let want = Some(PathBuf::from("/tmp/fmu dir/resources"));
+        assert_eq!(resource_dir("file:///tmp/fmu%20dir/resources"), want);
+        assert_eq!(resource_dir("file:/tmp/fmu%20dir/resources"), want);
+        assert_eq!(resource_dir("file://localhost/tmp/fmu%20dir/resources"), want);
+        assert_eq!(resource_dir("http://example.org/resources"), None);
+    }
+}

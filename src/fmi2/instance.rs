@@ -189,7 +189,8 @@ impl Instance {
     /// The scene the parameters describe.
     fn scene(&self) -> Res<Scene> {
         let p = &self.run.params;
-        let mut scene = Scene::preset(&p.scene).map_err(|e| format!("parameter scene = '{}': {e}", p.scene))?;
+        let mut scene = Scene::resolve(&p.scene, self.resources.as_deref())
+            .map_err(|e| format!("parameter scene = '{}': {e}", p.scene))?;
         if let Some(r) = p.de_radius {
             scene.de_radius = r;
         }
@@ -481,7 +482,7 @@ impl Instance {
                 return Err(format!("coupling = '{v}' is not four_point or surface_center"));
             }
             if r == vr::SCENE {
-                Scene::preset(v).map_err(|e| format!("scene = '{v}': {e}"))?;
+                Scene::resolve(v, self.resources.as_deref()).map_err(|e| format!("scene = '{v}': {e}"))?;
             }
         }
         for (&r, v) in vrs.iter().zip(values) {

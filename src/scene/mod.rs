@@ -173,9 +173,43 @@ pub enum SceneError {
     /// No preset of that name.
     #[error("unknown scene preset '{0}' (known: three_point_bending, laminated_beam, cantilever)")]
     UnknownPreset(String),
+    /// A scene file that cannot be read or parsed.
+    #[error("scene file '{path}': {message}")]
+    File { path: String, message: String },
 }
 
 impl Scene {
+    /// Reads a scene file (TOML; unknown fields are rejected) and validates it.
+    pub fn from_file(path: &std::path::Path) -> Result<Scene, SceneError> {
+        let err = |message: String| SceneError::File { path: path.display().to_string(), message };
+        let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+        let scene: Scene = toml::from_str(&text).map_err(|e| err(e.to_string()))?;
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// The scene as TOML (the format of [`Scene::from_file`]).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a scene is representable in TOML")
+    }
+
+    /// A preset name, or else a scene file path: absolute, or relative to `resources`.
+    pub fn resolve(name_or_path: &str, resources: Option<&std::path::Path>) -> Result<Scene, SceneError> {
+        match Scene::preset(name_or_path) {
+            Ok(s) => Ok(s),
+            Err(SceneError::UnknownPreset(_)) if name_or_path.ends_with(".toml") => {
+                let p = std::path::Path::new(name_or_path);
+                let path = if p.is_absolute() {
+                    p.to_path_buf()
+                } else {
+                    resources.map(|r| r.join(p)).unwrap_or_else(|| p.to_path_buf())
+                };
+                Scene::from_file(&path)
+            }
+            Err(e) => Err(e),
+        }
+    }
+
     /// Total thickness of the plies, m.
     pub fn thickness(&self) -> f64 {
         self.plies.iter().map(|p| p.thickness).sum()

@@ -60,7 +60,8 @@ def test_validate_fmu_finds_no_problems():
 
 @pytest.mark.parametrize(
     "scene,mode",
-    [("three_point_bending", 3), ("three_point_bending", 1), ("laminated_beam", 3), ("laminated_beam", 2), ("cantilever", 1)],
+    [("three_point_bending", 1), ("three_point_bending", 2), ("three_point_bending", 3),
+     ("laminated_beam", 1), ("laminated_beam", 2), ("laminated_beam", 3), ("cantilever", 1)],
 )
 def test_simulate_fmu_each_preset_and_input_mode(scene, mode):
     inputs = np.array([(0.0, -100.0, -0.5e-3 * 0.0, -0.5), (1e-4, -100.0, -0.5e-4, -0.5)],
@@ -70,6 +71,12 @@ def test_simulate_fmu_each_preset_and_input_mode(scene, mode):
     assert len(r) > 5
     assert np.all(np.isfinite(r["deflection"]))
     assert np.any(r["deflection"] != 0.0)
+
+
+@pytest.mark.parametrize("mode", [2, 3])
+def test_modes_that_need_an_impactor_are_refused_for_the_cantilever(mode):
+    with pytest.raises(Exception):
+        simulate_fmu(FMU, start_values={"scene": "cantilever", "input_mode": mode, "de_radius": 1e-3}, stop_time=1e-5, output_interval=1e-5)
 
 
 def test_two_interleaved_instances_give_the_same_results_as_one(md, unzipdir):
