@@ -582,8 +582,22 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 
 #[cfg(test)]
 mod tests {
-    use super::resource_dir;
+    use super::*;
     use std::path::PathBuf;
+
+    #[test]
+    fn a_panic_inside_becomes_fmi2_fatal_and_the_instance_fatal() {
+        let logger = Logger::new(None, std::ptr::null_mut(), "p");
+        let c = Box::into_raw(Box::new(Instance::new(logger, None))) as fmi2Component;
+        let status = with_instance(c, "test", ANY, |_| panic!("boom"));
+        assert_eq!(status, fmi2Status::fmi2Fatal);
+        let inst = unsafe { Box::from_raw(c as *mut Instance) };
+        assert_eq!(inst.run.state, FATAL);
+        // and a fatal instance refuses everything but freeing
+        let c = Box::into_raw(inst) as fmi2Component;
+        assert_eq!(with_instance(c, "test", ANY, |_| Ok(fmi2Status::fmi2OK)), fmi2Status::fmi2Error);
+        unsafe { fmi2FreeInstance(c) };
+    }
 
     #[test]
     fn resource_locations_in_all_three_forms() {
