@@ -198,8 +198,3 @@ impl HexForces {
         super::material::cauchy_stress(&p1, &def)
     }
 }
-
-/// Sign of hourglass vector `alpha` at node `a` (for tests and the mesh).
-pub fn hourglass_sign(alpha: usize, a: usize) -> f64 {
-    hourglass_vectors()[alpha][a]
-}

@@ -390,8 +390,10 @@ impl Instance {
             if needs_model {
                 self.model()?;
             }
+            // parameters read back as the built model's scene has them
+            let scene = self.run.model.as_ref().map(|m| &m.scene);
+            let impactor = scene.and_then(|s| s.impactor.as_ref());
             let o = &self.run.outputs;
-            let scene_value = |f: fn(&Scene) -> f64, s: &Instance| s.scene().map(|sc| f(&sc));
             *v = match r {
                 vr::IMPACTOR_FORCE => self.run.inputs.force,
                 vr::IMPACTOR_POSITION => self.run.inputs.position,
@@ -407,13 +409,11 @@ impl Instance {
                 vr::ENERGY_BALANCE => o.balance,
                 vr::STABLE_TIME_STEP => o.stable_time_step,
                 vr::IMPACTOR_DISPLACEMENT => o.impactor_displacement,
-                vr::DE_RADIUS => scene_value(|s| s.de_radius, self)?,
-                vr::PENALTY_SCALE => scene_value(|s| s.penalty_scale, self)?,
-                vr::TIME_STEP_SAFETY => scene_value(|s| s.time_step_safety, self)?,
-                vr::IMPACTOR_MASS => scene_value(|s| s.impactor.as_ref().map_or(0.0, |i| i.mass), self)?,
-                vr::IMPACTOR_INITIAL_VELOCITY => {
-                    scene_value(|s| s.impactor.as_ref().map_or(0.0, |i| i.initial_velocity), self)?
-                }
+                vr::DE_RADIUS => scene.map_or(0.0, |s| s.de_radius),
+                vr::PENALTY_SCALE => scene.map_or(0.0, |s| s.penalty_scale),
+                vr::TIME_STEP_SAFETY => scene.map_or(0.0, |s| s.time_step_safety),
+                vr::IMPACTOR_MASS => impactor.map_or(0.0, |i| i.mass),
+                vr::IMPACTOR_INITIAL_VELOCITY => impactor.map_or(0.0, |i| i.initial_velocity),
                 _ => unreachable!("checked above"),
             };
         }

@@ -81,8 +81,6 @@ pub struct Mesh {
     pub de_inertia: Vec<f64>,
     /// Fully fixed DEs (translation and rotation).
     pub de_fixed: Vec<bool>,
-    /// Ply of each DE.
-    pub de_ply: Vec<u16>,
     /// Lattice bonds.
     pub bonds: Bonds,
     /// Bonds of each DE (CSR offsets into `de_bond_list`).
@@ -138,7 +136,6 @@ pub fn build(scene: &Scene) -> Result<Mesh, SceneError> {
             mesh.de_mass.push(lattice::de_mass(mat, r));
             mesh.de_inertia.push(lattice::de_inertia(mat, r));
             mesh.de_fixed.push(scene.clamp_left_end && i == 0);
-            mesh.de_ply.push(ply as u16);
             continue;
         }
         let mat = scene.plies[ply].material;

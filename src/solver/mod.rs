@@ -2,9 +2,10 @@
 //! energy bookkeeping and the probes that give the outputs.
 //!
 //! # Time integration
-//! Central differences (leapfrog): with forces f_n at x_n,
-//! v_{n+1/2} = v_{n-1/2} + dt M^-1 f_n, x_{n+1} = x_n + dt v_{n+1/2}; for the DEs also
-//! omega_{n+1/2} = omega_{n-1/2} + dt I^-1 M_n (Eq. 1) and R_{n+1} = exp(dt omega_{n+1/2}) R_n.
+//! Central differences (leapfrog) with possibly varying steps dt_n = t_{n+1} - t_n: with forces
+//! f_n at x_n and the kick k_n = (dt_{n-1} + dt_n)/2 (dt_{-1} = 0: a half kick from the initial
+//! velocities), v_{n+1/2} = v_{n-1/2} + k_n M^-1 f_n, x_{n+1} = x_n + dt_n v_{n+1/2}; for the DEs
+//! also omega_{n+1/2} = omega_{n-1/2} + k_n I^-1 M_n (Eq. 1) and R_{n+1} = exp(dt_n omega_{n+1/2}) R_n.
 //! Fixed degrees of freedom have zero inverse mass, so the step has no branch for them. With
 //! forces derived from a rigid-motion-invariant energy the scheme conserves linear and angular
 //! momentum exactly (up to round-off).
