@@ -47,6 +47,8 @@ pub struct BondForces {
     pub arm_j: Vec3,
     /// Energy, J.
     pub energy: f64,
+    /// Normal stretch delta . n of the attached points, m (positive = tension).
+    pub stretch: f64,
 }
 
 /// Evaluates one bond.
@@ -71,6 +73,7 @@ pub fn bond_forces(xi: &Vec3, xj: &Vec3, ri: &Mat3, rj: &Mat3, half: &Vec3, kn: 
         arm_i,
         arm_j,
         energy: 0.5 * ks * delta.norm_squared() + 0.5 * (kn - ks) * dn * dn,
+        stretch: dn,
     }
 }
 

@@ -3,12 +3,20 @@
 //!
 //! * [`lattice`]: the spring constants of Eq. (2);
 //! * [`bond`]: one bond's energy, forces and moments (Eq. 1);
+//! * [`cohesive`]: the extrinsic cohesive law, Eq. (3)-(7);
+//! * [`fracture`]: each bond's state (connective, cohesive, broken), onset, energy;
+//! * [`fragment_contact`]: contact of DEs whose bond has broken;
 //! * [`rotation`]: the rotational update of Eq. (1);
 //! * [`stress`]: the averaged stress tensor of Eq. (9).
 
 pub mod bond;
+pub mod cohesive;
+pub mod fracture;
+pub mod fragment_contact;
 pub mod lattice;
 pub mod rotation;
 pub mod stress;
 
 pub use bond::Bonds;
+pub use cohesive::CohesiveLaw;
+pub use fracture::{BondState, Fracture};

@@ -384,6 +384,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> f
         }
         // SAFETY: a non-null state is one we returned from fmi2GetFMUstate.
         inst.run = unsafe { &*(s as *const Snapshot) }.clone();
+        inst.run.restore_capacity();
         Ok(fmi2Status::fmi2OK)
     })
 }

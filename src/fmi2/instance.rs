@@ -46,7 +46,7 @@ pub struct Parameters {
     pub impactor_mass: Option<f64>,
     pub impactor_initial_velocity: Option<f64>,
     pub time_step_safety: Option<f64>,
-    pub fracture: bool,
+    pub fracture: Option<bool>,
 }
 
 impl Default for Parameters {
@@ -60,7 +60,7 @@ impl Default for Parameters {
             impactor_mass: None,
             impactor_initial_velocity: None,
             time_step_safety: None,
-            fracture: false,
+            fracture: None,
         }
     }
 }
@@ -78,6 +78,11 @@ pub struct Outputs {
     pub balance: f64,
     pub stable_time_step: f64,
     pub impactor_displacement: f64,
+    pub fracture_energy: f64,
+    pub crack: bool,
+    pub crack_time: f64,
+    pub cracked_plies: i32,
+    pub broken_bonds: i32,
 }
 
 /// Everything of an instance that evolves; an FMU state (fmi2GetFMUstate) is a deep copy of it.
@@ -97,7 +102,7 @@ pub struct Snapshot {
 
 /// First bytes of a serialized FMU state: magic and format version.
 const STATE_MAGIC: &[u8; 8] = b"LGFMUST\0";
-const STATE_VERSION: u32 = 1;
+const STATE_VERSION: u32 = 2;
 
 impl Snapshot {
     /// The serialized form (fmi2SerializeFMUstate): magic, format version (u32 LE), the crate
@@ -119,7 +124,7 @@ impl Snapshot {
         if version != STATE_VERSION {
             return Err(format!("serialized FMU state format {version} is not this binary's {STATE_VERSION}"));
         }
-        let (crate_version, snap): (String, Snapshot) =
+        let (crate_version, mut snap): (String, Snapshot) =
             bincode::deserialize(&bytes[12..]).map_err(|e| format!("corrupt FMU state: {e}"))?;
         if crate_version != env!("CARGO_PKG_VERSION") {
             return Err(format!(
@@ -127,7 +132,16 @@ impl Snapshot {
                 env!("CARGO_PKG_VERSION")
             ));
         }
+        snap.restore_capacity();
         Ok(snap)
+    }
+
+    /// Re-reserves what the model's step relies on not to allocate (a clone or a deserialised
+    /// copy holds its lists at their length only).
+    pub fn restore_capacity(&mut self) {
+        if let Some(fr) = self.model.as_mut().and_then(|m| m.fracture.as_mut()) {
+            fr.reserve();
+        }
     }
 
     fn new() -> Snapshot {
@@ -205,10 +219,8 @@ impl Instance {
             "surface_center" => Coupling::SurfaceCenter,
             other => return Err(format!("parameter coupling = '{other}' is not four_point or surface_center")),
         };
-        if p.fracture {
-            return Err(
-                "parameter fracture = true: the cohesive fracture model is not available in this version".into()
-            );
+        if let Some(f) = p.fracture {
+            scene.fracture.enabled = f;
         }
         if p.impactor_mass.is_some() || p.impactor_initial_velocity.is_some() {
             let imp = scene.impactor.as_mut().ok_or_else(|| {
@@ -253,7 +265,12 @@ impl Instance {
     fn refresh_outputs(&mut self) {
         let Some(m) = self.run.model.as_mut() else { return };
         let (kinetic, _) = m.kinetic_energy_half_step();
-        let elastic = m.compute_forces::<true>().total();
+        // (re-evaluating the forces at the state the next step starts from changes nothing: bond
+        // state changes and the cohesive work depend on the configuration only)
+        let potential = m.compute_forces::<true>();
+        let elastic = potential.total();
+        let fracture = m.fracture.as_ref();
+        let fracture_energy = fracture.map_or(0.0, |fr| fr.dissipated(potential.cohesive));
         let stress = m.probe_stress().unwrap_or_default();
         self.run.outputs = Outputs {
             contact_force: m.contact_force(),
@@ -263,9 +280,14 @@ impl Instance {
             kinetic,
             elastic,
             external_work: m.energy.external_work,
-            balance: kinetic + elastic - m.energy.external_work + m.energy.damping,
+            balance: kinetic + elastic - m.energy.external_work + m.energy.damping + fracture_energy,
             stable_time_step: m.dt,
             impactor_displacement: m.impactor.as_ref().map_or(0.0, |i| i.bottom - i.initial_bottom),
+            fracture_energy,
+            crack: fracture.is_some_and(|fr| fr.first_onset().is_some()),
+            crack_time: fracture.and_then(|fr| fr.first_onset()).unwrap_or(-1.0),
+            cracked_plies: fracture.map_or(0, |fr| fr.cracked_plies() as i32),
+            broken_bonds: fracture.map_or(0, |fr| fr.broken_bonds() as i32),
         };
     }
 
@@ -400,7 +422,8 @@ impl Instance {
                 vr::IMPACTOR_VELOCITY => self.run.inputs.velocity,
                 vr::CONTACT_FORCE => o.contact_force,
                 vr::DEFLECTION => o.deflection,
-                vr::CRACK_TIME => -1.0,
+                vr::CRACK_TIME => o.crack_time,
+                vr::FRACTURE_ENERGY => o.fracture_energy,
                 vr::VON_MISES_STRESS => o.von_mises,
                 vr::MAX_PRINCIPAL_STRESS => o.max_principal,
                 vr::KINETIC_ENERGY => o.kinetic,
@@ -440,10 +463,14 @@ impl Instance {
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Res {
         for (&r, v) in vrs.iter().zip(values.iter_mut()) {
             Self::variable(VarType::Integer, r)?;
+            if r != vr::INPUT_MODE {
+                self.model()?;
+            }
             *v = match r {
                 vr::INPUT_MODE => self.run.params.input_mode,
-                // elastic bonds only: none breaks
-                _ => 0,
+                vr::CRACKED_PLIES => self.run.outputs.cracked_plies,
+                vr::BROKEN_BONDS => self.run.outputs.broken_bonds,
+                _ => unreachable!("checked above"),
             };
         }
         Ok(())
@@ -451,12 +478,14 @@ impl Instance {
 
     /// Sets Boolean variables.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Res {
-        for (&r, &v) in vrs.iter().zip(values) {
+        for &r in vrs.iter().take(values.len()) {
             let var = Self::variable(VarType::Boolean, r)?;
             self.check_settable(var.name, var.causality)?;
-            if r == vr::FRACTURE && v {
-                return Err("fracture = true: the cohesive fracture model is not available in this version".into());
-            }
+        }
+        for (_, &v) in vrs.iter().zip(values) {
+            // the only settable Boolean
+            self.run.params.fracture = Some(v);
+            self.run.model = None;
         }
         Ok(())
     }
@@ -465,9 +494,13 @@ impl Instance {
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Res {
         for (&r, v) in vrs.iter().zip(values.iter_mut()) {
             Self::variable(VarType::Boolean, r)?;
+            self.model()?;
+            let m = self.run.model.as_ref().expect("built above");
             *v = match r {
-                vr::FRACTURE => self.run.params.fracture,
-                _ => false,
+                // read back as the built model's scene has it
+                vr::FRACTURE => m.scene.fracture.enabled,
+                vr::CRACK => self.run.outputs.crack,
+                _ => unreachable!("checked above"),
             };
         }
         Ok(())

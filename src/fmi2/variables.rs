@@ -71,6 +71,7 @@ pub mod vr {
     pub const STABLE_TIME_STEP: u32 = 16;
     pub const IMPACTOR_DISPLACEMENT: u32 = 17;
     pub const TIME_STEP_SAFETY: u32 = 18;
+    pub const FRACTURE_ENERGY: u32 = 19;
     // Integer
     pub const INPUT_MODE: u32 = 0;
     pub const CRACKED_PLIES: u32 = 1;
@@ -85,7 +86,7 @@ pub mod vr {
 
 /// All variables, in the order of ModelVariables.
 pub const VARIABLES: &[Variable] = &[
-    var!("scene", vr::SCENE, String, Parameter, None, Some("three_point_bending"), "Scene preset (three_point_bending, laminated_beam, cantilever) or a scene file (.toml), absolute or relative to resources/ (which holds the presets as files)"),
+    var!("scene", vr::SCENE, String, Parameter, None, Some("three_point_bending"), "Scene preset (three_point_bending, three_point_bending_fracture, laminated_beam, cantilever) or a scene file (.toml), absolute or relative to resources/ (which holds the presets as files)"),
     var!("input_mode", vr::INPUT_MODE, Integer, Parameter, None, Some("3"), "1 force: impactor_force acts over the load patch; 2 motion: the rigid impactor follows impactor_position and impactor_velocity; 3 free: the impactor is integrated from impactor_mass and impactor_initial_velocity, impactor_force acting on it too"),
     var!("impactor_force", vr::IMPACTOR_FORCE, Real, Input, Some("N"), Some("0"), "y-force: on the load patch (force mode) or on the impactor (free mode); negative pushes down"),
     var!("impactor_position", vr::IMPACTOR_POSITION, Real, Input, Some("m"), Some("0"), "y-displacement of the impactor from its start position (motion mode)"),
@@ -99,17 +100,18 @@ pub const VARIABLES: &[Variable] = &[
     var!("de_radius", vr::DE_RADIUS, Real, Parameter, Some("m"), Some("0.0005"), "DE sphere radius r (cell and FE size 2r); overrides the scene's"),
     var!("penalty_scale", vr::PENALTY_SCALE, Real, Parameter, Some("1/mm"), Some("0.013"), "gamma of Eq. (17) per mm: alpha = gamma K / 1 mm; overrides the scene's"),
     var!("coupling", vr::COUPLING, String, Parameter, None, Some("four_point"), "DE/FE coupling: four_point or surface_center"),
-    var!("fracture", vr::FRACTURE, Boolean, Parameter, None, Some("false"), "cohesive fracture of the DE bonds (not available yet: true is refused)"),
+    var!("fracture", vr::FRACTURE, Boolean, Parameter, None, Some("false"), "cohesive fracture of the DE bonds (Eq. 3-7, with contact of fragments) or elastic bonds only; when not set, the scene's own setting applies (the start value is the default scene's)"),
     var!("impactor_mass", vr::IMPACTOR_MASS, Real, Parameter, Some("kg"), Some("0.125"), "rigid impactor mass; overrides the scene's"),
     var!("impactor_initial_velocity", vr::IMPACTOR_INITIAL_VELOCITY, Real, Parameter, Some("m/s"), Some("-1"), "impactor y-velocity at t = 0 (negative = downward); overrides the scene's"),
     var!("time_step_safety", vr::TIME_STEP_SAFETY, Real, Parameter, None, Some("0.5"), "factor on the stable step of Eq. (22)-(25), in (0, 1]"),
     var!("von_mises_stress", vr::VON_MISES_STRESS, Real, Output, Some("Pa"), None, "von Mises stress of the scene's stress-probe cell (Eq. 9 for a DE)"),
     var!("max_principal_stress", vr::MAX_PRINCIPAL_STRESS, Real, Output, Some("Pa"), None, "largest principal stress of the stress-probe cell"),
     var!("kinetic_energy", vr::KINETIC_ENERGY, Real, Output, Some("J"), None, "kinetic energy (translation and DE rotation; the impactor unless prescribed)"),
-    var!("elastic_energy", vr::ELASTIC_ENERGY, Real, Output, Some("J"), None, "elastic energy of hexahedra, bonds, links and contacts"),
+    var!("elastic_energy", vr::ELASTIC_ENERGY, Real, Output, Some("J"), None, "elastic energy of hexahedra, bonds (incl. the recoverable cohesive part), links and contacts"),
     var!("external_work", vr::EXTERNAL_WORK, Real, Output, Some("J"), None, "work done by the inputs on the model"),
-    var!("energy_balance", vr::ENERGY_BALANCE, Real, Output, Some("J"), None, "kinetic + elastic - external work (+ damping): constant in a correct run"),
+    var!("energy_balance", vr::ENERGY_BALANCE, Real, Output, Some("J"), None, "kinetic + elastic - external work + damping + fracture_energy: constant in a correct run"),
     var!("stable_time_step", vr::STABLE_TIME_STEP, Real, Output, Some("s"), None, "internal step: time_step_safety x min(Eq. 22-25)"),
+    var!("fracture_energy", vr::FRACTURE_ENERGY, Real, Output, Some("J"), None, "energy dissipated by fracture: connective bond energy at onset and irrecoverable cohesive work (Eq. 3-7)"),
     var!("impactor_displacement", vr::IMPACTOR_DISPLACEMENT, Real, Output, Some("m"), None, "y-displacement of the impactor from its start position"),
 ];
 
@@ -126,7 +128,7 @@ const UNITS: &[(&str, [i32; 3], f64)] = &[
 ];
 
 /// The model's GUID; change it with the interface.
-pub const GUID: &str = "{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d01}";
+pub const GUID: &str = "{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d02}";
 
 /// Looks up a variable by type and value reference.
 pub fn find(ty: VarType, vr: u32) -> Option<&'static Variable> {

@@ -81,6 +81,8 @@ pub struct Mesh {
     pub de_inertia: Vec<f64>,
     /// Fully fixed DEs (translation and rotation).
     pub de_fixed: Vec<bool>,
+    /// Ply of each DE (index into the scene's plies).
+    pub de_ply: Vec<u8>,
     /// Lattice bonds.
     pub bonds: Bonds,
     /// Bonds of each DE (CSR offsets into `de_bond_list`).
@@ -136,6 +138,7 @@ pub fn build(scene: &Scene) -> Result<Mesh, SceneError> {
             mesh.de_mass.push(lattice::de_mass(mat, r));
             mesh.de_inertia.push(lattice::de_inertia(mat, r));
             mesh.de_fixed.push(scene.clamp_left_end && i == 0);
+            mesh.de_ply.push(ply as u8);
             continue;
         }
         let mat = scene.plies[ply].material;

@@ -114,6 +114,39 @@ impl ForcePatch {
     }
 }
 
+/// The fracture model of the DE subdomain (section 2.3), Table 1's glass by default.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FractureSettings {
+    /// Cohesive fracture on (bonds connective -> cohesive -> broken, contact of fragments) or
+    /// elastic bonds only. Default off.
+    pub enabled: bool,
+    /// Tensile strength sigma_c of the glass, Pa. Default 100 MPa (Table 1).
+    pub tensile_strength: f64,
+    /// Fracture energy (energy release rate) G_f, N/m. Default 10 N/m (Table 1).
+    pub fracture_energy: f64,
+    /// Shear stress factor eta of Eq. (4) and (7), dimensionless. Default 1 (not given in the
+    /// paper; 1 makes the traction the gradient of a potential of delta_eff).
+    pub shear_factor: f64,
+}
+
+impl Default for FractureSettings {
+    fn default() -> Self {
+        FractureSettings { enabled: false, tensile_strength: 100e6, fracture_energy: 10.0, shear_factor: 1.0 }
+    }
+}
+
+impl FractureSettings {
+    /// The cohesive law of these settings.
+    pub fn law(&self) -> crate::de::CohesiveLaw {
+        crate::de::CohesiveLaw {
+            strength: self.tensile_strength,
+            fracture_energy: self.fracture_energy,
+            shear_factor: self.shear_factor,
+        }
+    }
+}
+
 /// The single description of a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -162,6 +195,9 @@ pub struct Scene {
     pub contact_stiffness_scale: f64,
     /// Mass-proportional damping coefficient, 1/s; default 0 (undamped).
     pub mass_damping: f64,
+    /// Brittle fracture of the DE subdomain; default off (Table 1's values when on).
+    #[serde(default)]
+    pub fracture: FractureSettings,
 }
 
 /// A scene that cannot be discretised or run, with the field, its value and what is allowed.
@@ -171,7 +207,7 @@ pub enum SceneError {
     #[error("scene '{scene}': {field} = {value} {unit} is invalid: {allowed}")]
     Invalid { scene: String, field: String, value: String, unit: &'static str, allowed: String },
     /// No preset of that name.
-    #[error("unknown scene preset '{0}' (known: three_point_bending, laminated_beam, cantilever)")]
+    #[error("unknown scene preset '{0}' (known: three_point_bending, three_point_bending_fracture, laminated_beam, cantilever)")]
     UnknownPreset(String),
     /// A scene file that cannot be read or parsed.
     #[error("scene file '{path}': {message}")]
@@ -286,6 +322,16 @@ impl Scene {
         }
         if !(self.mass_damping.is_finite() && self.mass_damping >= 0.0) {
             return Err(self.invalid("mass_damping", self.mass_damping, "1/s", "finite and >= 0"));
+        }
+        let fr = &self.fracture;
+        if !finite_pos(fr.tensile_strength) {
+            return Err(self.invalid("fracture.tensile_strength", fr.tensile_strength, "Pa", "finite and > 0"));
+        }
+        if !finite_pos(fr.fracture_energy) {
+            return Err(self.invalid("fracture.fracture_energy", fr.fracture_energy, "N/m", "finite and > 0"));
+        }
+        if !finite_pos(fr.shear_factor) {
+            return Err(self.invalid("fracture.shear_factor", fr.shear_factor, "-", "finite and > 0"));
         }
         if !finite_pos(self.duration) {
             return Err(self.invalid("duration", self.duration, "s", "finite and > 0"));

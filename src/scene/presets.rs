@@ -3,15 +3,20 @@
 //! Where the paper's figures carry information the text does not (support positions of Fig. 12,
 //! the DE layer of Fig. 7), the choice made here is stated on the field.
 
-use super::{Coupling, DeZone, ForcePatch, Impactor, Material, Ply, Scene, SceneError, Side, Support, SupportMode};
+use super::{
+    Coupling, DeZone, ForcePatch, FractureSettings, Impactor, Material, Ply, Scene, SceneError, Side, Support,
+    SupportMode,
+};
 
 const MM: f64 = 1e-3;
 
 impl Scene {
-    /// A preset by name: `three_point_bending`, `laminated_beam` or `cantilever`.
+    /// A preset by name: `three_point_bending`, `three_point_bending_fracture`, `laminated_beam`
+    /// or `cantilever`.
     pub fn preset(name: &str) -> Result<Scene, SceneError> {
         match name {
             "three_point_bending" => Ok(Scene::three_point_bending()),
+            "three_point_bending_fracture" => Ok(Scene::three_point_bending_fracture()),
             "laminated_beam" => Ok(Scene::laminated_beam()),
             "cantilever" => Ok(Scene::cantilever(2.0 * MM)),
             other => Err(SceneError::UnknownPreset(other.to_string())),
@@ -40,6 +45,7 @@ impl Scene {
             time_step_safety: 0.5,
             contact_stiffness_scale: 1.0,
             mass_damping: 0.0,
+            fracture: FractureSettings::default(),
         }
     }
 
@@ -108,10 +114,21 @@ impl Scene {
         s
     }
 
+    /// Section 4.2, the fracture case (Figs. 18-19): the same beam hit by 1 kg at 3.13 m/s,
+    /// cohesive fracture on with Table 1's strength and fracture energy, 300 us.
+    pub fn three_point_bending_fracture() -> Scene {
+        let mut s = Scene::three_point_bending();
+        s.name = "three_point_bending_fracture".into();
+        s.impactor = Some(Scene::impactor_block(1.0, -3.13));
+        s.fracture.enabled = true;
+        s.duration = 300e-6;
+        s
+    }
+
     /// Section 4.3: two 10 mm glass plies and a 4 mm PVB interlayer (E = 50 MPa, nu = 0.48,
     /// rho = 100 kg/m^3 as printed), 200 x 24 x 10 mm, between four supports (two below, two
     /// above at the ends), hit at mid-span by 1 kg at 3.13 m/s; DE zone the central 100 mm of
-    /// both glass plies: 20,000 DE + 28,000 FE at r = 0.5 mm.
+    /// both glass plies: 20,000 DE + 28,000 FE at r = 0.5 mm. Cohesive fracture on (Table 1).
     pub fn laminated_beam() -> Scene {
         let (l, b) = (200.0 * MM, 10.0 * MM);
         let mut s = Scene::base("laminated_beam");
@@ -126,6 +143,7 @@ impl Scene {
         s.penalty_scale = 0.013;
         s.supports = Scene::beam_supports(4.0 * MM, &[Side::Below, Side::Above]);
         s.impactor = Some(Scene::impactor_block(1.0, -3.13));
+        s.fracture.enabled = true;
         s.probe = [0.5 * l, 0.0, 0.5 * b];
         s.stress_probe = [0.5 * l + 0.5 * MM, 0.0, 0.5 * b];
         s.duration = 0.5e-3;

@@ -1,6 +1,7 @@
 //! Energy bookkeeping: kinetic (translation and rotation), potential (FE strain, bonds, links,
-//! contact penalties), external work of the force patch, dissipation by damping, and the
-//! balance E_kin + E_pot - W_ext + D, which stays at its initial value in a correct run.
+//! contact penalties, cohesive bonds), external work of the loads, dissipation by damping and by
+//! fracture, and the balance E_kin + E_pot - W_ext + D, which stays at its initial value in a
+//! correct run.
 
 /// Stored elastic energy by effect, J.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -11,14 +12,16 @@ pub struct Potential {
     pub bonds: f64,
     /// Energy of the DE/FE links.
     pub links: f64,
-    /// Energy of the contact penalties (impactor, supports).
+    /// Energy of the contact penalties (impactor, supports, fragments).
     pub contact: f64,
+    /// Recoverable energy of the cohesive bonds (1/2 f . delta on the unloading line of Fig. 2).
+    pub cohesive: f64,
 }
 
 impl Potential {
     /// Sum of the parts, J.
     pub fn total(&self) -> f64 {
-        self.fe + self.bonds + self.links + self.contact
+        self.fe + self.bonds + self.links + self.contact + self.cohesive
     }
 }
 
@@ -38,6 +41,9 @@ pub struct Energy {
     pub external_work: f64,
     /// Energy removed by damping up to the current step, J.
     pub damping: f64,
+    /// Energy dissipated by fracture up to the last evaluation (connective energy at onset and
+    /// the irrecoverable cohesive work, see [`crate::de::fracture`]), J.
+    pub fracture: f64,
     /// Work and dissipation at the time of the last evaluation, J.
     work_at_record: f64,
     damping_at_record: f64,
@@ -51,7 +57,9 @@ impl Energy {
         potential: Potential,
         step_work: f64,
         step_damping: f64,
+        fracture: f64,
     ) {
+        self.fracture = fracture;
         self.time = time;
         self.kinetic = kinetic[0];
         self.kinetic_rotation = kinetic[1];
@@ -60,8 +68,8 @@ impl Energy {
         self.damping_at_record = self.damping + step_damping;
     }
 
-    /// E_kin + E_pot - W_ext + D at the last evaluation, J.
+    /// E_kin + E_pot - W_ext + D_damping + D_fracture at the last evaluation, J.
     pub fn balance(&self) -> f64 {
-        self.kinetic + self.potential.total() - self.work_at_record + self.damping_at_record
+        self.kinetic + self.potential.total() - self.work_at_record + self.damping_at_record + self.fracture
     }
 }

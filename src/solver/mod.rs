@@ -10,6 +10,7 @@
 //! forces derived from a rigid-motion-invariant energy the scheme conserves linear and angular
 //! momentum exactly (up to round-off).
 
+pub mod crack_report;
 pub mod drive;
 pub mod energy;
 pub mod time_step;
@@ -17,12 +18,14 @@ pub mod time_step;
 use crate::contact::{RigidImpactor, SupportContacts};
 use crate::coupling::four_point::FourPointLinks;
 use crate::coupling::surface_center::SurfaceCenterLinks;
+use crate::de::fragment_contact::contact_force;
 use crate::de::stress::StressSum;
-use crate::de::{rotation, Bonds};
+use crate::de::{rotation, BondState, Bonds, Fracture};
 use crate::fe::HexForces;
 use crate::mesh::{self, CellRef, Counts, Mesh, PointProbe};
 use crate::scene::{ForcePatch, Scene, SceneError};
 use crate::{Mat3, Vec3};
+pub use crack_report::PlyCracks;
 pub use drive::{Drive, DriveError, Inputs};
 pub use energy::{Energy, Potential};
 use nalgebra::UnitQuaternion;
@@ -87,6 +90,8 @@ pub struct Model {
     pub de_inv_inertia: Vec<f64>,
     /// Lattice bonds.
     pub bonds: Bonds,
+    /// Bond states and the cohesive law, when the scene's fracture is on.
+    pub fracture: Option<Fracture>,
     de_bond_start: Vec<u32>,
     de_bond_list: Vec<u32>,
 
@@ -155,6 +160,10 @@ impl Model {
             m.de_mass.iter().zip(&m.de_fixed).map(|(&mass, &f)| if f { 0.0 } else { 1.0 / mass }).collect();
         let de_inv_inertia =
             m.de_inertia.iter().zip(&m.de_fixed).map(|(&i, &f)| if f { 0.0 } else { 1.0 / i }).collect();
+        let fracture = (scene.fracture.enabled && !m.bonds.is_empty()).then(|| {
+            let modulus: Vec<f64> = scene.plies.iter().map(|p| p.material.youngs_modulus).collect();
+            Fracture::new(scene.fracture.law(), &m.bonds, m.de_ply.clone(), &modulus)
+        });
         let mut model = Model {
             counts: m.counts,
             time: 0.0,
@@ -181,6 +190,7 @@ impl Model {
             de_inertia: m.de_inertia,
             de_inv_inertia,
             bonds: m.bonds,
+            fracture,
             de_bond_start: m.de_bond_start,
             de_bond_list: m.de_bond_list,
             four_point: m.four_point,
@@ -297,7 +307,22 @@ impl Model {
         let mut e =
             Potential { fe: self.hexes.accumulate::<ENERGY>(&self.node_x, &mut self.node_f), ..Default::default() };
         let t_fe = clock.elapsed().as_secs_f64();
-        e.bonds = self.bonds.accumulate::<ENERGY>(&self.de_x, &self.de_rot, &mut self.de_f, &mut self.de_m);
+        match &mut self.fracture {
+            None => e.bonds = self.bonds.accumulate::<ENERGY>(&self.de_x, &self.de_rot, &mut self.de_f, &mut self.de_m),
+            Some(fr) => {
+                let fe = fr.accumulate::<ENERGY>(
+                    &self.bonds,
+                    &self.de_x,
+                    &self.de_rot,
+                    &mut self.de_f,
+                    &mut self.de_m,
+                    self.time,
+                );
+                e.bonds = fe.connective;
+                e.cohesive = fe.cohesive;
+                e.contact += fe.contact;
+            }
+        }
         let t_bonds = clock.elapsed().as_secs_f64();
         e.links = self.four_point.accumulate::<ENERGY>(
             &self.de_x,
@@ -393,7 +418,8 @@ impl Model {
             // the mean kinetic energy of the two half steps pairs with half of this step's work
             let after = self.kinetic_energy_half_step();
             let kinetic = [0.5 * (kinetic_before.0 + after.0), 0.5 * (kinetic_before.1 + after.1)];
-            self.energy.record(self.time, kinetic, potential, 0.5 * work, 0.5 * dissipated);
+            let fracture = self.fracture.as_ref().map_or(0.0, |fr| fr.dissipated(potential.cohesive));
+            self.energy.record(self.time, kinetic, potential, 0.5 * work, 0.5 * dissipated, fracture);
         }
         self.energy.external_work += work;
         self.energy.damping += dissipated;
@@ -529,6 +555,25 @@ impl Model {
         for &b in &self.de_bond_list[s..e] {
             let b = b as usize;
             let (i, j) = (self.bonds.i[b] as usize, self.bonds.j[b] as usize);
+            if let Some(fr) = self.fracture.as_ref().filter(|fr| fr.state[b] != BondState::Connective) {
+                // cohesive force at the attached points, fragment contact through the centres
+                if let Some((g, arm_i)) = fr.cohesive_force(b, &self.de_rot[i], &self.bonds.half[b]) {
+                    if i == d {
+                        sum.add(&arm_i, &g);
+                    } else {
+                        sum.add(&(-(self.de_rot[j] * self.bonds.half[b])), &(-g));
+                    }
+                }
+                let rest = 2.0 * self.bonds.half[b].norm();
+                let (fi, _) = contact_force(&self.de_x[i], &self.de_x[j], rest, self.bonds.normal[b]);
+                let mid = (self.de_x[j] - self.de_x[i]) * 0.5;
+                if i == d {
+                    sum.add(&mid, &fi);
+                } else {
+                    sum.add(&(-mid), &(-fi));
+                }
+                continue;
+            }
             let r = crate::de::bond::bond_forces(
                 &self.de_x[i],
                 &self.de_x[j],

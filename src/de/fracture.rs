@@ -1,0 +1,337 @@
+//! Sequential brittle fracture of the DE subdomain (section 2.3): every glass bond is connective,
+//! then cohesive, then broken, and each change is recorded with its time; the place is the bond
+//! (its two DEs and their midpoint).
+//!
+//! # Onset, and the equivalent area A
+//! A connective bond leaves the connective state when its tensile traction f_n / A reaches the
+//! tensile strength sigma_c. We define the equivalent area A of a bond by the uniaxial test that
+//! the strength comes from: under a uniaxial stress sigma along the bond's own direction the
+//! lattice strain along it is sigma / E, so the bond (length L, normal stiffness k_n) carries
+//! f_n = k_n L sigma / E; with A = k_n L / E the traction f_n / A is exactly sigma. The onset
+//! criterion f_n / A >= sigma_c is then the bond strain criterion delta_n / L >= sigma_c / E,
+//! independent of the kind of the bond and of the surface compensation of its stiffness. At
+//! r = 0.5 mm and nu = 0.2, A is 1.48 r^2 for an interior face bond and 1.83 r^2 for an edge
+//! bond (half share); a plane normal to a lattice axis is crossed per cell (area 4 r^2) by one
+//! face and four edge bonds, sum A = 8.8 r^2, so a fully broken plane dissipates 2.2 G_f per unit
+//! area through the cohesive law.
+//!
+//! Shear alone does not start a crack: glass fails in tension (mode I); once the bond is
+//! cohesive, the mixed-mode law of [`super::cohesive`] governs.
+//!
+//! # Energy
+//! The cohesive separation is measured from the onset (extrinsic law), so the connective spring's
+//! energy at onset, 1/2 k_n delta_n^2 + 1/2 k_s |delta_s|^2, is no longer recoverable: it is
+//! counted as dissipated at that instant (at r = 0.5 mm it is about 13 G_f A for a face bond,
+//! since the critical separation 2 G_f / sigma_c = 0.2 um is far below the elastic stretch
+//! sigma_c L / E = 1.35 um at onset: at this mesh size glass is brittle). The cohesive force's
+//! work on the separation, W = integral f . d(delta), is integrated with the trapezoidal rule
+//! over the steps (second order, like the central-difference step); of it 1/2 f . d is
+//! recoverable (the unloading line of Fig. 2) and the rest dissipated. A bond pulled open in pure
+//! mode I or pure shear dissipates exactly G_f A in the cohesive law.
+//!
+//! # Forces
+//! The cohesive force f acts on the attached points as a connective bond's does (+f on i, -f on
+//! j), with the moments (a_i + R_i delta_0) x f on i and -a_j x f on j: exactly the generalised
+//! forces of the work f . d(delta) with delta = gap - R_i delta_0, so the work above is the energy
+//! the bond takes from the DEs.
+
+use super::bond::bond_forces;
+use super::cohesive::CohesiveLaw;
+use super::fragment_contact::contact_force;
+use super::Bonds;
+use crate::{Mat3, Vec3};
+use serde::{Deserialize, Serialize};
+
+/// The joint model a bond is in (section 2.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[repr(u8)]
+pub enum BondState {
+    /// Intact: the linear springs of Eq. (2).
+    Connective = 0,
+    /// Softening by the cohesive law, Eq. (3)-(7).
+    Cohesive = 1,
+    /// Separated beyond delta_c: contact only.
+    Broken = 2,
+}
+
+const NONE: u32 = u32::MAX;
+
+/// Energies of the fracture model at one evaluation, J.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FractureEnergy {
+    /// Energy of the connective bonds.
+    pub connective: f64,
+    /// Recoverable energy of the cohesive bonds (1/2 f . d).
+    pub cohesive: f64,
+    /// Energy of the contacts between DEs whose bond left the connective state.
+    pub contact: f64,
+}
+
+/// Fracture state of all bonds of a lattice, struct-of-arrays. The cohesive bonds and the
+/// contact pairs are kept in lists reserved for every bond at construction, so no step allocates.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Fracture {
+    /// The cohesive law.
+    pub law: CohesiveLaw,
+    /// State of each bond.
+    pub state: Vec<BondState>,
+    /// Time each bond became cohesive, s (-1 if it has not).
+    pub onset_time: Vec<f64>,
+    /// Time each bond broke, s (-1 if it has not).
+    pub break_time: Vec<f64>,
+    /// Onset stretch sigma_c L / E of each bond, m.
+    critical_stretch: Vec<f64>,
+    /// Equivalent area A = k_n L / E of each bond, m^2.
+    area: Vec<f64>,
+    /// Slot of each bond in the cohesive list (NONE if not cohesive).
+    slot: Vec<u32>,
+    // cohesive bonds (SoA)
+    coh_bond: Vec<u32>,
+    /// Gap at onset in DE i's body frame, m.
+    coh_onset_gap: Vec<Vec3>,
+    /// History variable delta_eff^max, m.
+    coh_max: Vec<f64>,
+    /// Force and separation at the last evaluation (for the work integral).
+    coh_force: Vec<Vec3>,
+    coh_separation: Vec<Vec3>,
+    /// Work of the cohesive force so far, J.
+    coh_work: Vec<f64>,
+    /// Bonds whose DEs are in contact mode (cohesive or broken).
+    contact: Vec<u32>,
+    /// Ply of each DE (index into the scene's plies).
+    de_ply: Vec<u8>,
+    /// Broken bonds per ply.
+    broken_per_ply: Vec<u32>,
+    /// Number of cohesive and broken bonds.
+    cohesive_count: usize,
+    broken_count: usize,
+    /// Time of the first onset, s.
+    first_onset: Option<f64>,
+    /// Connective energy of the bonds at their onset, J (dissipated, see the module doc).
+    onset_energy: f64,
+    /// Cohesive work of the bonds that have broken, J (dissipated).
+    broken_work: f64,
+}
+
+impl Fracture {
+    /// Fracture state for `bonds` (all connective), of DEs with plies `de_ply`; `ply_modulus`
+    /// holds the Young's modulus of each ply, Pa.
+    pub fn new(law: CohesiveLaw, bonds: &Bonds, de_ply: Vec<u8>, ply_modulus: &[f64]) -> Fracture {
+        let n = bonds.len();
+        let length: Vec<f64> = bonds.half.iter().map(|h| 2.0 * h.norm()).collect();
+        let modulus: Vec<f64> = bonds.i.iter().map(|&i| ply_modulus[de_ply[i as usize] as usize]).collect();
+        Fracture {
+            law,
+            state: vec![BondState::Connective; n],
+            onset_time: vec![-1.0; n],
+            break_time: vec![-1.0; n],
+            critical_stretch: length.iter().zip(&modulus).map(|(l, e)| law.strength * l / e).collect(),
+            area: (0..n).map(|b| bonds.normal[b] * length[b] / modulus[b]).collect(),
+            slot: vec![NONE; n],
+            coh_bond: Vec::with_capacity(n),
+            coh_onset_gap: Vec::with_capacity(n),
+            coh_max: Vec::with_capacity(n),
+            coh_force: Vec::with_capacity(n),
+            coh_separation: Vec::with_capacity(n),
+            coh_work: Vec::with_capacity(n),
+            contact: Vec::with_capacity(n),
+            de_ply,
+            broken_per_ply: vec![0; ply_modulus.len()],
+            cohesive_count: 0,
+            broken_count: 0,
+            first_onset: None,
+            onset_energy: 0.0,
+            broken_work: 0.0,
+        }
+    }
+
+    /// Restores the reserved capacity of the lists (lost when a state is deserialised).
+    pub fn reserve(&mut self) {
+        let n = self.state.len();
+        for v in [&mut self.coh_bond, &mut self.contact] {
+            v.reserve(n - v.len());
+        }
+        let k = n - self.coh_bond.len();
+        self.coh_onset_gap.reserve(k);
+        self.coh_max.reserve(k);
+        self.coh_force.reserve(k);
+        self.coh_separation.reserve(k);
+        self.coh_work.reserve(k);
+    }
+
+    /// Equivalent area A of bond `b`, m^2.
+    pub fn area(&self, b: usize) -> f64 {
+        self.area[b]
+    }
+
+    /// Time at which the first bond left the connective state, s.
+    pub fn first_onset(&self) -> Option<f64> {
+        self.first_onset
+    }
+
+    /// Number of bonds now cohesive.
+    pub fn cohesive_bonds(&self) -> usize {
+        self.cohesive_count
+    }
+
+    /// Number of broken bonds.
+    pub fn broken_bonds(&self) -> usize {
+        self.broken_count
+    }
+
+    /// Number of plies with at least one broken bond.
+    pub fn cracked_plies(&self) -> usize {
+        self.broken_per_ply.iter().filter(|&&c| c > 0).count()
+    }
+
+    /// Broken bonds per ply.
+    pub fn broken_per_ply(&self) -> &[u32] {
+        &self.broken_per_ply
+    }
+
+    /// Ply of DE `d`.
+    pub fn ply_of(&self, d: usize) -> usize {
+        self.de_ply[d] as usize
+    }
+
+    /// Connective energy the bonds held at their onset, J (counted as dissipated).
+    pub fn onset_energy(&self) -> f64 {
+        self.onset_energy
+    }
+
+    /// Work of the cohesive forces so far (cohesive and broken bonds), J.
+    pub fn cohesive_work(&self) -> f64 {
+        self.broken_work + self.coh_work.iter().sum::<f64>()
+    }
+
+    /// Energy dissipated by fracture so far, given the recoverable cohesive energy `recoverable`
+    /// of the last evaluation, J.
+    pub fn dissipated(&self, recoverable: f64) -> f64 {
+        self.onset_energy + self.cohesive_work() - recoverable
+    }
+
+    /// Cohesive force on i's attached point of bond `b` and its arm from i (incl. the onset gap)
+    /// at the last evaluation, if the bond is cohesive.
+    pub fn cohesive_force(&self, b: usize, rot_i: &Mat3, half: &Vec3) -> Option<(Vec3, Vec3)> {
+        let k = self.slot[b];
+        (k != NONE).then(|| {
+            let k = k as usize;
+            (self.coh_force[k], rot_i * half + rot_i * self.coh_onset_gap[k])
+        })
+    }
+
+    /// Adds the forces and moments of all bonds (connective springs, cohesive law, contact of
+    /// separated neighbours) and moves bonds through their states at time `time`; returns the
+    /// energies if `ENERGY` (the work integral is kept in any case).
+    #[allow(clippy::too_many_arguments)]
+    pub fn accumulate<const ENERGY: bool>(
+        &mut self,
+        bonds: &Bonds,
+        x: &[Vec3],
+        rot: &[Mat3],
+        f: &mut [Vec3],
+        m: &mut [Vec3],
+        time: f64,
+    ) -> FractureEnergy {
+        let mut e = FractureEnergy::default();
+        // connective bonds: the elastic loop of `Bonds::accumulate`, in the same order and with
+        // the same arithmetic, plus the onset check
+        for b in 0..bonds.len() {
+            if self.state[b] != BondState::Connective {
+                continue;
+            }
+            let (i, j) = (bonds.i[b] as usize, bonds.j[b] as usize);
+            let r = bond_forces(&x[i], &x[j], &rot[i], &rot[j], &bonds.half[b], bonds.normal[b], bonds.shear[b]);
+            if r.stretch >= self.critical_stretch[b] {
+                let gap = (x[j] + r.arm_j) - (x[i] + r.arm_i);
+                self.begin_cohesive(b, rot[i].transpose() * gap, r.energy, time);
+                continue;
+            }
+            let total = r.attached + r.center;
+            f[i] += total;
+            f[j] -= total;
+            m[i] += r.moment_i;
+            m[j] += r.moment_j;
+            if ENERGY {
+                e.connective += r.energy;
+            }
+        }
+        // cohesive bonds
+        let mut k = 0;
+        while k < self.coh_bond.len() {
+            let b = self.coh_bond[k] as usize;
+            let (i, j) = (bonds.i[b] as usize, bonds.j[b] as usize);
+            let arm_i = rot[i] * bonds.half[b];
+            let arm_j = -(rot[j] * bonds.half[b]);
+            let onset = rot[i] * self.coh_onset_gap[k];
+            let sep = (x[j] + arm_j) - (x[i] + arm_i) - onset;
+            let dx = x[j] - x[i];
+            let n = dx / dx.norm();
+            let resp = self.law.response(&sep, &n, self.area[b], self.coh_max[k]);
+            let g = resp.force;
+            self.coh_work[k] += 0.5 * (self.coh_force[k] + g).dot(&(sep - self.coh_separation[k]));
+            self.coh_force[k] = g;
+            self.coh_separation[k] = sep;
+            self.coh_max[k] = resp.max_separation;
+            f[i] += g;
+            f[j] -= g;
+            m[i] += (arm_i + onset).cross(&g);
+            m[j] -= arm_j.cross(&g);
+            if resp.broken {
+                self.break_bond(k, b, bonds, time);
+                continue;
+            }
+            if ENERGY {
+                e.cohesive += 0.5 * g.dot(&sep);
+            }
+            k += 1;
+        }
+        // contact of the DEs whose bond is no longer connective
+        for &b in &self.contact {
+            let b = b as usize;
+            let (i, j) = (bonds.i[b] as usize, bonds.j[b] as usize);
+            let (fi, w) = contact_force(&x[i], &x[j], 2.0 * bonds.half[b].norm(), bonds.normal[b]);
+            f[i] += fi;
+            f[j] -= fi;
+            if ENERGY {
+                e.contact += w;
+            }
+        }
+        e
+    }
+
+    fn begin_cohesive(&mut self, b: usize, onset_gap_local: Vec3, energy: f64, time: f64) {
+        self.state[b] = BondState::Cohesive;
+        self.onset_time[b] = time;
+        self.first_onset.get_or_insert(time);
+        self.onset_energy += energy;
+        self.slot[b] = self.coh_bond.len() as u32;
+        self.coh_bond.push(b as u32);
+        self.coh_onset_gap.push(onset_gap_local);
+        self.coh_max.push(0.0);
+        self.coh_force.push(Vec3::zeros());
+        self.coh_separation.push(Vec3::zeros());
+        self.coh_work.push(0.0);
+        self.contact.push(b as u32);
+        self.cohesive_count += 1;
+    }
+
+    fn break_bond(&mut self, k: usize, b: usize, bonds: &Bonds, time: f64) {
+        self.state[b] = BondState::Broken;
+        self.break_time[b] = time;
+        self.broken_work += self.coh_work[k];
+        self.broken_count += 1;
+        self.cohesive_count -= 1;
+        self.broken_per_ply[self.de_ply[bonds.i[b] as usize] as usize] += 1;
+        self.slot[b] = NONE;
+        self.coh_bond.swap_remove(k);
+        self.coh_onset_gap.swap_remove(k);
+        self.coh_max.swap_remove(k);
+        self.coh_force.swap_remove(k);
+        self.coh_separation.swap_remove(k);
+        self.coh_work.swap_remove(k);
+        if k < self.coh_bond.len() {
+            self.slot[self.coh_bond[k] as usize] = k as u32;
+        }
+    }
+}
