@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LaminatedGlass" guid="{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d01}" description="Laminated glass under impact: four-point combined DE/FE model of Xu &amp; Zang (2014)" generationTool="laminated-glass 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedGlass" guid="{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d02}" description="Laminated glass under impact: four-point combined DE/FE model of Xu &amp; Zang (2014)" generationTool="laminated-glass 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="LaminatedGlass" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
@@ -19,7 +19,7 @@
   <DefaultExperiment startTime="0" stopTime="0.005" stepSize="1e-05"/>
   <ModelVariables>
     <!-- 1 -->
-    <ScalarVariable name="scene" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="Scene preset (three_point_bending, laminated_beam, cantilever) or a scene file (.toml), absolute or relative to resources/ (which holds the presets as files)">
+    <ScalarVariable name="scene" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="Scene preset (three_point_bending, three_point_bending_fracture, laminated_beam, cantilever) or a scene file (.toml), absolute or relative to resources/ (which holds the presets as files)">
       <String start="three_point_bending"/>
     </ScalarVariable>
     <!-- 2 -->
@@ -75,7 +75,7 @@
       <String start="four_point"/>
     </ScalarVariable>
     <!-- 15 -->
-    <ScalarVariable name="fracture" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="cohesive fracture of the DE bonds (not available yet: true is refused)">
+    <ScalarVariable name="fracture" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="cohesive fracture of the DE bonds (Eq. 3-7, with contact of fragments) or elastic bonds only; when not set, the scene's own setting applies (the start value is the default scene's)">
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- 16 -->
@@ -103,7 +103,7 @@
       <Real unit="J"/>
     </ScalarVariable>
     <!-- 22 -->
-    <ScalarVariable name="elastic_energy" valueReference="13" causality="output" variability="continuous" initial="calculated" description="elastic energy of hexahedra, bonds, links and contacts">
+    <ScalarVariable name="elastic_energy" valueReference="13" causality="output" variability="continuous" initial="calculated" description="elastic energy of hexahedra, bonds (incl. the recoverable cohesive part), links and contacts">
       <Real unit="J"/>
     </ScalarVariable>
     <!-- 23 -->
@@ -111,7 +111,7 @@
       <Real unit="J"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="energy_balance" valueReference="15" causality="output" variability="continuous" initial="calculated" description="kinetic + elastic - external work (+ damping): constant in a correct run">
+    <ScalarVariable name="energy_balance" valueReference="15" causality="output" variability="continuous" initial="calculated" description="kinetic + elastic - external work + damping + fracture_energy: constant in a correct run">
       <Real unit="J"/>
     </ScalarVariable>
     <!-- 25 -->
@@ -119,6 +119,10 @@
       <Real unit="s"/>
     </ScalarVariable>
     <!-- 26 -->
+    <ScalarVariable name="fracture_energy" valueReference="19" causality="output" variability="continuous" initial="calculated" description="energy dissipated by fracture: connective bond energy at onset and irrecoverable cohesive work (Eq. 3-7)">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <!-- 27 -->
     <ScalarVariable name="impactor_displacement" valueReference="17" causality="output" variability="continuous" initial="calculated" description="y-displacement of the impactor from its start position">
       <Real unit="m"/>
     </ScalarVariable>
@@ -139,6 +143,7 @@
       <Unknown index="24"/>
       <Unknown index="25"/>
       <Unknown index="26"/>
+      <Unknown index="27"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="6"/>
@@ -155,6 +160,7 @@
       <Unknown index="24"/>
       <Unknown index="25"/>
       <Unknown index="26"/>
+      <Unknown index="27"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -53,4 +53,16 @@ fn stepping_does_not_allocate() {
     s.de_radius = 1e-3;
     let mut m = Model::new(&s).unwrap();
     assert_eq!(allocations_during(&mut m, 500), 0, "cantilever");
+    // through fracture: bonds turning cohesive and broken, fragment contacts, also after an FMU
+    // state copy (whose lists are re-reserved)
+    let mut s = Scene::preset("three_point_bending_fracture").unwrap();
+    s.de_radius = 1e-3;
+    let mut m = Model::new(&s).unwrap();
+    let n = (130e-6 / m.dt) as usize;
+    assert_eq!(allocations_during(&mut m, n), 0, "fracture");
+    let broken = m.fracture.as_ref().unwrap().broken_bonds();
+    assert!(broken > 100, "the run must fracture: {broken} broken bonds");
+    let mut copy = m.clone();
+    copy.fracture.as_mut().unwrap().reserve();
+    assert_eq!(allocations_during(&mut copy, 200), 0, "fracture, after a copy");
 }

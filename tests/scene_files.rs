@@ -5,7 +5,7 @@ use laminated_glass::scene::{Scene, SceneError};
 
 #[test]
 fn presets_round_trip_through_toml() {
-    for name in ["three_point_bending", "laminated_beam", "cantilever"] {
+    for name in laminated_glass::scene::Scene::PRESETS {
         let s = Scene::preset(name).unwrap();
         let back: Scene = toml::from_str(&s.to_toml()).unwrap();
         assert_eq!(back, s, "{name}");

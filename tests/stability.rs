@@ -35,7 +35,7 @@ fn check(scene: &Scene) {
 
 #[test]
 fn automatic_step_is_below_the_stability_limit() {
-    for name in ["three_point_bending", "laminated_beam", "cantilever"] {
+    for name in laminated_glass::scene::Scene::PRESETS {
         for coupling in [Coupling::FourPoint, Coupling::SurfaceCenter] {
             let mut s = Scene::preset(name).unwrap();
             s.de_radius = 1e-3;

@@ -101,7 +101,7 @@ fn package(so: &Path, xml: &str, out: &Path) -> Result<(), String> {
     };
     add("modelDescription.xml", xml.as_bytes())?;
     add("binaries/linux64/LaminatedGlass.so", &std::fs::read(so).map_err(|e| e.to_string())?)?;
-    for name in ["three_point_bending", "laminated_beam", "cantilever"] {
+    for name in laminated_glass::scene::Scene::PRESETS {
         let scene = laminated_glass::scene::Scene::preset(name).map_err(|e| e.to_string())?;
         add(&format!("resources/{name}.toml"), scene.to_toml().as_bytes())?;
     }

@@ -98,6 +98,10 @@ pub struct Fracture {
     coh_work: Vec<f64>,
     /// Bonds whose DEs are in contact mode (cohesive or broken).
     contact: Vec<u32>,
+    /// Contact rest distance of each, m: the reference distance L_0, or the centre distance at
+    /// onset if that was shorter (a pair turned by rotating fragments may start cohesive inside
+    /// L_0; the contact must not push it out with energy it never stored).
+    contact_rest: Vec<f64>,
     /// Ply of each DE (index into the scene's plies).
     de_ply: Vec<u8>,
     /// Broken bonds per ply.
@@ -135,6 +139,7 @@ impl Fracture {
             coh_separation: Vec::with_capacity(n),
             coh_work: Vec::with_capacity(n),
             contact: Vec::with_capacity(n),
+            contact_rest: Vec::with_capacity(n),
             de_ply,
             broken_per_ply: vec![0; ply_modulus.len()],
             cohesive_count: 0,
@@ -151,6 +156,7 @@ impl Fracture {
         for v in [&mut self.coh_bond, &mut self.contact] {
             v.reserve(n - v.len());
         }
+        self.contact_rest.reserve(n - self.contact_rest.len());
         let k = n - self.coh_bond.len();
         self.coh_onset_gap.reserve(k);
         self.coh_max.reserve(k);
@@ -210,6 +216,11 @@ impl Fracture {
         self.onset_energy + self.cohesive_work() - recoverable
     }
 
+    /// Contact rest distance of bond `b` if its DEs are in contact mode, m.
+    pub fn contact_rest(&self, b: usize) -> Option<f64> {
+        self.contact.iter().position(|&c| c as usize == b).map(|k| self.contact_rest[k])
+    }
+
     /// Cohesive force on i's attached point of bond `b` and its arm from i (incl. the onset gap)
     /// at the last evaluation, if the bond is cohesive.
     pub fn cohesive_force(&self, b: usize, rot_i: &Mat3, half: &Vec3) -> Option<(Vec3, Vec3)> {
@@ -244,7 +255,8 @@ impl Fracture {
             let r = bond_forces(&x[i], &x[j], &rot[i], &rot[j], &bonds.half[b], bonds.normal[b], bonds.shear[b]);
             if r.stretch >= self.critical_stretch[b] {
                 let gap = (x[j] + r.arm_j) - (x[i] + r.arm_i);
-                self.begin_cohesive(b, rot[i].transpose() * gap, r.energy, time);
+                let rest = (2.0 * bonds.half[b].norm()).min((x[j] - x[i]).norm());
+                self.begin_cohesive(b, rot[i].transpose() * gap, rest, r.energy, time);
                 continue;
             }
             let total = r.attached + r.center;
@@ -287,10 +299,10 @@ impl Fracture {
             k += 1;
         }
         // contact of the DEs whose bond is no longer connective
-        for &b in &self.contact {
+        for (&b, &rest) in self.contact.iter().zip(&self.contact_rest) {
             let b = b as usize;
             let (i, j) = (bonds.i[b] as usize, bonds.j[b] as usize);
-            let (fi, w) = contact_force(&x[i], &x[j], 2.0 * bonds.half[b].norm(), bonds.normal[b]);
+            let (fi, w) = contact_force(&x[i], &x[j], rest, bonds.normal[b]);
             f[i] += fi;
             f[j] -= fi;
             if ENERGY {
@@ -300,7 +312,7 @@ impl Fracture {
         e
     }
 
-    fn begin_cohesive(&mut self, b: usize, onset_gap_local: Vec3, energy: f64, time: f64) {
+    fn begin_cohesive(&mut self, b: usize, onset_gap_local: Vec3, contact_rest: f64, energy: f64, time: f64) {
         self.state[b] = BondState::Cohesive;
         self.onset_time[b] = time;
         self.first_onset.get_or_insert(time);
@@ -313,6 +325,7 @@ impl Fracture {
         self.coh_separation.push(Vec3::zeros());
         self.coh_work.push(0.0);
         self.contact.push(b as u32);
+        self.contact_rest.push(contact_rest);
         self.cohesive_count += 1;
     }
 

@@ -2,7 +2,8 @@
 //! model that follows the cohesive model), so that fragments do not pass through each other.
 //!
 //! A penalty in compression only, along the line of centres: with L_0 the reference distance of
-//! the pair (2r for face neighbours, 2 sqrt(2) r for edge neighbours), d = |x_j - x_i| and
+//! the pair (2r for face neighbours, 2 sqrt(2) r for edge neighbours; or the centre distance at
+//! onset if that was shorter, see [`super::fracture`]), d = |x_j - x_i| and
 //! n = (x_j - x_i) / d,
 //!
 //!   W = 1/2 k (L_0 - d)^2 if d < L_0, else 0;   force on i = -k (L_0 - d) n, on j the opposite,

@@ -11,6 +11,10 @@ use super::{
 const MM: f64 = 1e-3;
 
 impl Scene {
+    /// Names of the built-in presets (shipped as files in the FMU's resources/ too).
+    pub const PRESETS: [&'static str; 4] =
+        ["three_point_bending", "three_point_bending_fracture", "laminated_beam", "cantilever"];
+
     /// A preset by name: `three_point_bending`, `three_point_bending_fracture`, `laminated_beam`
     /// or `cantilever`.
     pub fn preset(name: &str) -> Result<Scene, SceneError> {
@@ -115,10 +119,13 @@ impl Scene {
     }
 
     /// Section 4.2, the fracture case (Figs. 18-19): the same beam hit by 1 kg at 3.13 m/s,
-    /// cohesive fracture on with Table 1's strength and fracture energy, 300 us.
+    /// cohesive fracture on with Table 1's strength and fracture energy, 300 us. The penalty
+    /// scale is 1/mm, where the coupling is converged (at the paper's 0.013/mm our interface is
+    /// too soft, see the README), so that the stresses that start the cracks are the converged ones.
     pub fn three_point_bending_fracture() -> Scene {
         let mut s = Scene::three_point_bending();
         s.name = "three_point_bending_fracture".into();
+        s.penalty_scale = 1.0;
         s.impactor = Some(Scene::impactor_block(1.0, -3.13));
         s.fracture.enabled = true;
         s.duration = 300e-6;
@@ -128,7 +135,8 @@ impl Scene {
     /// Section 4.3: two 10 mm glass plies and a 4 mm PVB interlayer (E = 50 MPa, nu = 0.48,
     /// rho = 100 kg/m^3 as printed), 200 x 24 x 10 mm, between four supports (two below, two
     /// above at the ends), hit at mid-span by 1 kg at 3.13 m/s; DE zone the central 100 mm of
-    /// both glass plies: 20,000 DE + 28,000 FE at r = 0.5 mm. Cohesive fracture on (Table 1).
+    /// both glass plies: 20,000 DE + 28,000 FE at r = 0.5 mm. Cohesive fracture on (Table 1),
+    /// penalty scale 1/mm (converged, as for `three_point_bending_fracture`).
     pub fn laminated_beam() -> Scene {
         let (l, b) = (200.0 * MM, 10.0 * MM);
         let mut s = Scene::base("laminated_beam");
@@ -140,7 +148,7 @@ impl Scene {
             Ply { thickness: 10.0 * MM, material: Material::GLASS, glass: true },
         ];
         s.de_zone = DeZone::Box { min: [50.0 * MM, 0.0, 0.0], max: [150.0 * MM, 24.0 * MM, b] };
-        s.penalty_scale = 0.013;
+        s.penalty_scale = 1.0;
         s.supports = Scene::beam_supports(4.0 * MM, &[Side::Below, Side::Above]);
         s.impactor = Some(Scene::impactor_block(1.0, -3.13));
         s.fracture.enabled = true;

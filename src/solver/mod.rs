@@ -13,6 +13,7 @@
 pub mod crack_report;
 pub mod drive;
 pub mod energy;
+pub mod field_output;
 pub mod time_step;
 
 use crate::contact::{RigidImpactor, SupportContacts};
@@ -564,7 +565,7 @@ impl Model {
                         sum.add(&(-(self.de_rot[j] * self.bonds.half[b])), &(-g));
                     }
                 }
-                let rest = 2.0 * self.bonds.half[b].norm();
+                let rest = fr.contact_rest(b).unwrap_or(2.0 * self.bonds.half[b].norm());
                 let (fi, _) = contact_force(&self.de_x[i], &self.de_x[j], rest, self.bonds.normal[b]);
                 let mid = (self.de_x[j] - self.de_x[i]) * 0.5;
                 if i == d {

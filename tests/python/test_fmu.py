@@ -178,3 +178,29 @@ def test_serialized_state_continues_bit_for_bit_in_a_fresh_process(md, unzipdir,
     helper = os.path.join(os.path.dirname(os.path.abspath(__file__)), "restore_state.py")
     subprocess.run([sys.executable, helper, FMU, str(tmp_path / "state.bin"), "3", "6", str(out)], check=True)
     assert json.loads(out.read_text()) == here
+
+
+def test_fracture_outputs_through_fmpy():
+    """The fracture preset at r = 1 mm (1 kg at 3.13 m/s): the crack outputs switch once, at the
+    library's onset time (tests/fracture.rs: 93.6 us), the balance includes the fracture energy,
+    and fracture = false gives the elastic run with no crack."""
+    out = ["crack", "crack_time", "broken_bonds", "cracked_plies", "fracture_energy", "energy_balance", "kinetic_energy"]
+    r = simulate_fmu(FMU, start_values={"scene": "three_point_bending_fracture", "de_radius": 1e-3},
+                     stop_time=1.2e-4, output_interval=H, output=out)
+    crack = r["crack"].astype(bool)
+    assert crack[-1] and not crack[0]
+    first = int(np.argmax(crack))
+    assert np.all(crack[first:])
+    t_onset = r["crack_time"][-1]
+    # the output flips at the first communication point after the onset
+    assert r["time"][first - 1] < t_onset <= r["time"][first] + 1e-12
+    assert np.all(r["crack_time"][:first] == -1.0)
+    assert 45e-6 < t_onset < 115e-6
+    assert r["broken_bonds"][-1] > 0 and r["cracked_plies"][-1] == 1
+    assert r["fracture_energy"][-1] > 0
+    e0 = r["energy_balance"][0]
+    assert np.max(np.abs(r["energy_balance"] - e0)) < 0.02 * e0
+    elastic = simulate_fmu(FMU, start_values={"scene": "three_point_bending_fracture", "de_radius": 1e-3, "fracture": False},
+                           stop_time=1.2e-4, output_interval=H, output=out)
+    assert not np.any(elastic["crack"]) and np.all(elastic["crack_time"] == -1.0)
+    assert np.all(elastic["broken_bonds"] == 0) and np.all(elastic["fracture_energy"] == 0.0)

@@ -1,0 +1,233 @@
+//! Brittle fracture of the paper's beams (issue 4, tests b-f): the three-point bending beam hit by
+//! 1 kg at 3.13 m/s (section 4.2, Figs. 18-19) at r = 0.5 and 1 mm, the laminated beam (section
+//! 4.3, Fig. 22), the energy balance through fracture, and fracture off = the elastic solver.
+//!
+//! The paper's times are figures read off its Figs. 19 and 22 ("about 57 us"); our supports,
+//! impactor contact and interface penalty are not exactly the paper's (its Fig. 12 and the
+//! penalty scale's unit are not fully specified, README), and the onset falls on one of the
+//! stress peaks of the beam's flexural response, so a small change of the peak stress moves the
+//! onset by a whole peak period (about 40-70 us here: the bottom stress peaks at 86% of sigma_t
+//! at 20 us, then rises again at 90 us). We therefore assert the order and place of the events
+//! and times within a factor 2 of the paper's, and print our times for the README.
+
+use laminated_glass::de::BondState;
+use laminated_glass::scene::Scene;
+use laminated_glass::solver::{Model, PlyCracks};
+use std::sync::OnceLock;
+
+const MM: f64 = 1e-3;
+const US: f64 = 1e-6;
+
+struct Run {
+    plies: Vec<PlyCracks>,
+    /// Energy at t = 0 (the impactor's kinetic energy), J.
+    initial: f64,
+    /// Largest |balance - initial| seen, J.
+    max_drift: f64,
+    /// Fraction of the broken bonds within 5 mm of the main crack, per cracked ply.
+    near_main: Vec<f64>,
+    /// Energy dissipated by fracture at the end, J.
+    fracture_energy: f64,
+    broken: usize,
+}
+
+fn run(scene: &Scene, duration: f64) -> Run {
+    let mut m = Model::new(scene).unwrap();
+    m.step_with_energy();
+    let initial = m.energy.balance();
+    let mut max_drift: f64 = 0.0;
+    let mut k = 0u64;
+    while m.time < duration {
+        k += 1;
+        if k % 50 == 0 {
+            m.step_with_energy();
+            max_drift = max_drift.max((m.energy.balance() - initial).abs());
+        } else {
+            m.step();
+        }
+    }
+    m.step_with_energy();
+    max_drift = max_drift.max((m.energy.balance() - initial).abs());
+    let plies = m.crack_report().unwrap();
+    let fr = m.fracture.as_ref().unwrap();
+    let near_main = plies
+        .iter()
+        .filter_map(|p| {
+            let xc = p.main_crack_x?;
+            let (mut near, mut all) = (0usize, 0usize);
+            for b in 0..m.bonds.len() {
+                let i = m.bonds.i[b] as usize;
+                if fr.state[b] == BondState::Broken && fr.ply_of(i) == p.ply {
+                    all += 1;
+                    let x = 0.5 * (m.de_x0[i].x + m.de_x0[m.bonds.j[b] as usize].x);
+                    near += ((x - xc).abs() <= 5.0 * MM) as usize;
+                }
+            }
+            Some(near as f64 / all as f64)
+        })
+        .collect();
+    Run { plies, initial, max_drift, near_main, fracture_energy: m.energy.fracture, broken: fr.broken_bonds() }
+}
+
+fn three_point_bending(r: f64) -> &'static Run {
+    static FINE: OnceLock<Run> = OnceLock::new();
+    static COARSE: OnceLock<Run> = OnceLock::new();
+    let cell = if r < 0.75 * MM { &FINE } else { &COARSE };
+    cell.get_or_init(|| {
+        let mut s = Scene::preset("three_point_bending_fracture").unwrap();
+        s.de_radius = r;
+        let run = run(&s, 160.0 * US);
+        println!(
+            "3PB r = {} mm: {:?}; near main crack {:?}; energy drift {:.3e} of {:.4} J; fracture {:.4e} J; broken {}",
+            r / MM,
+            run.plies,
+            run.near_main,
+            run.max_drift,
+            run.initial,
+            run.fracture_energy,
+            run.broken
+        );
+        run
+    })
+}
+
+/// Checks that a ply's damage starts at its bottom face near mid-span and runs through it at
+/// the middle, within the time bands of the module doc.
+fn check_bending_crack(p: &PlyCracks, bottom: f64, paper_onset: f64, paper_through: f64, cell: f64) {
+    let onset = p.onset_time.expect("damage starts");
+    let at = p.onset_position.unwrap();
+    assert!(
+        at[1] - bottom < 2.0 * cell,
+        "onset at y = {} mm, not at the ply's bottom ({} mm)",
+        at[1] / MM,
+        bottom / MM
+    );
+    assert!((at[0] - 100.0 * MM).abs() <= 10.0 * MM, "onset at x = {} mm, not near mid-span", at[0] / MM);
+    let xc = p.main_crack_x.expect("a main crack");
+    assert!((xc - 100.0 * MM).abs() <= 15.0 * MM, "main crack at x = {} mm, not in the middle", xc / MM);
+    let through = p.through_time.expect("the crack runs through the ply");
+    assert!(through > onset, "through {through:e} s before onset {onset:e} s");
+    assert!(
+        onset >= 0.5 * paper_onset && onset <= 2.0 * paper_onset,
+        "onset {} us vs the paper's {} us",
+        onset / US,
+        paper_onset / US
+    );
+    assert!(
+        through >= 0.5 * paper_through && through <= 2.0 * paper_through,
+        "through {} us vs the paper's {} us",
+        through / US,
+        paper_through / US
+    );
+}
+
+#[test]
+fn b_three_point_bending_one_main_crack_from_the_bottom() {
+    let run = three_point_bending(0.5 * MM);
+    assert_eq!(run.plies.len(), 1);
+    check_bending_crack(&run.plies[0], 0.0, 57.0 * US, 120.0 * US, 1.0 * MM);
+    // one main crack: most broken bonds lie within 5 mm of it (the rest is the cohesive /
+    // microcrack zone around it, as in Fig. 19)
+    assert!(run.near_main[0] >= 0.5, "only {:.0}% of the broken bonds near the main crack", 100.0 * run.near_main[0]);
+}
+
+#[test]
+fn c_mesh_size_onset_and_crack_position_close() {
+    let fine = three_point_bending(0.5 * MM);
+    let coarse = three_point_bending(1.0 * MM);
+    let (f, c) = (&fine.plies[0], &coarse.plies[0]);
+    check_bending_crack(c, 0.0, 57.0 * US, 120.0 * US, 2.0 * MM);
+    let (tf, tc) = (f.onset_time.unwrap(), c.onset_time.unwrap());
+    // the onset is a stress peak reaching sigma_t: the peak's time is a property of the beam's
+    // flexural response, which both meshes resolve (deflections agree to 2%, README), so the
+    // onsets must agree to a fraction of the 40-70 us between peaks: 10%
+    assert!((tf - tc).abs() <= 0.1 * tf, "onset r = 0.5 mm {} us, r = 1 mm {} us", tf / US, tc / US);
+    // main crack positions within 4 coarse cells (8 mm) of each other
+    let (xf, xc) = (f.main_crack_x.unwrap(), c.main_crack_x.unwrap());
+    assert!((xf - xc).abs() <= 8.0 * MM, "main crack r = 0.5 mm at {} mm, r = 1 mm at {} mm", xf / MM, xc / MM);
+}
+
+#[test]
+fn e_energy_balance_within_two_percent_through_fracture() {
+    for r in [0.5 * MM, 1.0 * MM] {
+        let run = three_point_bending(r);
+        assert!(run.broken > 100, "the run must fracture to test anything");
+        // balance = kinetic + elastic - work + dissipated (fracture) stays at the initial
+        // kinetic energy to 2% (the state switches make the error first order in dt)
+        assert!(run.max_drift <= 0.02 * run.initial, "drift {:e} J of {:e} J", run.max_drift, run.initial);
+        // and fracture did dissipate energy, more than the balance error
+        assert!(
+            run.fracture_energy > run.max_drift,
+            "fracture {:e} J, drift {:e} J",
+            run.fracture_energy,
+            run.max_drift
+        );
+    }
+}
+
+#[test]
+fn d_laminated_upper_ply_first_then_lower_two_main_cracks() {
+    let s = Scene::preset("laminated_beam").unwrap();
+    let run = run(&s, 500.0 * US);
+    println!(
+        "laminated: {:?}; near main crack {:?}; energy drift {:.3e} of {:.4} J; fracture {:.4e} J; broken {}",
+        run.plies, run.near_main, run.max_drift, run.initial, run.fracture_energy, run.broken
+    );
+    let lower = run.plies.iter().find(|p| p.ply == 0).unwrap();
+    let upper = run.plies.iter().find(|p| p.ply == 2).unwrap();
+    check_bending_crack(upper, 14.0 * MM, 50.0 * US, 80.0 * US, 1.0 * MM);
+    check_bending_crack(lower, 0.0, 205.0 * US, 225.0 * US, 1.0 * MM);
+    // the upper ply cracks through before the lower one starts: the PVB carries the load in
+    // between ("after the PVB compressed fully")
+    assert!(upper.through_time.unwrap() < lower.onset_time.unwrap());
+    // two main cracks by 500 us, one per ply, each holding most of its ply's broken bonds
+    assert!(run.near_main.iter().all(|&f| f >= 0.5), "{:?}", run.near_main);
+    assert!(run.max_drift <= 0.02 * run.initial, "drift {:e} J of {:e} J", run.max_drift, run.initial);
+}
+
+/// Advances both models step by step and returns the number of steps they stayed bit-identical
+/// (positions, velocities, rotations of every DOF), up to `steps`.
+fn identical_steps(a: &mut Model, b: &mut Model, steps: usize, stop: impl Fn(&Model) -> bool) -> usize {
+    for k in 0..steps {
+        let same = a.node_x == b.node_x
+            && a.node_v == b.node_v
+            && a.de_x == b.de_x
+            && a.de_v == b.de_v
+            && a.de_omega == b.de_omega
+            && a.de_q == b.de_q
+            && a.impactor.as_ref().map(|i| (i.bottom, i.velocity))
+                == b.impactor.as_ref().map(|i| (i.bottom, i.velocity));
+        if !same || stop(b) {
+            return k;
+        }
+        a.step();
+        b.step();
+    }
+    steps
+}
+
+#[test]
+fn f_fracture_off_is_the_elastic_solver_bit_for_bit() {
+    let mut s = Scene::preset("three_point_bending_fracture").unwrap();
+    s.de_radius = 1.0 * MM;
+    let mut off = s.clone();
+    off.fracture.enabled = false;
+    // fracture on with an unreachable strength walks the fracture loops and never leaves the
+    // connective state: identical to the elastic solver for the whole run
+    let mut strong = s.clone();
+    strong.fracture.tensile_strength = 1e30;
+    let (mut a, mut b) = (Model::new(&off).unwrap(), Model::new(&strong).unwrap());
+    assert!(a.fracture.is_none() && b.fracture.is_some());
+    let n = (120.0 * US / a.dt) as usize;
+    assert_eq!(identical_steps(&mut a, &mut b, n, |_| false), n);
+    // with Table 1's strength: identical until the first bond leaves the connective state,
+    // different afterwards
+    let (mut a, mut b) = (Model::new(&off).unwrap(), Model::new(&s).unwrap());
+    let k = identical_steps(&mut a, &mut b, n, |m| m.fracture.as_ref().unwrap().first_onset().is_some());
+    let onset = b.fracture.as_ref().unwrap().first_onset().expect("cracks within 120 us");
+    assert!(k > 0 && k < n);
+    assert!((b.time - onset).abs() <= b.dt, "stopped at {} s, onset at {} s", b.time, onset);
+    a.step();
+    b.step();
+    assert_ne!(a.de_x, b.de_x, "after the onset the runs must differ");
+}
