@@ -68,6 +68,7 @@ fn panel(m: &Model, magnify: f64) -> Panel {
     let damage = m.de_damage();
     let h = m.scene.cell_size();
     let mut cols = std::collections::BTreeMap::<(i64, i64), (f64, f64, u8)>::new();
+    #[allow(clippy::needless_range_loop)]
     for d in 0..m.de_x.len() {
         let x0 = m.de_x0[d];
         let key = ((x0.x / h).floor() as i64, (x0.y / h).floor() as i64);

@@ -39,7 +39,7 @@ fn run(scene: &Scene, duration: f64) -> Run {
     let mut k = 0u64;
     while m.time < duration {
         k += 1;
-        if k % 50 == 0 {
+        if k.is_multiple_of(50) {
             m.step_with_energy();
             max_drift = max_drift.max((m.energy.balance() - initial).abs());
         } else {
