@@ -77,6 +77,18 @@ pub fn bond_forces(xi: &Vec3, xj: &Vec3, ri: &Mat3, rj: &Mat3, half: &Vec3, kn: 
     }
 }
 
+impl BondForces {
+    /// Adds these forces and moments to DEs i and j.
+    #[inline(always)]
+    pub fn apply(&self, i: usize, j: usize, f: &mut [Vec3], m: &mut [Vec3]) {
+        let total = self.attached + self.center;
+        f[i] += total;
+        f[j] -= total;
+        m[i] += self.moment_i;
+        m[j] += self.moment_j;
+    }
+}
+
 impl Bonds {
     /// Number of bonds.
     pub fn len(&self) -> usize {
@@ -94,11 +106,7 @@ impl Bonds {
         for b in 0..self.i.len() {
             let (i, j) = (self.i[b] as usize, self.j[b] as usize);
             let r = bond_forces(&x[i], &x[j], &rot[i], &rot[j], &self.half[b], self.normal[b], self.shear[b]);
-            let total = r.attached + r.center;
-            f[i] += total;
-            f[j] -= total;
-            m[i] += r.moment_i;
-            m[j] += r.moment_j;
+            r.apply(i, j, f, m);
             if ENERGY {
                 energy += r.energy;
             }

@@ -259,11 +259,7 @@ impl Fracture {
                 self.begin_cohesive(b, rot[i].transpose() * gap, rest, r.energy, time);
                 continue;
             }
-            let total = r.attached + r.center;
-            f[i] += total;
-            f[j] -= total;
-            m[i] += r.moment_i;
-            m[j] += r.moment_j;
+            r.apply(i, j, f, m);
             if ENERGY {
                 e.connective += r.energy;
             }

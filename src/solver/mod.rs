@@ -557,22 +557,18 @@ impl Model {
             let b = b as usize;
             let (i, j) = (self.bonds.i[b] as usize, self.bonds.j[b] as usize);
             if let Some(fr) = self.fracture.as_ref().filter(|fr| fr.state[b] != BondState::Connective) {
-                // cohesive force at the attached points, fragment contact through the centres
-                if let Some((g, arm_i)) = fr.cohesive_force(b, &self.de_rot[i], &self.bonds.half[b]) {
-                    if i == d {
-                        sum.add(&arm_i, &g);
-                    } else {
-                        sum.add(&(-(self.de_rot[j] * self.bonds.half[b])), &(-g));
-                    }
-                }
+                // cohesive force at the attached points, fragment contact through the centres; the
+                // force on j is the opposite of that on i
+                let (g, arm_i) = fr
+                    .cohesive_force(b, &self.de_rot[i], &self.bonds.half[b])
+                    .unwrap_or((Vec3::zeros(), Vec3::zeros()));
+                let arm_j = -(self.de_rot[j] * self.bonds.half[b]);
                 let rest = fr.contact_rest(b).unwrap_or(2.0 * self.bonds.half[b].norm());
                 let (fi, _) = contact_force(&self.de_x[i], &self.de_x[j], rest, self.bonds.normal[b]);
                 let mid = (self.de_x[j] - self.de_x[i]) * 0.5;
-                if i == d {
-                    sum.add(&mid, &fi);
-                } else {
-                    sum.add(&(-mid), &(-fi));
-                }
+                let sign = if i == d { 1.0 } else { -1.0 };
+                sum.add(if i == d { &arm_i } else { &arm_j }, &(g * sign));
+                sum.add(&(mid * sign), &(fi * sign));
                 continue;
             }
             let r = crate::de::bond::bond_forces(
