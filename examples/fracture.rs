@@ -161,34 +161,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "balance_J",
         "kinetic_J",
     ])?;
-    let n = (duration / args.interval).round() as usize;
     let mut panels = vec![];
     let mut snapshots = args.snapshots.clone();
     snapshots.sort_by(f64::total_cmp);
     let mut next_snapshot = 0;
     let (mut vtk_frame, mut next_vtk) = (0, 0.0);
     let clock = std::time::Instant::now();
-    for k in 0..=n {
-        if k > 0 {
-            let t_end = k as f64 * args.interval;
-            while model.time < t_end - 1e-9 * model.dt {
-                let dt = model.dt;
-                if t_end - model.time <= dt {
-                    model.dt = t_end - model.time;
-                    model.step_with_energy();
-                    model.dt = dt;
-                } else {
-                    model.step();
-                }
-            }
-        } else {
-            model.step_with_energy();
+    // plain steps, the energies evaluated at the output times: the same trajectory as any other
+    // run of the scene (tests/fracture.rs), whatever the output interval
+    let mut next_out = 0.0;
+    while next_out <= duration + 0.5 * model.dt {
+        if model.time < next_out - 0.5 * model.dt {
+            model.step();
+            continue;
         }
+        model.step_with_energy();
+        next_out += args.interval;
         let fr = model.fracture.as_ref().unwrap();
         let e = &model.energy;
         println!(
             "t = {:7.2} us  F = {:9.1} N  u = {:8.4} mm  cohesive {:5}  broken {:6}  D_frac = {:.4e} J  balance = {:.6} J",
-            model.time * 1e6,
+            e.time * 1e6,
             model.contact_force(),
             model.deflection() * 1e3,
             fr.cohesive_bonds(),
@@ -198,7 +191,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         w.write_record(
             [
-                model.time,
+                e.time,
                 model.contact_force(),
                 model.deflection(),
                 fr.cohesive_bonds() as f64,

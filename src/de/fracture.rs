@@ -98,17 +98,14 @@ pub struct Fracture {
     coh_work: Vec<f64>,
     /// Bonds whose DEs are in contact mode (cohesive or broken).
     contact: Vec<u32>,
-    /// Contact rest distance of each, m: the reference distance L_0, or the centre distance at
-    /// onset if that was shorter (a pair turned by rotating fragments may start cohesive inside
+    /// Contact rest distance of each bond, m: the reference distance L_0, or the centre distance
+    /// at onset if that was shorter (a pair turned by rotating fragments may start cohesive inside
     /// L_0; the contact must not push it out with energy it never stored).
     contact_rest: Vec<f64>,
     /// Ply of each DE (index into the scene's plies).
     de_ply: Vec<u8>,
     /// Broken bonds per ply.
     broken_per_ply: Vec<u32>,
-    /// Number of cohesive and broken bonds.
-    cohesive_count: usize,
-    broken_count: usize,
     /// Time of the first onset, s.
     first_onset: Option<f64>,
     /// Connective energy of the bonds at their onset, J (dissipated, see the module doc).
@@ -139,11 +136,9 @@ impl Fracture {
             coh_separation: Vec::with_capacity(n),
             coh_work: Vec::with_capacity(n),
             contact: Vec::with_capacity(n),
-            contact_rest: Vec::with_capacity(n),
+            contact_rest: length.clone(),
             de_ply,
             broken_per_ply: vec![0; ply_modulus.len()],
-            cohesive_count: 0,
-            broken_count: 0,
             first_onset: None,
             onset_energy: 0.0,
             broken_work: 0.0,
@@ -156,7 +151,6 @@ impl Fracture {
         for v in [&mut self.coh_bond, &mut self.contact] {
             v.reserve(n - v.len());
         }
-        self.contact_rest.reserve(n - self.contact_rest.len());
         let k = n - self.coh_bond.len();
         self.coh_onset_gap.reserve(k);
         self.coh_max.reserve(k);
@@ -177,12 +171,12 @@ impl Fracture {
 
     /// Number of bonds now cohesive.
     pub fn cohesive_bonds(&self) -> usize {
-        self.cohesive_count
+        self.coh_bond.len()
     }
 
     /// Number of broken bonds.
     pub fn broken_bonds(&self) -> usize {
-        self.broken_count
+        self.broken_per_ply.iter().map(|&c| c as usize).sum()
     }
 
     /// Number of plies with at least one broken bond.
@@ -216,9 +210,9 @@ impl Fracture {
         self.onset_energy + self.cohesive_work() - recoverable
     }
 
-    /// Contact rest distance of bond `b` if its DEs are in contact mode, m.
-    pub fn contact_rest(&self, b: usize) -> Option<f64> {
-        self.contact.iter().position(|&c| c as usize == b).map(|k| self.contact_rest[k])
+    /// Contact rest distance of bond `b` (acting once the bond has left the connective state), m.
+    pub fn contact_rest(&self, b: usize) -> f64 {
+        self.contact_rest[b]
     }
 
     /// Cohesive force on i's attached point of bond `b` and its arm from i (incl. the onset gap)
@@ -255,8 +249,7 @@ impl Fracture {
             let r = bond_forces(&x[i], &x[j], &rot[i], &rot[j], &bonds.half[b], bonds.normal[b], bonds.shear[b]);
             if r.stretch >= self.critical_stretch[b] {
                 let gap = (x[j] + r.arm_j) - (x[i] + r.arm_i);
-                let rest = (2.0 * bonds.half[b].norm()).min((x[j] - x[i]).norm());
-                self.begin_cohesive(b, rot[i].transpose() * gap, rest, r.energy, time);
+                self.begin_cohesive(b, rot[i].transpose() * gap, (x[j] - x[i]).norm(), r.energy, time);
                 continue;
             }
             r.apply(i, j, f, m);
@@ -295,8 +288,9 @@ impl Fracture {
             k += 1;
         }
         // contact of the DEs whose bond is no longer connective
-        for (&b, &rest) in self.contact.iter().zip(&self.contact_rest) {
+        for &b in &self.contact {
             let b = b as usize;
+            let rest = self.contact_rest[b];
             let (i, j) = (bonds.i[b] as usize, bonds.j[b] as usize);
             let (fi, w) = contact_force(&x[i], &x[j], rest, bonds.normal[b]);
             f[i] += fi;
@@ -308,7 +302,7 @@ impl Fracture {
         e
     }
 
-    fn begin_cohesive(&mut self, b: usize, onset_gap_local: Vec3, contact_rest: f64, energy: f64, time: f64) {
+    fn begin_cohesive(&mut self, b: usize, onset_gap_local: Vec3, distance: f64, energy: f64, time: f64) {
         self.state[b] = BondState::Cohesive;
         self.onset_time[b] = time;
         self.first_onset.get_or_insert(time);
@@ -321,16 +315,13 @@ impl Fracture {
         self.coh_separation.push(Vec3::zeros());
         self.coh_work.push(0.0);
         self.contact.push(b as u32);
-        self.contact_rest.push(contact_rest);
-        self.cohesive_count += 1;
+        self.contact_rest[b] = self.contact_rest[b].min(distance);
     }
 
     fn break_bond(&mut self, k: usize, b: usize, bonds: &Bonds, time: f64) {
         self.state[b] = BondState::Broken;
         self.break_time[b] = time;
         self.broken_work += self.coh_work[k];
-        self.broken_count += 1;
-        self.cohesive_count -= 1;
         self.broken_per_ply[self.de_ply[bonds.i[b] as usize] as usize] += 1;
         self.slot[b] = NONE;
         self.coh_bond.swap_remove(k);

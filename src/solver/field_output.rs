@@ -39,8 +39,28 @@ fn write(path: PathBuf, title: &str, piece: UnstructuredGridPiece) -> Result<Pat
     Ok(path)
 }
 
-fn points(x: &[crate::Vec3]) -> Vec<f64> {
-    x.iter().flat_map(|p| [p.x, p.y, p.z]).collect()
+/// An unstructured grid of `x` with cells of one type, each of `per_cell` points listed in
+/// `connectivity`.
+fn grid(
+    x: &[crate::Vec3],
+    ty: CellType,
+    per_cell: u32,
+    connectivity: Vec<u32>,
+    data: Attributes,
+) -> UnstructuredGridPiece {
+    let cells = connectivity.len() / per_cell as usize;
+    let vertices = connectivity
+        .chunks(per_cell as usize)
+        .flat_map(|c| std::iter::once(per_cell).chain(c.iter().copied()))
+        .collect();
+    UnstructuredGridPiece {
+        points: x.iter().flat_map(|p| [p.x, p.y, p.z]).collect::<Vec<f64>>().into(),
+        cells: Cells {
+            cell_verts: VertexNumbers::Legacy { num_cells: cells as u32, vertices },
+            types: vec![ty; cells],
+        },
+        data,
+    }
 }
 
 fn vectors(name: &str, v: impl Iterator<Item = crate::Vec3>) -> Attribute {
@@ -86,15 +106,7 @@ impl Model {
                 data.point.push(scalars("von_mises", s.iter().map(von_mises).collect()));
                 data.point.push(scalars("max_principal", s.iter().map(max_principal).collect()));
             }
-            let vertices = (0..nd as u32).flat_map(|d| [1, d]).collect();
-            let piece = UnstructuredGridPiece {
-                points: points(&self.de_x).into(),
-                cells: Cells {
-                    cell_verts: VertexNumbers::Legacy { num_cells: nd as u32, vertices },
-                    types: vec![CellType::Vertex; nd],
-                },
-                data,
-            };
+            let piece = grid(&self.de_x, CellType::Vertex, 1, (0..nd as u32).collect(), data);
             files.push(write(dir.join(format!("de_{frame:05}.vtk")), &title, piece)?);
 
             let nb = self.bonds.len();
@@ -105,15 +117,8 @@ impl Model {
             };
             data.cell.push(scalars("state", state));
             data.cell.push(scalars("onset_time", onset));
-            let vertices = (0..nb).flat_map(|b| [2, self.bonds.i[b], self.bonds.j[b]]).collect();
-            let piece = UnstructuredGridPiece {
-                points: points(&self.de_x).into(),
-                cells: Cells {
-                    cell_verts: VertexNumbers::Legacy { num_cells: nb as u32, vertices },
-                    types: vec![CellType::Line; nb],
-                },
-                data,
-            };
+            let lines = (0..nb).flat_map(|b| [self.bonds.i[b], self.bonds.j[b]]).collect();
+            let piece = grid(&self.de_x, CellType::Line, 2, lines, data);
             files.push(write(dir.join(format!("bonds_{frame:05}.vtk")), &title, piece)?);
         }
         let ne = self.hexes.nodes.len();
@@ -126,15 +131,8 @@ impl Model {
                     (0..ne).map(|e| von_mises(&self.hexes.stress(e, &self.node_x))).collect(),
                 ));
             }
-            let vertices = self.hexes.nodes.iter().flat_map(|c| std::iter::once(8).chain(c.iter().copied())).collect();
-            let piece = UnstructuredGridPiece {
-                points: points(&self.node_x).into(),
-                cells: Cells {
-                    cell_verts: VertexNumbers::Legacy { num_cells: ne as u32, vertices },
-                    types: vec![CellType::Hexahedron; ne],
-                },
-                data,
-            };
+            let hexes = self.hexes.nodes.iter().flatten().copied().collect();
+            let piece = grid(&self.node_x, CellType::Hexahedron, 8, hexes, data);
             files.push(write(dir.join(format!("fe_{frame:05}.vtk")), &title, piece)?);
         }
         Ok(files)

@@ -148,7 +148,7 @@ impl Model {
         Ok(Model::from_mesh(scene.clone(), mesh))
     }
 
-    fn from_mesh(scene: Scene, m: Mesh) -> Model {
+    fn from_mesh(scene: Scene, mut m: Mesh) -> Model {
         let nn = m.node_x.len();
         let nd = m.de_x.len();
         let node_inv_mass = m
@@ -163,7 +163,7 @@ impl Model {
             m.de_inertia.iter().zip(&m.de_fixed).map(|(&i, &f)| if f { 0.0 } else { 1.0 / i }).collect();
         let fracture = (scene.fracture.enabled && !m.bonds.is_empty()).then(|| {
             let modulus: Vec<f64> = scene.plies.iter().map(|p| p.material.youngs_modulus).collect();
-            Fracture::new(scene.fracture.law(), &m.bonds, m.de_ply.clone(), &modulus)
+            Fracture::new(scene.fracture.law(), &m.bonds, std::mem::take(&mut m.de_ply), &modulus)
         });
         let mut model = Model {
             counts: m.counts,
@@ -563,7 +563,7 @@ impl Model {
                     .cohesive_force(b, &self.de_rot[i], &self.bonds.half[b])
                     .unwrap_or((Vec3::zeros(), Vec3::zeros()));
                 let arm_j = -(self.de_rot[j] * self.bonds.half[b]);
-                let rest = fr.contact_rest(b).unwrap_or(2.0 * self.bonds.half[b].norm());
+                let rest = fr.contact_rest(b);
                 let (fi, _) = contact_force(&self.de_x[i], &self.de_x[j], rest, self.bonds.normal[b]);
                 let mid = (self.de_x[j] - self.de_x[i]) * 0.5;
                 let sign = if i == d { 1.0 } else { -1.0 };
