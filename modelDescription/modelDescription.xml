@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LaminatedGlass" guid="{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d02}" description="Laminated glass under impact: four-point combined DE/FE model of Xu &amp; Zang (2014)" generationTool="laminated-glass 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedGlass" guid="{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d03}" description="Laminated glass under impact: four-point combined DE/FE model of Xu &amp; Zang (2014)" generationTool="laminated-glass 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="LaminatedGlass" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
@@ -79,50 +79,62 @@
       <Boolean start="false"/>
     </ScalarVariable>
     <!-- 16 -->
+    <ScalarVariable name="de_zone" valueReference="2" causality="parameter" variability="fixed" initial="exact" description="where glass is DE: scene (the scene's zone), none (FE only), whole (DE only) or auto (a box around the impact point, one thickness beyond the footprint)">
+      <String start="scene"/>
+    </ScalarVariable>
+    <!-- 17 -->
+    <ScalarVariable name="field_output_directory" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="directory for VTK frames (DEs with Eq. 9 stress, bonds, FE mesh), written at communication points; empty: the scene's field output (none for the presets)">
+      <String start=""/>
+    </ScalarVariable>
+    <!-- 18 -->
+    <ScalarVariable name="field_output_interval" valueReference="20" causality="parameter" variability="fixed" initial="exact" description="simulated time between VTK frames; overrides the scene's">
+      <Real unit="s" start="1e-05"/>
+    </ScalarVariable>
+    <!-- 19 -->
     <ScalarVariable name="impactor_mass" valueReference="8" causality="parameter" variability="fixed" initial="exact" description="rigid impactor mass; overrides the scene's">
       <Real unit="kg" start="0.125"/>
     </ScalarVariable>
-    <!-- 17 -->
+    <!-- 20 -->
     <ScalarVariable name="impactor_initial_velocity" valueReference="9" causality="parameter" variability="fixed" initial="exact" description="impactor y-velocity at t = 0 (negative = downward); overrides the scene's">
       <Real unit="m/s" start="-1"/>
     </ScalarVariable>
-    <!-- 18 -->
+    <!-- 21 -->
     <ScalarVariable name="time_step_safety" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="factor on the stable step of Eq. (22)-(25), in (0, 1]">
       <Real start="0.5"/>
     </ScalarVariable>
-    <!-- 19 -->
+    <!-- 22 -->
     <ScalarVariable name="von_mises_stress" valueReference="10" causality="output" variability="continuous" initial="calculated" description="von Mises stress of the scene's stress-probe cell (Eq. 9 for a DE)">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- 20 -->
+    <!-- 23 -->
     <ScalarVariable name="max_principal_stress" valueReference="11" causality="output" variability="continuous" initial="calculated" description="largest principal stress of the stress-probe cell">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- 21 -->
+    <!-- 24 -->
     <ScalarVariable name="kinetic_energy" valueReference="12" causality="output" variability="continuous" initial="calculated" description="kinetic energy (translation and DE rotation; the impactor unless prescribed)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 22 -->
+    <!-- 25 -->
     <ScalarVariable name="elastic_energy" valueReference="13" causality="output" variability="continuous" initial="calculated" description="elastic energy of hexahedra, bonds (incl. the recoverable cohesive part), links and contacts">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 23 -->
+    <!-- 26 -->
     <ScalarVariable name="external_work" valueReference="14" causality="output" variability="continuous" initial="calculated" description="work done by the inputs on the model">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 24 -->
+    <!-- 27 -->
     <ScalarVariable name="energy_balance" valueReference="15" causality="output" variability="continuous" initial="calculated" description="kinetic + elastic - external work + damping + fracture_energy: constant in a correct run">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 25 -->
+    <!-- 28 -->
     <ScalarVariable name="stable_time_step" valueReference="16" causality="output" variability="continuous" initial="calculated" description="internal step: time_step_safety x min(Eq. 22-25)">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- 26 -->
+    <!-- 29 -->
     <ScalarVariable name="fracture_energy" valueReference="19" causality="output" variability="continuous" initial="calculated" description="energy dissipated by fracture: connective bond energy at onset and irrecoverable cohesive work (Eq. 3-7)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 27 -->
+    <!-- 30 -->
     <ScalarVariable name="impactor_displacement" valueReference="17" causality="output" variability="continuous" initial="calculated" description="y-displacement of the impactor from its start position">
       <Real unit="m"/>
     </ScalarVariable>
@@ -135,15 +147,15 @@
       <Unknown index="9"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
       <Unknown index="22"/>
       <Unknown index="23"/>
       <Unknown index="24"/>
       <Unknown index="25"/>
       <Unknown index="26"/>
       <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="6"/>
@@ -152,15 +164,15 @@
       <Unknown index="9"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
-      <Unknown index="19"/>
-      <Unknown index="20"/>
-      <Unknown index="21"/>
       <Unknown index="22"/>
       <Unknown index="23"/>
       <Unknown index="24"/>
       <Unknown index="25"/>
       <Unknown index="26"/>
       <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

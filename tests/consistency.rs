@@ -6,7 +6,7 @@
 mod common;
 
 use common::Rng;
-use laminated_glass::contact::{RigidImpactor, SupportContacts};
+use laminated_glass::contact::{ContactShape, RigidImpactor, SupportContacts};
 use laminated_glass::coupling::four_point::link_force;
 use laminated_glass::coupling::surface_center::SurfaceCenterLinks;
 use laminated_glass::de::bond::bond_forces;
@@ -197,19 +197,96 @@ fn contact_forces_are_the_gradient_of_their_energy() {
     let fd_imp = -(e_at(&mut imp, 1e-2 + h) - e_at(&mut imp, 1e-2 - h)) / (2.0 * h);
     check("impactor reaction", Vec3::new(0.0, force, 0.0), Vec3::new(0.0, fd_imp, 0.0), force);
 
-    let sup = SupportContacts { lower: vec![0], upper: vec![1], stiffness: vec![2e7], gap_bias: 0.0 };
-    let x = vec![Vec3::new(0.0, 1e-6, 0.0), Vec3::new(0.0, 0.0, 0.0)];
-    let mut f = vec![Vec3::zeros(); 2];
-    sup.accumulate::<true>(&x, &mut f);
-    for n in 0..2 {
-        let (mut p, mut m) = (x.clone(), x.clone());
-        p[n].y += h;
-        m[n].y -= h;
-        let mut scratch = vec![Vec3::zeros(); 2];
-        let e = |x: &[Vec3], s: &mut Vec<Vec3>| sup.accumulate::<true>(x, s);
-        let fdy = -(e(&p, &mut scratch) - e(&m, &mut scratch)) / (2.0 * h);
-        check("support contact", f[n], Vec3::new(0.0, fdy, 0.0), f[0].norm());
+    // support pairs: node 0 (support top) under node 1 (beam), node 2 (support top) under DE 0
+    let sup = SupportContacts {
+        lower: vec![0],
+        upper: vec![1],
+        stiffness: vec![2e7],
+        de_node: vec![2],
+        de: vec![0],
+        de_side: vec![1.0],
+        de_stiffness: vec![3e7],
+        radius: r,
+        gap_bias: 0.0,
+    };
+    let x = vec![Vec3::new(0.0, 1e-6, 0.0), Vec3::new(0.0, 0.0, 0.0), Vec3::new(1e-3, 2e-6, 0.0)];
+    let xd = vec![Vec3::new(1e-3, r, 0.0)];
+    let e = |x: &[Vec3], d: &[Vec3]| {
+        let (mut f, mut g) = (vec![Vec3::zeros(); 3], vec![Vec3::zeros()]);
+        let e = sup.accumulate::<true>(x, &mut f, d, &mut g);
+        (e, f, g)
+    };
+    let (_, f, g) = e(&x, &xd);
+    assert!(f[0].y < 0.0 && g[0].y > 0.0, "both pairs are closed");
+    for n in 0..4 {
+        let (mut xp, mut xm, mut dp, mut dm) = (x.clone(), x.clone(), xd.clone(), xd.clone());
+        if n < 3 {
+            xp[n].y += h;
+            xm[n].y -= h;
+        } else {
+            dp[0].y += h;
+            dm[0].y -= h;
+        }
+        let fdy = -(e(&xp, &dp).0 - e(&xm, &dm).0) / (2.0 * h);
+        let got = if n < 3 { f[n] } else { g[0] };
+        check("support contact", got, Vec3::new(0.0, fdy, 0.0), f[0].norm().max(g[0].norm()));
     }
+}
+
+#[test]
+fn sphere_impactor_forces_are_the_gradient_of_their_energy() {
+    // a headform-sized sphere over a node and a DE, both slightly inside it, off its axis
+    let r = 0.5e-3;
+    let radius = 0.0825;
+    let mut imp = RigidImpactor {
+        shape: ContactShape::Sphere { radius, x: 0.1, z: 0.005 },
+        mass: 4.5,
+        bottom: 1e-2,
+        nodes: vec![0],
+        node_stiffness: vec![3e7],
+        des: vec![0],
+        de_stiffness: vec![5e7],
+        radius: r,
+        ..Default::default()
+    };
+    // points at horizontal distance rho from the axis, 2-3 um inside the sphere's surface
+    let surface = |rho: f64| 1e-2 + radius - (radius * radius - rho * rho).sqrt();
+    let nodes = vec![Vec3::new(0.1 + 3e-3, surface(5e-3) + 2e-6, 0.005 + 4e-3)];
+    let des = vec![Vec3::new(0.1 - 4e-3, surface(4e-3) - r + 3e-6, 0.005)];
+    let eval = |imp: &mut RigidImpactor, n: &[Vec3], d: &[Vec3]| {
+        let (mut nf, mut df) = (vec![Vec3::zeros()], vec![Vec3::zeros()]);
+        let e = imp.accumulate::<true>(n, &mut nf, d, &mut df);
+        (e, nf[0], df[0], imp.force)
+    };
+    let (_, nf, df, force) = eval(&mut imp, &nodes, &des);
+    assert!(nf.norm() > 0.0 && df.norm() > 0.0 && nf.x > 0.0 && df.x < 0.0, "both touch, pushed outward");
+    let h = 1e-10;
+    for which in 0..2 {
+        let mut fd = Vec3::zeros();
+        for d in 0..3 {
+            let (mut np, mut nm, mut dp, mut dm) = (nodes.clone(), nodes.clone(), des.clone(), des.clone());
+            if which == 0 {
+                np[0][d] += h;
+                nm[0][d] -= h;
+            } else {
+                dp[0][d] += h;
+                dm[0][d] -= h;
+            }
+            fd[d] = -(eval(&mut imp, &np, &dp).0 - eval(&mut imp, &nm, &dm).0) / (2.0 * h);
+        }
+        check(
+            if which == 0 { "sphere on a node" } else { "sphere on a DE" },
+            if which == 0 { nf } else { df },
+            fd,
+            force,
+        );
+    }
+    let e_at = |imp: &mut RigidImpactor, b: f64| {
+        imp.bottom = b;
+        eval(imp, &nodes, &des).0
+    };
+    let fd_imp = -(e_at(&mut imp, 1e-2 + h) - e_at(&mut imp, 1e-2 - h)) / (2.0 * h);
+    check("sphere reaction", Vec3::new(0.0, force, 0.0), Vec3::new(0.0, fd_imp, 0.0), force);
 }
 
 /// A free-floating combined DE/FE block (DE core, FE shell, links), no supports or loads.

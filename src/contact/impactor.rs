@@ -1,24 +1,40 @@
-//! The rigid impactor: a block moving in y whose bottom face presses on the top surface points
-//! under its footprint (FE nodes and DE spheres; a sphere touches at its top point, centre + r).
+//! The rigid impactor, moving in y: a block whose flat bottom face presses on the top surface
+//! points under its footprint (FE nodes and DE spheres; a DE touches at its top point, centre +
+//! r), or a sphere (a headform) whose surface presses on the top surface points along the line
+//! to its centre (a DE as a sphere against a sphere). One loop per kind of point and shape: the
+//! shape is matched once per force evaluation, not per point.
 
 use crate::Vec3;
 
-/// A rigid block impactor in y.
+/// The impactor's contact surface.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum ContactShape {
+    /// Flat bottom face (a block): penetration top - bottom, force along y.
+    #[default]
+    Flat,
+    /// A sphere of `radius` (m) centred at (x, bottom + radius, z): penetration R - |p - c|, force
+    /// along p - c.
+    Sphere { radius: f64, x: f64, z: f64 },
+}
+
+/// A rigid impactor in y.
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct RigidImpactor {
+    /// Contact surface.
+    pub shape: ContactShape,
     /// Mass, kg.
     pub mass: f64,
-    /// Height of the bottom face at t = 0, m.
+    /// Height of the lowest point at t = 0, m.
     pub initial_bottom: f64,
-    /// Current height of the bottom face, m.
+    /// Current height of the lowest point, m.
     pub bottom: f64,
     /// y-velocity (at the half step), m/s.
     pub velocity: f64,
-    /// FE nodes under the footprint.
+    /// FE nodes that may touch it.
     pub nodes: Vec<u32>,
     /// Their penalty stiffness, N/m.
     pub node_stiffness: Vec<f64>,
-    /// DEs under the footprint.
+    /// DEs that may touch it.
     pub des: Vec<u32>,
     /// Their penalty stiffness, N/m.
     pub de_stiffness: Vec<f64>,
@@ -32,10 +48,21 @@ pub struct RigidImpactor {
 }
 
 impl RigidImpactor {
-    /// Penetration of a point whose top is at height `top`, m (positive = overlapping).
+    /// Penetration of a point whose top is at height `top` under a flat face, m (positive =
+    /// overlapping).
     #[inline(always)]
     pub fn penetration(&self, top: f64) -> f64 {
         (top - self.bottom + self.gap_bias).max(0.0)
+    }
+
+    /// Sphere contact of a point at `p` with reach `reach` (0 for a node, r for a DE):
+    /// (penetration, unit normal from the sphere's centre to the point).
+    #[inline(always)]
+    fn sphere_contact(&self, radius: f64, x: f64, z: f64, p: &Vec3, reach: f64) -> (f64, Vec3) {
+        let d = p - Vec3::new(x, self.bottom + radius, z);
+        let len = d.norm();
+        let g = (radius + reach - len + self.gap_bias).max(0.0);
+        (g, if len > 0.0 { d / len } else { Vec3::y() })
     }
 
     /// Adds contact forces on the glass, stores the force on the impactor; returns the energy if
@@ -49,30 +76,62 @@ impl RigidImpactor {
     ) -> f64 {
         let mut force = 0.0;
         let mut energy = 0.0;
-        for (&n, &k) in self.nodes.iter().zip(&self.node_stiffness) {
-            let g = self.penetration(node_x[n as usize].y);
-            node_f[n as usize].y -= k * g;
-            force += k * g;
-            if ENERGY {
-                energy += 0.5 * k * g * g;
+        match self.shape {
+            ContactShape::Flat => {
+                for (&n, &k) in self.nodes.iter().zip(&self.node_stiffness) {
+                    let g = self.penetration(node_x[n as usize].y);
+                    node_f[n as usize].y -= k * g;
+                    force += k * g;
+                    if ENERGY {
+                        energy += 0.5 * k * g * g;
+                    }
+                }
+                for (&d, &k) in self.des.iter().zip(&self.de_stiffness) {
+                    let g = self.penetration(de_x[d as usize].y + self.radius);
+                    de_f[d as usize].y -= k * g;
+                    force += k * g;
+                    if ENERGY {
+                        energy += 0.5 * k * g * g;
+                    }
+                }
             }
-        }
-        for (&d, &k) in self.des.iter().zip(&self.de_stiffness) {
-            let g = self.penetration(de_x[d as usize].y + self.radius);
-            de_f[d as usize].y -= k * g;
-            force += k * g;
-            if ENERGY {
-                energy += 0.5 * k * g * g;
+            ContactShape::Sphere { radius, x, z } => {
+                for (&n, &k) in self.nodes.iter().zip(&self.node_stiffness) {
+                    let (g, normal) = self.sphere_contact(radius, x, z, &node_x[n as usize], 0.0);
+                    node_f[n as usize] += normal * (k * g);
+                    force -= k * g * normal.y;
+                    if ENERGY {
+                        energy += 0.5 * k * g * g;
+                    }
+                }
+                for (&d, &k) in self.des.iter().zip(&self.de_stiffness) {
+                    let (g, normal) = self.sphere_contact(radius, x, z, &de_x[d as usize], self.radius);
+                    de_f[d as usize] += normal * (k * g);
+                    force -= k * g * normal.y;
+                    if ENERGY {
+                        energy += 0.5 * k * g * g;
+                    }
+                }
             }
         }
         self.force = force;
         energy
     }
 
-    /// Contact force on DE `d` if it is under the footprint (for its averaged stress), N.
-    pub fn force_on_de(&self, d: u32, de_x: &[Vec3]) -> Option<Vec3> {
+    /// Contact force on DE `d` and its point of application relative to the DE's centre, if it
+    /// may touch the impactor (for its averaged stress): (arm, force), m and N.
+    pub fn force_on_de(&self, d: u32, de_x: &[Vec3]) -> Option<(Vec3, Vec3)> {
         let idx = self.des.iter().position(|&e| e == d)?;
-        let g = self.penetration(de_x[d as usize].y + self.radius);
-        Some(Vec3::new(0.0, -self.de_stiffness[idx] * g, 0.0))
+        let k = self.de_stiffness[idx];
+        Some(match self.shape {
+            ContactShape::Flat => {
+                let g = self.penetration(de_x[d as usize].y + self.radius);
+                (Vec3::new(0.0, self.radius, 0.0), Vec3::new(0.0, -k * g, 0.0))
+            }
+            ContactShape::Sphere { radius, x, z } => {
+                let (g, normal) = self.sphere_contact(radius, x, z, &de_x[d as usize], self.radius);
+                (-normal * self.radius, normal * (k * g))
+            }
+        })
     }
 }

@@ -8,7 +8,7 @@
 pub mod impactor;
 pub mod support;
 
-pub use impactor::RigidImpactor;
+pub use impactor::{ContactShape, RigidImpactor};
 pub use support::SupportContacts;
 
 /// Penalty stiffness of a point of tributary area `area`, N/m.

@@ -5,7 +5,7 @@ use super::logging::Logger;
 use super::types::fmi2Status;
 use super::variables::{find, vr, Causality, VarType};
 use crate::de::stress::{max_principal, von_mises};
-use crate::scene::{Coupling, Scene};
+use crate::scene::{Coupling, DeZone, FieldOutput, Scene};
 use crate::solver::{Drive, DriveError, Inputs, Model};
 use std::ffi::CString;
 use std::path::PathBuf;
@@ -47,6 +47,11 @@ pub struct Parameters {
     pub impactor_initial_velocity: Option<f64>,
     pub time_step_safety: Option<f64>,
     pub fracture: Option<bool>,
+    /// "scene", "none", "whole" or "auto".
+    pub de_zone: String,
+    /// Empty: the scene's field output.
+    pub field_output_directory: String,
+    pub field_output_interval: Option<f64>,
 }
 
 impl Default for Parameters {
@@ -61,6 +66,9 @@ impl Default for Parameters {
             impactor_initial_velocity: None,
             time_step_safety: None,
             fracture: None,
+            de_zone: "scene".into(),
+            field_output_directory: String::new(),
+            field_output_interval: None,
         }
     }
 }
@@ -70,8 +78,9 @@ impl Default for Parameters {
 pub struct Outputs {
     pub contact_force: f64,
     pub deflection: f64,
-    pub von_mises: f64,
-    pub max_principal: f64,
+    /// (von Mises, maximum principal) of the stress probe, Pa: evaluated (Eq. 9 for a DE) only
+    /// when an output asks for it, once per communication point.
+    pub stress: Option<(f64, f64)>,
     pub kinetic: f64,
     pub elastic: f64,
     pub external_work: f64,
@@ -98,11 +107,13 @@ pub struct Snapshot {
     model: Option<Box<Model>>,
     outputs: Outputs,
     terminated: bool,
+    /// Field output: index of the next VTK frame and the time it is due, s.
+    next_frame: (u32, f64),
 }
 
 /// First bytes of a serialized FMU state: magic and format version.
 const STATE_MAGIC: &[u8; 8] = b"LGFMUST\0";
-const STATE_VERSION: u32 = 2;
+const STATE_VERSION: u32 = 3;
 
 impl Snapshot {
     /// The serialized form (fmi2SerializeFMUstate): magic, format version (u32 LE), the crate
@@ -155,6 +166,7 @@ impl Snapshot {
             model: None,
             outputs: Outputs::default(),
             terminated: false,
+            next_frame: (0, f64::NEG_INFINITY),
         }
     }
 }
@@ -222,6 +234,21 @@ impl Instance {
         if let Some(f) = p.fracture {
             scene.fracture.enabled = f;
         }
+        scene.de_zone = match p.de_zone.as_str() {
+            "scene" => scene.de_zone,
+            "none" => DeZone::None,
+            "whole" => DeZone::Whole,
+            "auto" => DeZone::Auto,
+            other => return Err(format!("parameter de_zone = '{other}' is not scene, none, whole or auto")),
+        };
+        if !p.field_output_directory.is_empty() {
+            let interval = scene.field_output.as_ref().map_or(1e-5, |f| f.interval);
+            scene.field_output =
+                Some(FieldOutput { directory: p.field_output_directory.clone(), interval, stress: true });
+        }
+        if let (Some(dt), Some(f)) = (p.field_output_interval, scene.field_output.as_mut()) {
+            f.interval = dt;
+        }
         if p.impactor_mass.is_some() || p.impactor_initial_velocity.is_some() {
             let imp = scene.impactor.as_mut().ok_or_else(|| {
                 format!("impactor_mass / impactor_initial_velocity were set but scene '{}' has no impactor", p.scene)
@@ -257,6 +284,7 @@ impl Instance {
                 &format!("built scene '{}': {:?}, dt = {:.6e} s", scene.name, m.counts, m.dt),
             );
             self.run.model = Some(Box::new(m));
+            self.run.next_frame = (0, self.run.time);
             self.refresh_outputs();
         }
         Ok(self.run.model.as_mut().unwrap())
@@ -271,12 +299,10 @@ impl Instance {
         let elastic = potential.total();
         let fracture = m.fracture.as_ref();
         let fracture_energy = fracture.map_or(0.0, |fr| fr.dissipated(potential.cohesive));
-        let stress = m.probe_stress().unwrap_or_default();
         self.run.outputs = Outputs {
             contact_force: m.contact_force(),
             deflection: m.deflection(),
-            von_mises: von_mises(&stress),
-            max_principal: max_principal(&stress),
+            stress: None,
             kinetic,
             elastic,
             external_work: m.energy.external_work,
@@ -291,10 +317,43 @@ impl Instance {
         };
     }
 
+    /// The probe's (von Mises, maximum principal) stress, evaluated on first request at this
+    /// communication point.
+    fn stress(&mut self) -> (f64, f64) {
+        if self.run.outputs.stress.is_none() {
+            let s = self.run.model.as_ref().and_then(|m| m.probe_stress()).unwrap_or_default();
+            self.run.outputs.stress = Some((von_mises(&s), max_principal(&s)));
+        }
+        self.run.outputs.stress.expect("set above")
+    }
+
+    /// Writes a VTK frame if the scene asks for field output and one is due.
+    fn field_output(&mut self) -> Res {
+        let Some(m) = self.run.model.as_ref() else { return Ok(()) };
+        let Some(f) = m.scene.field_output.as_ref() else { return Ok(()) };
+        let (frame, due) = self.run.next_frame;
+        let t = self.run.time;
+        if t < due - 1e-9 * f.interval {
+            return Ok(());
+        }
+        let dir = std::path::Path::new(&f.directory);
+        let written = m.write_vtk(dir, frame as usize, f.stress).map_err(|e| e.to_string())?;
+        self.logger.log(
+            fmi2Status::fmi2OK,
+            "logEvents",
+            &format!("field output frame {frame} at t = {t:.6e} s: {} files in {}", written.len(), dir.display()),
+        );
+        // the next multiple of the interval after t
+        let start = self.run.start_time;
+        let next = start + (((t - start) / f.interval + 1e-9).floor() + 1.0) * f.interval;
+        self.run.next_frame = (frame + 1, next);
+        Ok(())
+    }
+
     /// fmi2ExitInitializationMode: the model is built here at the latest.
     pub fn exit_initialization(&mut self) -> Res {
         self.model()?;
-        Ok(())
+        self.field_output()
     }
 
     /// fmi2DoStep.
@@ -320,6 +379,7 @@ impl Instance {
             Ok(()) => {
                 self.run.time = t + h;
                 self.refresh_outputs();
+                self.field_output()?;
                 Ok(fmi2Status::fmi2OK)
             }
             Err(DriveError::Diverged { time }) => {
@@ -375,7 +435,14 @@ impl Instance {
             if !v.is_finite() {
                 return Err(format!("{} = {v} is not finite", var.name));
             }
-            let positive = matches!(r, vr::DE_RADIUS | vr::PENALTY_SCALE | vr::IMPACTOR_MASS | vr::TIME_STEP_SAFETY);
+            let positive = matches!(
+                r,
+                vr::DE_RADIUS
+                    | vr::PENALTY_SCALE
+                    | vr::IMPACTOR_MASS
+                    | vr::TIME_STEP_SAFETY
+                    | vr::FIELD_OUTPUT_INTERVAL
+            );
             if positive && v <= 0.0 {
                 return Err(format!("{} = {v:.16e} {} must be > 0", var.name, var.unit.unwrap_or("")));
             }
@@ -395,6 +462,7 @@ impl Instance {
                         vr::IMPACTOR_MASS => self.run.params.impactor_mass = Some(v),
                         vr::IMPACTOR_INITIAL_VELOCITY => self.run.params.impactor_initial_velocity = Some(v),
                         vr::TIME_STEP_SAFETY => self.run.params.time_step_safety = Some(v),
+                        vr::FIELD_OUTPUT_INTERVAL => self.run.params.field_output_interval = Some(v),
                         _ => unreachable!("checked above"),
                     }
                     self.run.model = None;
@@ -424,8 +492,8 @@ impl Instance {
                 vr::DEFLECTION => o.deflection,
                 vr::CRACK_TIME => o.crack_time,
                 vr::FRACTURE_ENERGY => o.fracture_energy,
-                vr::VON_MISES_STRESS => o.von_mises,
-                vr::MAX_PRINCIPAL_STRESS => o.max_principal,
+                vr::VON_MISES_STRESS => self.stress().0,
+                vr::MAX_PRINCIPAL_STRESS => self.stress().1,
                 vr::KINETIC_ENERGY => o.kinetic,
                 vr::ELASTIC_ENERGY => o.elastic,
                 vr::EXTERNAL_WORK => o.external_work,
@@ -435,6 +503,9 @@ impl Instance {
                 vr::DE_RADIUS => scene.map_or(0.0, |s| s.de_radius),
                 vr::PENALTY_SCALE => scene.map_or(0.0, |s| s.penalty_scale),
                 vr::TIME_STEP_SAFETY => scene.map_or(0.0, |s| s.time_step_safety),
+                vr::FIELD_OUTPUT_INTERVAL => scene
+                    .and_then(|s| s.field_output.as_ref())
+                    .map_or(self.run.params.field_output_interval.unwrap_or(1e-5), |f| f.interval),
                 vr::IMPACTOR_MASS => impactor.map_or(0.0, |i| i.mass),
                 vr::IMPACTOR_INITIAL_VELOCITY => impactor.map_or(0.0, |i| i.initial_velocity),
                 _ => unreachable!("checked above"),
@@ -514,6 +585,9 @@ impl Instance {
             if r == vr::COUPLING && v != "four_point" && v != "surface_center" {
                 return Err(format!("coupling = '{v}' is not four_point or surface_center"));
             }
+            if r == vr::DE_ZONE && !["scene", "none", "whole", "auto"].contains(&v.as_str()) {
+                return Err(format!("de_zone = '{v}' is not scene, none, whole or auto"));
+            }
             if r == vr::SCENE {
                 Scene::resolve(v, self.resources.as_deref()).map_err(|e| format!("scene = '{v}': {e}"))?;
             }
@@ -521,7 +595,9 @@ impl Instance {
         for (&r, v) in vrs.iter().zip(values) {
             match r {
                 vr::SCENE => self.run.params.scene = v.clone(),
-                _ => self.run.params.coupling = v.clone(),
+                vr::COUPLING => self.run.params.coupling = v.clone(),
+                vr::DE_ZONE => self.run.params.de_zone = v.clone(),
+                _ => self.run.params.field_output_directory = v.clone(),
             }
             self.run.model = None;
         }
@@ -533,7 +609,13 @@ impl Instance {
         vrs.iter()
             .map(|&r| {
                 Self::variable(VarType::String, r)?;
-                Ok(if r == vr::SCENE { self.run.params.scene.clone() } else { self.run.params.coupling.clone() })
+                let p = &self.run.params;
+                Ok(match r {
+                    vr::SCENE => p.scene.clone(),
+                    vr::COUPLING => p.coupling.clone(),
+                    vr::DE_ZONE => p.de_zone.clone(),
+                    _ => p.field_output_directory.clone(),
+                })
             })
             .collect()
     }

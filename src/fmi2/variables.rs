@@ -72,6 +72,7 @@ pub mod vr {
     pub const IMPACTOR_DISPLACEMENT: u32 = 17;
     pub const TIME_STEP_SAFETY: u32 = 18;
     pub const FRACTURE_ENERGY: u32 = 19;
+    pub const FIELD_OUTPUT_INTERVAL: u32 = 20;
     // Integer
     pub const INPUT_MODE: u32 = 0;
     pub const CRACKED_PLIES: u32 = 1;
@@ -82,6 +83,8 @@ pub mod vr {
     // String
     pub const SCENE: u32 = 0;
     pub const COUPLING: u32 = 1;
+    pub const DE_ZONE: u32 = 2;
+    pub const FIELD_OUTPUT_DIRECTORY: u32 = 3;
 }
 
 /// All variables, in the order of ModelVariables.
@@ -101,6 +104,9 @@ pub const VARIABLES: &[Variable] = &[
     var!("penalty_scale", vr::PENALTY_SCALE, Real, Parameter, Some("1/mm"), Some("0.013"), "gamma of Eq. (17) per mm: alpha = gamma K / 1 mm; overrides the scene's"),
     var!("coupling", vr::COUPLING, String, Parameter, None, Some("four_point"), "DE/FE coupling: four_point or surface_center"),
     var!("fracture", vr::FRACTURE, Boolean, Parameter, None, Some("false"), "cohesive fracture of the DE bonds (Eq. 3-7, with contact of fragments) or elastic bonds only; when not set, the scene's own setting applies (the start value is the default scene's)"),
+    var!("de_zone", vr::DE_ZONE, String, Parameter, None, Some("scene"), "where glass is DE: scene (the scene's zone), none (FE only), whole (DE only) or auto (a box around the impact point, one thickness beyond the footprint)"),
+    var!("field_output_directory", vr::FIELD_OUTPUT_DIRECTORY, String, Parameter, None, Some(""), "directory for VTK frames (DEs with Eq. 9 stress, bonds, FE mesh), written at communication points; empty: the scene's field output (none for the presets)"),
+    var!("field_output_interval", vr::FIELD_OUTPUT_INTERVAL, Real, Parameter, Some("s"), Some("1e-05"), "simulated time between VTK frames; overrides the scene's"),
     var!("impactor_mass", vr::IMPACTOR_MASS, Real, Parameter, Some("kg"), Some("0.125"), "rigid impactor mass; overrides the scene's"),
     var!("impactor_initial_velocity", vr::IMPACTOR_INITIAL_VELOCITY, Real, Parameter, Some("m/s"), Some("-1"), "impactor y-velocity at t = 0 (negative = downward); overrides the scene's"),
     var!("time_step_safety", vr::TIME_STEP_SAFETY, Real, Parameter, None, Some("0.5"), "factor on the stable step of Eq. (22)-(25), in (0, 1]"),
@@ -128,7 +134,7 @@ const UNITS: &[(&str, [i32; 3], f64)] = &[
 ];
 
 /// The model's GUID; change it with the interface.
-pub const GUID: &str = "{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d02}";
+pub const GUID: &str = "{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d03}";
 
 /// Looks up a variable by type and value reference.
 pub fn find(ty: VarType, vr: u32) -> Option<&'static Variable> {

@@ -1,6 +1,6 @@
 //! The structured cell grid of the beam and which cells are DE.
 
-use crate::scene::{DeZone, Scene};
+use crate::scene::Scene;
 use crate::Vec3;
 
 /// Cell grid of the beam: nx x ny x nz cells of size h.
@@ -33,6 +33,7 @@ impl Grid {
         let ny = ply_of_layer.len();
         let mut g = Grid { h, nx, ny, nz, cell_ply: vec![0; nx * ny * nz], cell_is_de: vec![false; nx * ny * nz] };
         let tol = 1e-9 * h;
+        let boxes = scene.de_boxes();
         for c in 0..g.cell_count() {
             let (i, j, k) = g.cell_ijk(c);
             let ply = ply_of_layer[j];
@@ -40,11 +41,7 @@ impl Grid {
             let glass = scene.plies[ply as usize].glass;
             let center = g.cell_center(i, j, k);
             g.cell_is_de[c] = glass
-                && match &scene.de_zone {
-                    DeZone::None => false,
-                    DeZone::Whole => true,
-                    DeZone::Box { min, max } => (0..3).all(|d| center[d] >= min[d] - tol && center[d] < max[d] - tol),
-                };
+                && boxes.iter().any(|b| (0..3).all(|d| center[d] >= b.min[d] - tol && center[d] < b.max[d] - tol));
         }
         g
     }

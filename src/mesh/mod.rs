@@ -9,13 +9,13 @@
 
 mod grid;
 
-use crate::contact::{point_stiffness, RigidImpactor, SupportContacts};
+use crate::contact::{point_stiffness, ContactShape, RigidImpactor, SupportContacts};
 use crate::coupling::four_point::FourPointLinks;
 use crate::coupling::link_stiffness;
 use crate::coupling::surface_center::SurfaceCenterLinks;
 use crate::de::{lattice, Bonds};
 use crate::fe::{ElementType, HexForces};
-use crate::scene::{Coupling, Scene, SceneError, Side, SupportMode};
+use crate::scene::{Coupling, ImpactorShape, Scene, SceneError, Side, SupportMode};
 use crate::Vec3;
 pub use grid::Grid;
 
@@ -179,7 +179,7 @@ pub fn build(scene: &Scene) -> Result<Mesh, SceneError> {
 
     build_bonds(&grid, &de_id, scene, &mut mesh);
     build_links(&grid, &de_id, &node_id, scene, &mut mesh);
-    build_supports(&grid, &node_id, scene, &mut mesh, &mut types)?;
+    build_supports(&grid, &de_id, &node_id, scene, &mut mesh, &mut types)?;
     mesh.hexes.types = types;
     build_impactor(&grid, &de_id, &node_id, scene, &mut mesh);
     build_patch(&grid, &de_id, &node_id, scene, &mut mesh);
@@ -335,6 +335,7 @@ fn build_links(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, mesh:
 
 fn build_supports(
     grid: &Grid,
+    de_id: &[u32],
     node_id: &[u32],
     scene: &Scene,
     mesh: &mut Mesh,
@@ -348,19 +349,18 @@ fn build_supports(
             Side::Below => 0,
             Side::Above => grid.ny,
         };
-        // the beam cells the support touches must be FE (the beam nodes must exist)
-        for i in i0..=i1 {
-            for k in 0..=grid.nz {
-                if node_id[grid.point_index(i, beam_j, k)] == u32::MAX {
-                    return Err(SceneError::Invalid {
-                        scene: scene.name.clone(),
-                        field: format!("supports[{si}].x"),
-                        value: format!("[{:e}, {:e}]", s.x[0], s.x[1]),
-                        unit: "m",
-                        allowed: "a footprint over FE cells (supports against DE cells are not modelled)".into(),
-                    });
-                }
-            }
+        let cell_j = if beam_j == 0 { 0 } else { grid.ny - 1 };
+        let touches_de = (i0..i1).any(|i| (0..grid.nz).any(|k| grid.cell_is_de[grid.cell_index(i, cell_j, k)]));
+        if touches_de && scene.support_mode == SupportMode::Fixed {
+            // a DE has one inverse mass for its three translations: it cannot be fixed in y only
+            return Err(SceneError::Invalid {
+                scene: scene.name.clone(),
+                field: format!("supports[{si}].x"),
+                value: format!("[{:e}, {:e}]", s.x[0], s.x[1]),
+                unit: "m",
+                allowed: "a footprint over FE cells for support_mode = \"fixed\" (use \"contact\" against DE cells)"
+                    .into(),
+            });
         }
         let beam_mat = &scene.plies[if beam_j == 0 { 0 } else { scene.plies.len() - 1 }].material;
         let e_min = beam_mat.youngs_modulus.min(scene.support_material.youngs_modulus);
@@ -422,11 +422,38 @@ fn build_supports(
                         }
                     }
                 }
+                mesh.supports.radius = scene.de_radius;
+                let side = match s.side {
+                    Side::Below => 1.0,
+                    Side::Above => -1.0,
+                };
+                let quarter = point_stiffness(scene.contact_stiffness_scale, e_min, 0.25 * h * h, h);
                 for a in 0..=nxl {
                     for c in 0..=grid.nz {
-                        let wx = if a == 0 || a == nxl { 0.5 * h } else { h };
-                        let wz = if c == 0 || c == grid.nz { 0.5 * h } else { h };
-                        let k = point_stiffness(scene.contact_stiffness_scale, e_min, wx * wz, h);
+                        // the node's tributary area, quarter by quarter: to the beam node where
+                        // the cell beyond is FE, to the DE where it is DE
+                        let mut fe_quarters = 0;
+                        for qa in [a.wrapping_sub(1), a] {
+                            for qc in [c.wrapping_sub(1), c] {
+                                if qa >= nxl || qc >= grid.nz {
+                                    continue;
+                                }
+                                let cell = grid.cell_index(i0 + qa, cell_j, qc);
+                                if grid.cell_is_de[cell] {
+                                    mesh.supports.de_node.push(local(a, if side > 0.0 { nyl } else { 0 }, c));
+                                    mesh.supports.de.push(de_id[cell]);
+                                    mesh.supports.de_side.push(side);
+                                    mesh.supports.de_stiffness.push(quarter);
+                                } else {
+                                    fe_quarters += 1;
+                                }
+                            }
+                        }
+                        if fe_quarters == 0 {
+                            continue;
+                        }
+                        let k =
+                            point_stiffness(scene.contact_stiffness_scale, e_min, fe_quarters as f64 * 0.25 * h * h, h);
                         let beam = node_id[grid.point_index(i0 + a, beam_j, c)];
                         match s.side {
                             Side::Below => {
@@ -456,13 +483,38 @@ fn build_impactor(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, me
     let Some(imp) = &scene.impactor else { return };
     let h = grid.h;
     let top = grid.ny as f64 * h;
-    let (fx0, fx1) = (imp.center_x - 0.5 * imp.size[0], imp.center_x + 0.5 * imp.size[0]);
     let zc = 0.5 * scene.width;
-    let (fz0, fz1) = (zc - 0.5 * imp.size[2], zc + 0.5 * imp.size[2]);
+    // the area of [x0, x0 + wx] x [z0, z0 + wz] that may touch the impactor
+    let (shape, touch): (ContactShape, Box<dyn Fn(f64, f64, f64, f64) -> f64>) = match imp.shape {
+        ImpactorShape::Block { size } => {
+            let (fx0, fx1) = (imp.center_x - 0.5 * size[0], imp.center_x + 0.5 * size[0]);
+            let (fz0, fz1) = (zc - 0.5 * size[2], zc + 0.5 * size[2]);
+            (
+                ContactShape::Flat,
+                Box::new(move |x0, wx, z0, wz| overlap(x0, x0 + wx, fx0, fx1) * overlap(z0, z0 + wz, fz0, fz1)),
+            )
+        }
+        ImpactorShape::Sphere { radius } => {
+            // every surface patch whose centre is within R of the sphere's axis may be touched
+            let cx = imp.center_x;
+            (
+                ContactShape::Sphere { radius, x: cx, z: zc },
+                Box::new(move |x0, wx, z0, wz| {
+                    let (dx, dz) = (x0 + 0.5 * wx - cx, z0 + 0.5 * wz - zc);
+                    if dx * dx + dz * dz < radius * radius {
+                        wx * wz
+                    } else {
+                        0.0
+                    }
+                }),
+            )
+        }
+    };
     let ply = &scene.plies[scene.plies.len() - 1].material;
     let e_min = ply.youngs_modulus.min(crate::scene::Material::IMPACTOR.youngs_modulus);
     let mut node_area = vec![0.0; mesh.node_x.len()];
     let mut out = RigidImpactor {
+        shape,
         mass: imp.mass,
         initial_bottom: top,
         bottom: top,
@@ -476,7 +528,7 @@ fn build_impactor(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, me
             let (x0, z0) = (i as f64 * h, k as f64 * h);
             let c = grid.cell_index(i, j, k);
             if grid.cell_is_de[c] {
-                let a = overlap(x0, x0 + h, fx0, fx1) * overlap(z0, z0 + h, fz0, fz1);
+                let a = touch(x0, h, z0, h);
                 if a > 0.0 {
                     out.des.push(de_id[c]);
                     out.de_stiffness.push(point_stiffness(scene.contact_stiffness_scale, e_min, a, h));
@@ -487,7 +539,7 @@ fn build_impactor(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, me
                     for b in 0..2 {
                         let qx = x0 + 0.5 * h * a as f64;
                         let qz = z0 + 0.5 * h * b as f64;
-                        let area = overlap(qx, qx + 0.5 * h, fx0, fx1) * overlap(qz, qz + 0.5 * h, fz0, fz1);
+                        let area = touch(qx, 0.5 * h, qz, 0.5 * h);
                         if area > 0.0 {
                             let n = node_id[grid.point_index(i + a, grid.ny, k + b)];
                             node_area[n as usize] += area;

@@ -25,7 +25,19 @@ pub struct Ply {
     pub glass: bool,
 }
 
-/// Where glass is discretised by discrete elements.
+/// An axis-aligned box [min, max) in the beam's coordinates, m.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ZoneBox {
+    /// Lower corner (x, y, z), m.
+    pub min: [f64; 3],
+    /// Upper corner (x, y, z), m.
+    pub max: [f64; 3],
+}
+
+/// Where glass is discretised by discrete elements. In TOML: `de_zone = "none"`, `"whole"`,
+/// `"auto"`, `de_zone = { box = { min = [...], max = [...] } }` or
+/// `de_zone = { boxes = [{ min = [...], max = [...] }, ...] }`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum DeZone {
@@ -33,8 +45,25 @@ pub enum DeZone {
     None,
     /// Glass cells whose centre lies in the half-open box [min, max) are DE (the combined method).
     Box { min: [f64; 3], max: [f64; 3] },
+    /// Glass cells whose centre lies in any of the boxes are DE.
+    Boxes(Vec<ZoneBox>),
     /// All glass is DE (DE only).
     Whole,
+    /// A box placed and sized around the impact point (see [`Scene::auto_zone`]).
+    Auto,
+}
+
+/// Shape of the rigid impactor.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "snake_case")]
+pub enum ImpactorShape {
+    /// A block of size (x, y, z), m, whose flat bottom face presses on the top surface points
+    /// under its footprint (centred on `center_x` and on the width).
+    Block { size: [f64; 3] },
+    /// A sphere of radius R, m (a headform), centred over (`center_x`, mid-width), touching the
+    /// top surface at t = 0; each top surface point within R of its axis is a contact point
+    /// with a frictionless normal penalty along the line to the sphere's centre.
+    Sphere { radius: f64 },
 }
 
 /// DE/FE coupling variant (section 3.2).
@@ -80,13 +109,13 @@ pub struct Support {
     pub side: Side,
 }
 
-/// A rigid block impactor moving in y, in frictionless penalty contact with the top surface.
+/// A rigid impactor moving in y, in frictionless penalty contact with the top surface.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Impactor {
-    /// Size (x, y, z) of the block, m. Its footprint is centred on `center_x` and on the width.
-    pub size: [f64; 3],
-    /// x of the footprint centre, m.
+    /// Block or sphere.
+    pub shape: ImpactorShape,
+    /// x of the footprint centre (block) or of the sphere's centre, m.
     pub center_x: f64,
     /// Mass, kg.
     pub mass: f64,
@@ -147,6 +176,26 @@ impl FractureSettings {
     }
 }
 
+/// VTK field output (see [`crate::solver::field_output`]): written by the FMU at the
+/// communication points, at most one frame per `interval`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FieldOutput {
+    /// Directory the frames go to (created if missing); relative paths are relative to the
+    /// importer's working directory.
+    pub directory: String,
+    /// Simulated time between frames, s (a frame at the first communication point at or after
+    /// each multiple).
+    pub interval: f64,
+    /// Include the averaged DE stress of Eq. (9) and the FE element stress. Default true.
+    #[serde(default = "yes")]
+    pub stress: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
 /// The single description of a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -198,6 +247,9 @@ pub struct Scene {
     /// Brittle fracture of the DE subdomain; default off (Table 1's values when on).
     #[serde(default)]
     pub fracture: FractureSettings,
+    /// VTK field output; default none.
+    #[serde(default)]
+    pub field_output: Option<FieldOutput>,
 }
 
 /// A scene that cannot be discretised or run, with the field, its value and what is allowed.
@@ -257,13 +309,104 @@ impl Scene {
     }
 
     fn invalid(&self, field: &str, value: f64, unit: &'static str, allowed: impl Into<String>) -> SceneError {
+        self.invalid_text(field, format!("{value:e}"), unit, allowed)
+    }
+
+    fn invalid_text(
+        &self,
+        field: &str,
+        value: impl Into<String>,
+        unit: &'static str,
+        allowed: impl Into<String>,
+    ) -> SceneError {
         SceneError::Invalid {
             scene: self.name.clone(),
             field: field.to_string(),
-            value: format!("{value:.16e}"),
+            value: value.into(),
             unit,
             allowed: allowed.into(),
         }
+    }
+
+    /// The box of the `auto` DE zone: centred on the impact point (the impactor's centre, else
+    /// the force patch's line), over the full height, extending one total thickness H beyond the
+    /// footprint on each side in x and z (a line load spans the width), snapped outward to the
+    /// cells and clipped to the beam. Bending cracks start under the load, where the tensile
+    /// stress peaks, and run through the thickness: in the three-point-bending and laminated
+    /// runs every broken bond lies within a + H of mid-span (a the footprint half-width; test
+    /// `auto_zone` compares with whole-glass DE). None if the scene has no impact point.
+    pub fn auto_zone(&self) -> Option<ZoneBox> {
+        let (x, ax, az) = match (&self.impactor, &self.force_patch) {
+            (Some(imp), _) => match imp.shape {
+                ImpactorShape::Block { size } => (imp.center_x, 0.5 * size[0], 0.5 * size[2]),
+                ImpactorShape::Sphere { .. } => (imp.center_x, 0.0, 0.0),
+            },
+            (None, Some(p)) => (p.x, 0.0, 0.5 * self.width),
+            (None, None) => return None,
+        };
+        let (h, t) = (self.cell_size(), self.thickness());
+        let snap = |lo: f64, hi: f64, len: f64| {
+            let eps = 1e-9;
+            (((lo / h + eps).floor() * h).max(0.0), ((hi / h - eps).ceil() * h).min(len))
+        };
+        let (x0, x1) = snap(x - ax - t, x + ax + t, self.length);
+        let zc = 0.5 * self.width;
+        let (z0, z1) = snap(zc - az - t, zc + az + t, self.width);
+        Some(ZoneBox { min: [x0, 0.0, z0], max: [x1, t, z1] })
+    }
+
+    /// The DE zone as boxes (empty: FE only; the whole beam for `whole`).
+    pub fn de_boxes(&self) -> Vec<ZoneBox> {
+        match &self.de_zone {
+            DeZone::None => vec![],
+            DeZone::Box { min, max } => vec![ZoneBox { min: *min, max: *max }],
+            DeZone::Boxes(b) => b.clone(),
+            DeZone::Whole => vec![ZoneBox { min: [0.0; 3], max: [self.length, self.thickness(), self.width] }],
+            DeZone::Auto => self.auto_zone().into_iter().collect(),
+        }
+    }
+
+    /// Checks a DE zone box: ordered, inside the beam and holding at least one glass cell.
+    fn validate_zone_box(&self, field: &str, b: &ZoneBox) -> Result<(), SceneError> {
+        let ext = [self.length, self.thickness(), self.width];
+        let tol = 1e-9 * self.cell_size();
+        let text = format!("{{ min = {:?}, max = {:?} }}", b.min, b.max);
+        for d in 0..3 {
+            let ok = b.min[d].is_finite() && b.max[d].is_finite() && b.min[d] < b.max[d];
+            if !ok || b.min[d] < -tol || b.max[d] > ext[d] + tol {
+                return Err(self.invalid_text(
+                    field,
+                    text,
+                    "m",
+                    format!(
+                        "min < max inside the glass [0, {:e}] x [0, {:e}] x [0, {:e}] m (x, y, z)",
+                        ext[0], ext[1], ext[2]
+                    ),
+                ));
+            }
+        }
+        // cell centres inside [min, max) along each axis; in y, those of glass plies
+        let h = self.cell_size();
+        let inside = |d: usize, c: f64| c >= b.min[d] - tol && c < b.max[d] - tol;
+        let count = |d: usize| (0..(ext[d] / h).round() as usize).filter(|&i| inside(d, (i as f64 + 0.5) * h)).count();
+        let mut y0 = 0.0;
+        let mut glass_layers = 0;
+        for p in &self.plies {
+            let n = (p.thickness / h).round() as usize;
+            if p.glass {
+                glass_layers += (0..n).filter(|&j| inside(1, y0 + (j as f64 + 0.5) * h)).count();
+            }
+            y0 += p.thickness;
+        }
+        if count(0) * count(2) * glass_layers == 0 {
+            return Err(self.invalid_text(
+                field,
+                text,
+                "m",
+                format!("a box holding the centre of at least one glass cell (cell size 2r = {h:e} m)"),
+            ));
+        }
+        Ok(())
     }
 
     /// Checks what the discretisation and the solver rely on.
@@ -343,14 +486,94 @@ impl Scene {
             if !imp.initial_velocity.is_finite() {
                 return Err(self.invalid("impactor.initial_velocity", imp.initial_velocity, "m/s", "finite"));
             }
-            let half = 0.5 * imp.size[0];
+            let half = match imp.shape {
+                ImpactorShape::Block { size } => {
+                    for (d, axis) in ["x", "y", "z"].iter().enumerate() {
+                        if !finite_pos(size[d]) {
+                            return Err(self.invalid(
+                                &format!("impactor.shape.block.size[{d}]"),
+                                size[d],
+                                "m",
+                                format!("finite and > 0 (the block's {axis} size)"),
+                            ));
+                        }
+                    }
+                    if size[2] > self.width * (1.0 + 1e-12) {
+                        return Err(self.invalid(
+                            "impactor.shape.block.size[2]",
+                            size[2],
+                            "m",
+                            format!("<= the beam width {:e} m", self.width),
+                        ));
+                    }
+                    0.5 * size[0]
+                }
+                ImpactorShape::Sphere { radius } => {
+                    if !finite_pos(radius) {
+                        return Err(self.invalid("impactor.shape.sphere.radius", radius, "m", "finite and > 0"));
+                    }
+                    0.0
+                }
+            };
             if !(imp.center_x - half >= -1e-12 && imp.center_x + half <= self.length + 1e-12) {
-                return Err(self.invalid("impactor.center_x", imp.center_x, "m", "footprint inside the beam length"));
+                return Err(self.invalid(
+                    "impactor.center_x",
+                    imp.center_x,
+                    "m",
+                    format!("footprint inside the beam length [0, {:e}] m", self.length),
+                ));
+            }
+        }
+        match &self.de_zone {
+            DeZone::Box { min, max } => self.validate_zone_box("de_zone.box", &ZoneBox { min: *min, max: *max })?,
+            DeZone::Boxes(boxes) => {
+                if boxes.is_empty() {
+                    return Err(self.invalid_text(
+                        "de_zone.boxes",
+                        "[]",
+                        "m",
+                        "at least one box (or de_zone = \"none\")",
+                    ));
+                }
+                for (i, b) in boxes.iter().enumerate() {
+                    self.validate_zone_box(&format!("de_zone.boxes[{i}]"), b)?;
+                }
+            }
+            DeZone::Auto => {
+                let b = self.auto_zone().ok_or_else(|| {
+                    self.invalid_text(
+                        "de_zone",
+                        "auto",
+                        "-",
+                        "an impactor or a force patch to place the auto zone around",
+                    )
+                })?;
+                self.validate_zone_box("de_zone (auto)", &b)?;
+            }
+            DeZone::None | DeZone::Whole => {}
+        }
+        let ext = [self.length, self.thickness(), self.width];
+        for (name, p) in [("probe", self.probe), ("stress_probe", self.stress_probe)] {
+            if (0..3).any(|d| !(p[d] >= -1e-12 && p[d] <= ext[d] + 1e-12)) {
+                return Err(self.invalid_text(
+                    name,
+                    format!("{p:?}"),
+                    "m",
+                    format!("a point of the beam [0, {:e}] x [0, {:e}] x [0, {:e}] m", ext[0], ext[1], ext[2]),
+                ));
+            }
+        }
+        if let Some(f) = &self.field_output {
+            if !finite_pos(f.interval) {
+                return Err(self.invalid("field_output.interval", f.interval, "s", "finite and > 0"));
+            }
+            if f.directory.is_empty() {
+                return Err(self.invalid_text("field_output.directory", "\"\"", "-", "a directory path"));
             }
         }
         if let Some(p) = &self.force_patch {
             if !(p.x >= 0.0 && p.x <= self.length) {
-                return Err(self.invalid("force_patch.x", p.x, "m", format!("in [0, {}]", self.length)));
+                return Err(self.invalid("force_patch.x", p.x, "m", format!("in [0, {:e}] m", self.length)));
             }
             if !finite_pos(p.rise_time) {
                 return Err(self.invalid("force_patch.rise_time", p.rise_time, "s", "finite and > 0"));

@@ -4,8 +4,8 @@
 //! the DE layer of Fig. 7), the choice made here is stated on the field.
 
 use super::{
-    Coupling, DeZone, ForcePatch, FractureSettings, Impactor, Material, Ply, Scene, SceneError, Side, Support,
-    SupportMode,
+    Coupling, DeZone, ForcePatch, FractureSettings, Impactor, ImpactorShape, Material, Ply, Scene, SceneError, Side,
+    Support, SupportMode,
 };
 
 const MM: f64 = 1e-3;
@@ -50,6 +50,7 @@ impl Scene {
             contact_stiffness_scale: 1.0,
             mass_damping: 0.0,
             fracture: FractureSettings::default(),
+            field_output: None,
         }
     }
 
@@ -98,7 +99,12 @@ impl Scene {
     }
 
     fn impactor_block(mass: f64, v0: f64) -> Impactor {
-        Impactor { size: [4.0 * MM, 4.0 * MM, 10.0 * MM], center_x: 100.0 * MM, mass, initial_velocity: v0 }
+        Impactor {
+            shape: ImpactorShape::Block { size: [4.0 * MM, 4.0 * MM, 10.0 * MM] },
+            center_x: 100.0 * MM,
+            mass,
+            initial_velocity: v0,
+        }
     }
 
     /// Section 4.2: glass beam 200 x 20 x 10 mm on two supports, hit at mid-span by a 125 g

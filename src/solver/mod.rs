@@ -344,7 +344,7 @@ impl Model {
         if let Some(imp) = &mut self.impactor {
             e.contact += imp.accumulate::<ENERGY>(&self.node_x, &mut self.node_f, &self.de_x, &mut self.de_f);
         }
-        e.contact += self.supports.accumulate::<ENERGY>(&self.node_x, &mut self.node_f);
+        e.contact += self.supports.accumulate::<ENERGY>(&self.node_x, &mut self.node_f, &self.de_x, &mut self.de_f);
         let p = self.patch_force(self.time);
         for &(n, w) in &self.patch_nodes {
             self.node_f[n as usize].y += p * w;
@@ -606,8 +606,8 @@ impl Model {
             }
         }
         if let Some(imp) = &self.impactor {
-            if let Some(f) = imp.force_on_de(d as u32, &self.de_x) {
-                sum.add(&Vec3::new(0.0, imp.radius, 0.0), &f);
+            if let Some((arm, f)) = imp.force_on_de(d as u32, &self.de_x) {
+                sum.add(&arm, &f);
             }
         }
         let r = self.scene.de_radius;

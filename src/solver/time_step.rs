@@ -93,6 +93,10 @@ pub fn stable_step(m: &Model) -> StableStep {
         let mn = m.node_mass[m.supports.lower[p] as usize].min(m.node_mass[m.supports.upper[p] as usize]);
         s.contact = s.contact.min((mn / m.supports.stiffness[p]).sqrt());
     }
+    for p in 0..m.supports.de.len() {
+        let mn = m.node_mass[m.supports.de_node[p] as usize].min(m.de_mass[m.supports.de[p] as usize]);
+        s.contact = s.contact.min((mn / m.supports.de_stiffness[p]).sqrt());
+    }
     s
 }
 

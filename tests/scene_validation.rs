@@ -1,0 +1,240 @@
+//! Scene validation (issue 5, test d): every check names the field, its value, its unit and the
+//! allowed range, and a scene that fails one cannot be discretised (`Model::new` returns the same
+//! error, nothing panics). Each case changes one field of a valid preset.
+
+use laminated_glass::scene::{DeZone, FieldOutput, ImpactorShape, Scene, SceneError, SupportMode, ZoneBox};
+use laminated_glass::solver::Model;
+
+struct Case {
+    /// The mutation.
+    change: fn(&mut Scene),
+    /// Expected field, unit, a piece of the value and a piece of the allowed range.
+    field: &'static str,
+    unit: &'static str,
+    value: &'static str,
+    allowed: &'static str,
+}
+
+fn case(
+    change: fn(&mut Scene),
+    field: &'static str,
+    unit: &'static str,
+    value: &'static str,
+    allowed: &'static str,
+) -> Case {
+    Case { change, field, unit, value, allowed }
+}
+
+fn cases() -> Vec<Case> {
+    vec![
+        case(|s| s.de_radius = -1e-3, "de_radius", "m", "-1e-3", "finite and > 0"),
+        case(|s| s.length = 0.2003, "length", "m", "2.003e-1", "multiple of the cell size 2r = 1e-3 m"),
+        case(|s| s.width = 0.0, "width", "m", "0e0", "positive multiple"),
+        case(|s| s.plies.clear(), "plies", "-", "[]", "at least one ply"),
+        // a ply thickness the mesh size does not divide
+        case(|s| s.plies[0].thickness = 20.5e-3, "plies[0].thickness", "m", "2.05e-2", "multiple of the cell size"),
+        case(|s| s.plies[0].material.density = -2500.0, "plies[0].material.density", "kg/m^3", "-2.5e3", "> 0"),
+        case(
+            |s| s.plies[0].material.youngs_modulus = f64::NAN,
+            "plies[0].material.youngs_modulus",
+            "Pa",
+            "NaN",
+            "finite",
+        ),
+        case(
+            |s| s.plies[0].material.poissons_ratio = 0.5,
+            "plies[0].material.poissons_ratio",
+            "-",
+            "5e-1",
+            "(-1, 0.5)",
+        ),
+        // nu >= 0.25 for a DE material: the 27-sphere shear spring turns negative
+        case(|s| s.plies[0].material.poissons_ratio = 0.3, "plies[0].material.poissons_ratio", "-", "3e-1", "< 0.25"),
+        case(|s| s.support_material.youngs_modulus = 0.0, "support_material.youngs_modulus", "Pa", "0e0", "> 0"),
+        case(|s| s.penalty_scale = 0.0, "penalty_scale", "1/mm", "0e0", "> 0"),
+        case(|s| s.time_step_safety = 1.5, "time_step_safety", "-", "1.5e0", "(0, 1]"),
+        case(|s| s.contact_stiffness_scale = -1.0, "contact_stiffness_scale", "-", "-1e0", "> 0"),
+        case(|s| s.mass_damping = -5.0, "mass_damping", "1/s", "-5e0", ">= 0"),
+        case(|s| s.fracture.tensile_strength = 0.0, "fracture.tensile_strength", "Pa", "0e0", "> 0"),
+        case(|s| s.fracture.fracture_energy = -10.0, "fracture.fracture_energy", "N/m", "-1e1", "> 0"),
+        case(|s| s.fracture.shear_factor = f64::INFINITY, "fracture.shear_factor", "-", "inf", "finite"),
+        case(|s| s.duration = 0.0, "duration", "s", "0e0", "> 0"),
+        // a negative mass
+        case(|s| s.impactor.as_mut().unwrap().mass = -0.125, "impactor.mass", "kg", "-1.25e-1", "> 0"),
+        case(
+            |s| s.impactor.as_mut().unwrap().initial_velocity = f64::NAN,
+            "impactor.initial_velocity",
+            "m/s",
+            "NaN",
+            "finite",
+        ),
+        case(
+            |s| s.impactor.as_mut().unwrap().center_x = 0.199,
+            "impactor.center_x",
+            "m",
+            "1.99e-1",
+            "inside the beam length [0, 2e-1] m",
+        ),
+        case(
+            |s| s.impactor.as_mut().unwrap().shape = ImpactorShape::Block { size: [4e-3, 0.0, 10e-3] },
+            "impactor.shape.block.size[1]",
+            "m",
+            "0e0",
+            "the block's y size",
+        ),
+        case(
+            |s| s.impactor.as_mut().unwrap().shape = ImpactorShape::Block { size: [4e-3, 4e-3, 12e-3] },
+            "impactor.shape.block.size[2]",
+            "m",
+            "1.2e-2",
+            "<= the beam width 1e-2 m",
+        ),
+        case(
+            |s| s.impactor.as_mut().unwrap().shape = ImpactorShape::Sphere { radius: -0.08 },
+            "impactor.shape.sphere.radius",
+            "m",
+            "-8e-2",
+            "> 0",
+        ),
+        // a DE zone outside the glass
+        case(
+            |s| s.de_zone = DeZone::Box { min: [0.19, 0.0, 0.0], max: [0.25, 0.02, 0.01] },
+            "de_zone.box",
+            "m",
+            "max = [0.25, 0.02, 0.01]",
+            "inside the glass [0, 2e-1] x [0, 2e-2] x [0, 1e-2] m",
+        ),
+        case(
+            |s| s.de_zone = DeZone::Box { min: [0.1, 0.0, 0.0], max: [0.1, 0.02, 0.01] },
+            "de_zone.box",
+            "m",
+            "min = [0.1, 0.0, 0.0]",
+            "min < max",
+        ),
+        // a box thinner than a cell: it holds no cell centre
+        case(
+            |s| s.de_zone = DeZone::Box { min: [0.1, 0.0, 0.0], max: [0.1004, 0.02, 0.01] },
+            "de_zone.box",
+            "m",
+            "0.1004",
+            "at least one glass cell",
+        ),
+        case(|s| s.de_zone = DeZone::Boxes(vec![]), "de_zone.boxes", "m", "[]", "at least one box"),
+        case(
+            |s| {
+                s.de_zone = DeZone::Boxes(vec![
+                    ZoneBox { min: [0.07, 0.0, 0.0], max: [0.13, 0.02, 0.01] },
+                    ZoneBox { min: [0.0, -0.01, 0.0], max: [0.01, 0.02, 0.01] },
+                ])
+            },
+            "de_zone.boxes[1]",
+            "m",
+            "-0.01",
+            "inside the glass",
+        ),
+        case(
+            |s| {
+                s.de_zone = DeZone::Auto;
+                s.impactor = None;
+                s.force_patch = None;
+            },
+            "de_zone",
+            "-",
+            "auto",
+            "an impactor or a force patch",
+        ),
+        case(|s| s.force_patch.as_mut().unwrap().x = 0.3, "force_patch.x", "m", "3e-1", "in [0, 2e-1] m"),
+        case(|s| s.force_patch.as_mut().unwrap().rise_time = 0.0, "force_patch.rise_time", "s", "0e0", "> 0"),
+        case(|s| s.supports[1].x = [0.19, 0.21], "supports[1].x[0]", "m", "1.9e-1", "x[1] <= length"),
+        case(|s| s.supports[0].height = 4.5e-3, "supports[0].height", "m", "4.5e-3", "multiple of 2r"),
+        case(|s| s.probe = [0.1, -0.001, 0.005], "probe", "m", "-0.001", "a point of the beam"),
+        case(|s| s.stress_probe = [0.1, 0.0, 0.02], "stress_probe", "m", "0.02", "a point of the beam"),
+        case(
+            |s| s.field_output = Some(FieldOutput { directory: "vtk".into(), interval: -1e-5, stress: true }),
+            "field_output.interval",
+            "s",
+            "-1e-5",
+            "> 0",
+        ),
+        case(
+            |s| s.field_output = Some(FieldOutput { directory: String::new(), interval: 1e-5, stress: true }),
+            "field_output.directory",
+            "-",
+            "\"\"",
+            "a directory path",
+        ),
+        // found by the discretisation: a DE has one inverse mass for its translations
+        case(
+            |s| {
+                s.de_zone = DeZone::Whole;
+                s.support_mode = SupportMode::Fixed;
+            },
+            "supports[0].x",
+            "m",
+            "[0e0, 1e-2]",
+            "over FE cells for support_mode = \"fixed\"",
+        ),
+    ]
+}
+
+/// The base of the cases: three-point bending with a force patch added (for its checks).
+fn base() -> Scene {
+    let mut s = Scene::three_point_bending();
+    s.force_patch = Some(laminated_glass::scene::ForcePatch { x: 0.1, peak: -100.0, rise_time: 1e-4 });
+    s
+}
+
+#[test]
+fn each_validation_error_names_field_value_unit_and_allowed_range() {
+    base().validate().unwrap();
+    for (n, c) in cases().iter().enumerate() {
+        let mut s = base();
+        (c.change)(&mut s);
+        // the discretisation reports it too (the last case only there)
+        let err = s
+            .validate()
+            .err()
+            .or_else(|| Model::new(&s).err())
+            .unwrap_or_else(|| panic!("case {n} ({}) accepted", c.field));
+        let text = err.to_string();
+        match &err {
+            SceneError::Invalid { scene, field, value, unit, allowed } => {
+                assert_eq!(scene, "three_point_bending", "case {n}");
+                assert_eq!(field, c.field, "case {n}: {text}");
+                assert_eq!(*unit, c.unit, "case {n}: {text}");
+                assert!(value.contains(c.value), "case {n}: value {value:?} lacks {:?}", c.value);
+                assert!(allowed.contains(c.allowed), "case {n}: allowed {allowed:?} lacks {:?}", c.allowed);
+            }
+            other => panic!("case {n}: expected an Invalid error, got {other:?}"),
+        }
+        assert!(text.starts_with(&format!("scene 'three_point_bending': {} = ", c.field)), "{text}");
+        assert!(text.contains(" is invalid: "), "{text}");
+        // the same through Model::new: refused, not panicking
+        assert!(Model::new(&s).is_err(), "case {n}");
+    }
+}
+
+#[test]
+fn unknown_presets_list_the_known_ones() {
+    let text = Scene::preset("three_point").unwrap_err().to_string();
+    assert!(text.contains("'three_point'"), "{text}");
+    for name in Scene::PRESETS {
+        assert!(text.contains(name), "{text} lacks {name}");
+    }
+}
+
+#[test]
+fn valid_variants_are_accepted() {
+    // the auto zone, a sphere impactor, several boxes and contact supports against DE cells
+    let mut s = base();
+    s.de_zone = DeZone::Auto;
+    s.impactor.as_mut().unwrap().shape = ImpactorShape::Sphere { radius: 0.0825 };
+    Model::new(&s).unwrap();
+    s.de_zone = DeZone::Boxes(vec![
+        ZoneBox { min: [0.07, 0.0, 0.0], max: [0.13, 0.02, 0.01] },
+        ZoneBox { min: [0.0, 0.0, 0.0], max: [0.01, 0.02, 0.01] },
+    ]);
+    let m = Model::new(&s).unwrap();
+    assert_eq!(m.counts.de, (60 + 10) * 20 * 10);
+    assert!(!m.supports.de.is_empty());
+}
