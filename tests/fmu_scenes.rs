@@ -1,0 +1,222 @@
+//! Scenes through the packaged FMU (issue 5): a scene file of other dimensions and material
+//! against Euler-Bernoulli (c), validation errors reaching the logger as fmi2Error (d), the
+//! stress output leaving the trajectory untouched (a), the `de_zone` override and VTK field
+//! output written at communication points.
+
+mod common;
+#[path = "../fmu-build/src/importer.rs"]
+mod importer;
+
+use common::euler_bernoulli::Cantilever;
+use importer::{Fmu, ERROR, OK};
+use laminated_glass::scene::{DeZone, Material, Scene};
+use std::path::PathBuf;
+
+fn fmu() -> Fmu {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
+    let dir = target.join("fmu/unpacked");
+    Fmu::load(&dir.join("binaries/linux64/LaminatedGlass.so"), &dir.join("modelDescription.xml"))
+        .unwrap_or_else(|e| panic!("{e}: build and unpack the FMU first (bash tests/run.sh does)"))
+}
+
+fn temp(name: &str) -> PathBuf {
+    std::env::temp_dir().join(format!("lg-fmu-scenes-{}-{name}", std::process::id()))
+}
+
+/// An 80 x 8 x 10 mm cantilever of aluminosilicate glass (E = 85 GPa, nu = 0.22, rho = 2460
+/// kg/m^3; none of the presets' sizes or materials), clamped at x = 0, a 2 mm DE layer at
+/// mid-height, 40 N ramped over 2 ms on a line 2 mm from the free end, r = 1 mm.
+fn other_cantilever() -> Scene {
+    let (l, h, b) = (80e-3, 8e-3, 10e-3);
+    let glass = Material { density: 2460.0, youngs_modulus: 85e9, poissons_ratio: 0.22 };
+    let mut s = Scene::glass_block("aluminosilicate cantilever", [l, h, b], glass);
+    s.de_radius = 1e-3;
+    s.de_zone = DeZone::Box { min: [0.0, 3e-3, 0.0], max: [l, 5e-3, b] };
+    // converged at r = 1 mm (tests/cantilever.rs, the penalty-scale sweep)
+    s.penalty_scale = 0.1;
+    s.clamp_left_end = true;
+    s.force_patch = Some(laminated_glass::scene::ForcePatch { x: l - 2e-3, peak: -40.0, rise_time: 2e-3 });
+    s.probe = [l, h, 0.5 * b];
+    s.stress_probe = [1e-3, 0.0, 0.5 * b];
+    s.duration = 3e-3;
+    s
+}
+
+#[test]
+fn cantilever_of_another_size_and_material_matches_euler_bernoulli() {
+    let s = other_cantilever();
+    let path = temp("cantilever.toml");
+    std::fs::write(&path, s.to_toml()).unwrap();
+    let fmu = fmu();
+    let i = fmu.instantiate("c", None).unwrap();
+    assert_eq!(i.set_string("scene", path.to_str().unwrap()), OK, "{:?}", i.messages());
+    // force mode: the importer applies the ramp, sampled at each step's midpoint (the impulse of
+    // the ramp over every step exactly)
+    assert_eq!(i.set_integer("input_mode", 1), OK);
+    assert_eq!(i.setup(0.0, None), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), OK, "{:?}", i.messages());
+    let patch = s.force_patch.clone().unwrap();
+    let h = 10e-6;
+    let mut history = vec![];
+    for k in 0..300 {
+        let t = k as f64 * h;
+        assert_eq!(i.set_real("impactor_force", patch.force(t + 0.5 * h)), OK);
+        assert_eq!(i.do_step(t, h), OK, "{:?}", i.messages());
+        history.push((t + h, i.get_real("deflection")));
+    }
+    let m = s.plies[0].material;
+    let eb = Cantilever {
+        length: s.length,
+        height: s.thickness(),
+        width: s.width,
+        youngs_modulus: m.youngs_modulus,
+        density: m.density,
+        load_position: patch.x,
+        peak_load: patch.peak,
+        rise_time: patch.rise_time,
+        modes: 10,
+    };
+    let mut peak = (0.0f64, 0.0f64);
+    for &(t, d) in &history {
+        if d.abs() > peak.0.abs() {
+            peak.0 = d;
+        }
+        let e = eb.deflection(s.length, t);
+        if e.abs() > peak.1.abs() {
+            peak.1 = e;
+        }
+    }
+    let at = |t: f64| history.iter().find(|(tt, _)| (tt - t).abs() < 1e-9).unwrap().1;
+    let errs = [1e-3, 2e-3, 3e-3].map(|t| at(t) / eb.deflection(s.length, t) - 1.0);
+    println!(
+        "80 x 8 x 10 mm, E = 85 GPa: u_A / u_EB - 1 at 1, 2, 3 ms: {:+.2}% {:+.2}% {:+.2}%, peak {:+.2}% ({:.4e} m vs {:.4e} m)",
+        errs[0] * 100.0,
+        errs[1] * 100.0,
+        errs[2] * 100.0,
+        (peak.0 / peak.1 - 1.0) * 100.0,
+        peak.0,
+        peak.1
+    );
+    // 3%, the reasons of tests/cantilever.rs (same h/L = 0.1: shear deformation 0.7%, the clamp's
+    // Poisson restraint, the load offset; the rest discretisation and interface)
+    for e in errs.into_iter().chain([peak.0 / peak.1 - 1.0]) {
+        assert!(e.abs() < 0.03, "{errs:?}, peak {peak:?}");
+    }
+}
+
+#[test]
+fn validation_errors_reach_the_logger_as_fmi2_error() {
+    let fmu = fmu();
+    // a scene file with a negative mass: refused when the parameter is set
+    let mut s = Scene::three_point_bending();
+    s.impactor.as_mut().unwrap().mass = -1.0;
+    let path = temp("negative_mass.toml");
+    std::fs::write(&path, s.to_toml()).unwrap();
+    let i = fmu.instantiate("v", None).unwrap();
+    assert_eq!(i.set_string("scene", path.to_str().unwrap()), ERROR);
+    let msg = i.messages().last().unwrap().clone();
+    assert!(msg.contains("impactor.mass = -1e0 kg is invalid: finite and > 0"), "{msg}");
+    // a valid file with a DE material of nu = 0.3
+    let mut s = Scene::three_point_bending();
+    s.plies[0].material.poissons_ratio = 0.3;
+    std::fs::write(&path, s.to_toml()).unwrap();
+    assert_eq!(i.set_string("scene", path.to_str().unwrap()), ERROR);
+    let msg = i.messages().last().unwrap().clone();
+    assert!(msg.contains("plies[0].material.poissons_ratio = 3e-1 - is invalid: < 0.25"), "{msg}");
+    // an override that makes the preset invalid: r = 0.3 mm does not divide the 10 mm width;
+    // found when the model is built, at exitInitializationMode
+    assert_eq!(i.set_real("de_radius", 0.3e-3), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), ERROR);
+    let msg = i.messages().last().unwrap().clone();
+    assert!(msg.contains("length = 2e-1 m is invalid: a positive multiple of the cell size 2r = 6e-4 m"), "{msg}");
+    // after a reset the instance works again
+    assert_eq!(i.reset(), OK);
+    assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.set_string("de_zone", "auto"), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), OK, "{:?}", i.messages());
+    assert_eq!(i.do_step(0.0, 1e-5), OK);
+    // unknown values of the string parameters
+    let j = fmu.instantiate("w", None).unwrap();
+    assert_eq!(j.set_string("de_zone", "everywhere"), ERROR);
+    assert!(j.messages().last().unwrap().contains("de_zone = 'everywhere' is not scene, none, whole or auto"));
+    assert_eq!(j.set_real("field_output_interval", -1e-5), ERROR);
+    // the auto zone around nothing: the cantilever has a force patch, a clamped block has none
+    let mut s = Scene::glass_block("block", [10e-3, 4e-3, 4e-3], Material::GLASS);
+    s.clamp_left_end = true;
+    std::fs::write(&path, s.to_toml()).unwrap();
+    assert_eq!(j.set_string("scene", path.to_str().unwrap()), OK);
+    assert_eq!(j.set_string("de_zone", "auto"), OK);
+    assert_eq!(j.set_integer("input_mode", 1), OK);
+    assert_eq!(j.enter_initialization(), OK);
+    assert_eq!(j.exit_initialization(), ERROR);
+    let msg = j.messages().last().unwrap().clone();
+    assert!(msg.contains("de_zone = auto - is invalid: an impactor or a force patch"), "{msg}");
+}
+
+/// Deflection, contact force and energy balance bits over `n` steps at r = 1 mm, reading the
+/// stress outputs after every step or never.
+fn trajectory(fmu: &Fmu, scene: &str, read_stress: bool, n: usize) -> Vec<[u64; 3]> {
+    let i = fmu.instantiate("s", None).unwrap();
+    assert_eq!(i.set_string("scene", scene), OK);
+    assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), OK, "{:?}", i.messages());
+    let mut out = vec![];
+    for k in 0..n {
+        assert_eq!(i.do_step(k as f64 * 1e-5, 1e-5), OK);
+        if read_stress {
+            assert!(i.get_real("von_mises_stress") > 0.0);
+            assert!(i.get_real("max_principal_stress").is_finite());
+        }
+        out.push(["deflection", "contact_force", "energy_balance"].map(|v| i.get_real(v).to_bits()));
+    }
+    out
+}
+
+#[test]
+fn stress_output_on_or_off_gives_bit_identical_trajectories() {
+    // the DE stress of Eq. (9) is evaluated only when asked for, and reads the state only; with
+    // fracture on and past the onset (~94 us at r = 1 mm) too
+    let fmu = fmu();
+    for (scene, n) in [("three_point_bending", 10), ("three_point_bending_fracture", 12)] {
+        assert_eq!(trajectory(&fmu, scene, true, n), trajectory(&fmu, scene, false, n), "{scene}");
+    }
+}
+
+#[test]
+fn field_output_writes_frames_at_the_interval_and_refuses_a_bad_directory() {
+    let fmu = fmu();
+    let dir = temp("vtk");
+    let _ = std::fs::remove_dir_all(&dir);
+    let i = fmu.instantiate("f", None).unwrap();
+    assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.set_string("field_output_directory", dir.to_str().unwrap()), OK);
+    assert_eq!(i.set_real("field_output_interval", 2e-5), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), OK, "{:?}", i.messages());
+    for k in 0..5 {
+        assert_eq!(i.do_step(k as f64 * 1e-5, 1e-5), OK, "{:?}", i.messages());
+    }
+    // frames at t = 0, 20 and 40 us
+    let mut names: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    names.sort();
+    let expected: Vec<String> =
+        ["bonds", "de", "fe"].iter().flat_map(|k| (0..3).map(move |f| format!("{k}_{f:05}.vtk"))).collect();
+    assert_eq!(names, expected);
+    // a directory that cannot be created (under a regular file)
+    let file = temp("plain-file");
+    std::fs::write(&file, "x").unwrap();
+    let j = fmu.instantiate("g", None).unwrap();
+    assert_eq!(j.set_real("de_radius", 1e-3), OK);
+    assert_eq!(j.set_string("field_output_directory", file.join("vtk").to_str().unwrap()), OK);
+    assert_eq!(j.enter_initialization(), OK);
+    assert_eq!(j.exit_initialization(), ERROR);
+    assert!(j.messages().last().unwrap().contains("field output to"), "{:?}", j.messages());
+    let _ = std::fs::remove_dir_all(&dir);
+}
