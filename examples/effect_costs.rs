@@ -66,6 +66,10 @@ fn variants() -> Vec<(&'static str, Vec<Variant>)> {
                 }),
                 v("DE only, fracture", |s| s.de_zone = DeZone::Whole),
                 v("auto zone, fracture", |s| s.de_zone = DeZone::Auto),
+                v("auto zone, gamma 0.1/mm, fracture", |s| {
+                    s.de_zone = DeZone::Auto;
+                    s.penalty_scale = 0.1;
+                }),
                 Variant { stress_output: true, ..v("combined, fracture + stress output", |_| {}) },
                 Variant { vtk: true, ..v("combined, fracture + VTK every 10 us", |_| {}) },
                 v("combined, fracture, supports fixed", |s| s.support_mode = SupportMode::Fixed),
@@ -85,6 +89,10 @@ fn variants() -> Vec<(&'static str, Vec<Variant>)> {
                 v("combined, fracture", |_| {}),
                 v("DE only, fracture", |s| s.de_zone = DeZone::Whole),
                 v("auto zone, fracture", |s| s.de_zone = DeZone::Auto),
+                v("auto zone, gamma 0.1/mm, fracture", |s| {
+                    s.de_zone = DeZone::Auto;
+                    s.penalty_scale = 0.1;
+                }),
                 v("combined, fracture, no interlayer (monolithic 24 mm)", |s| {
                     let glass = s.plies[0].material;
                     s.plies = vec![Ply { thickness: 24e-3, material: glass, glass: true }];

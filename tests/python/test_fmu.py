@@ -204,3 +204,25 @@ def test_fracture_outputs_through_fmpy():
                            stop_time=1.2e-4, output_interval=H, output=out)
     assert not np.any(elastic["crack"]) and np.all(elastic["crack_time"] == -1.0)
     assert np.all(elastic["broken_bonds"] == 0) and np.all(elastic["fracture_energy"] == 0.0)
+
+
+def test_sphere_headform_at_11_m_s_with_auto_zone_scene_file(unzipdir, tmp_path):
+    """A scene file of our own, made from the packaged fracture preset: a 4.5 kg sphere of radius
+    82.5 mm (an adult headform) at 11 m/s, DE zone `auto`, set by absolute path. The glass must
+    crack under the head, stay finite, and keep its energy balance (fracture included) within 2%
+    of the impact energy (272 J): the hard case stays stable."""
+    text = open(os.path.join(unzipdir, "resources", "three_point_bending_fracture.toml")).read()
+    text = text.replace("[impactor.shape.block]\nsize = [0.004, 0.004, 0.01]", "[impactor.shape.sphere]\nradius = 0.0825")
+    text = text.replace("mass = 1.0", "mass = 4.5").replace("initial_velocity = -3.13", "initial_velocity = -11.0")
+    assert "sphere" in text and "mass = 4.5" in text and "-11.0" in text
+    path = tmp_path / "headform.toml"
+    path.write_text(text)
+    out = ["contact_force", "deflection", "crack", "crack_time", "energy_balance", "fracture_energy"]
+    r = simulate_fmu(FMU, start_values={"scene": str(path), "de_radius": 1e-3, "de_zone": "auto"},
+                     stop_time=1e-4, output_interval=H, output=out)
+    assert all(np.all(np.isfinite(r[k])) for k in ["contact_force", "deflection", "energy_balance"])
+    assert r["crack"][-1] and 0 < r["crack_time"][-1] < 1e-4
+    assert np.max(r["contact_force"]) > 0
+    impact = 0.5 * 4.5 * 11.0 ** 2
+    drift = np.max(np.abs(r["energy_balance"] - r["energy_balance"][0]))
+    assert drift < 0.02 * impact, drift

@@ -1,0 +1,125 @@
+//! The auto DE zone against whole-glass DE (issue 5, test b), three-point bending with fracture
+//! (section 4.2: 1 kg at 3.13 m/s, Table 1), r = 1 mm, 0-150 us (through the onset at ~94 us).
+//!
+//! Whole-glass DE is the reference: the lattice everywhere, no interface. The auto zone is DE
+//! within one thickness of the impact footprint (78-122 mm) and FE outside, coupled by the
+//! four-point links at gamma = 0.1/mm: converged to 0.4% on the cantilever at r = 1 mm (the
+//! README's gamma sweep), and soft enough that Eq. (24) does not cut the step below the FE and DE
+//! ones (at the fracture preset's 1/mm the links halve the step, and the combined run costs more
+//! than whole-glass DE). Times are printed, not asserted; what the test asserts about cost is
+//! deterministic: the auto run takes no more steps and has under a third of the DEs (an FE
+//! element-step costs less than a DE's bonds: 107 ns against 9 x 18.4 ns, `cargo bench`).
+
+use laminated_glass::scene::{DeZone, Scene};
+use laminated_glass::solver::{Inputs, Model};
+use std::time::Instant;
+
+struct Run {
+    /// (deflection, contact force) at every 1 us.
+    history: Vec<(f64, f64)>,
+    onset: f64,
+    onset_x: f64,
+    steps: u64,
+    de: usize,
+    wall: f64,
+}
+
+fn run(zone: DeZone, gamma: f64) -> Run {
+    let mut s = Scene::three_point_bending_fracture();
+    s.de_radius = 1e-3;
+    s.de_zone = zone;
+    s.penalty_scale = gamma;
+    let mut m = Model::new(&s).unwrap();
+    let clock = Instant::now();
+    let mut history = vec![];
+    for _ in 0..150 {
+        m.advance(1e-6, &Inputs::default()).unwrap();
+        history.push((m.deflection(), m.contact_force()));
+    }
+    let (mut onset, mut onset_x) = (f64::NAN, f64::NAN);
+    if let Some(fr) = m.fracture.as_ref() {
+        onset = fr.first_onset().expect("the beam cracks by 150 us");
+        // x of the first bond to leave the connective state
+        let b = (0..m.bonds.len())
+            .filter(|&b| fr.onset_time[b] >= 0.0)
+            .min_by(|&a, &b| fr.onset_time[a].total_cmp(&fr.onset_time[b]))
+            .unwrap();
+        onset_x = 0.5 * (m.de_x0[m.bonds.i[b] as usize].x + m.de_x0[m.bonds.j[b] as usize].x);
+    }
+    Run { history, onset, onset_x, steps: m.steps, de: m.counts.de, wall: clock.elapsed().as_secs_f64() }
+}
+
+/// RMS of the difference of column `c` over the first `n` samples, relative to the reference's
+/// peak |value| over them.
+fn rms(a: &Run, b: &Run, n: usize, c: fn(&(f64, f64)) -> f64) -> f64 {
+    let peak = b.history[..n].iter().map(|v| c(v).abs()).fold(0.0, f64::max);
+    let sum: f64 = a.history[..n].iter().zip(&b.history[..n]).map(|(x, y)| (c(x) - c(y)).powi(2)).sum();
+    (sum / n as f64).sqrt() / peak
+}
+
+#[test]
+fn auto_zone_reproduces_whole_glass_de_and_costs_less() {
+    let whole = run(DeZone::Whole, 0.1);
+    let auto = run(DeZone::Auto, 0.1);
+    let fe = run(DeZone::None, 0.1);
+    let n_pre = (whole.onset * 1e6).floor() as usize;
+    let defl = |v: &(f64, f64)| v.0;
+    let force = |v: &(f64, f64)| v.1;
+    let peak = |r: &Run, c: fn(&(f64, f64)) -> f64| r.history[..n_pre].iter().map(|v| c(v).abs()).fold(0.0, f64::max);
+    println!(
+        "whole-glass DE: {} DE, {} steps, {:.1} s; auto zone: {} DE, {} steps, {:.1} s (wall ratio {:.2})",
+        whole.de,
+        whole.steps,
+        whole.wall,
+        auto.de,
+        auto.steps,
+        auto.wall,
+        auto.wall / whole.wall
+    );
+    println!(
+        "onset: whole {:.1} us at x = {:.1} mm, auto {:.1} us at x = {:.1} mm",
+        whole.onset * 1e6,
+        whole.onset_x * 1e3,
+        auto.onset * 1e6,
+        auto.onset_x * 1e3
+    );
+    let (d_auto, f_auto) = (rms(&auto, &whole, n_pre, defl), rms(&auto, &whole, n_pre, force));
+    let (d_fe, f_fe) = (rms(&fe, &whole, n_pre, defl), rms(&fe, &whole, n_pre, force));
+    println!(
+        "before the onset, RMS difference from whole-glass DE / its peak: deflection auto {:.2}% (FE only {:.2}%), contact force auto {:.2}% (FE only {:.2}%)",
+        d_auto * 100.0,
+        d_fe * 100.0,
+        f_auto * 100.0,
+        f_fe * 100.0
+    );
+    println!(
+        "peaks before the onset: deflection whole {:.4e} auto {:.4e} m, contact force whole {:.0} auto {:.0} N",
+        peak(&whole, defl),
+        peak(&auto, defl),
+        peak(&whole, force),
+        peak(&auto, force)
+    );
+    // Tolerances. Deflection 1% RMS and peak: FE and lattice discretisations of the same beam at
+    // r = 1 mm each sit ~0.5% from Euler-Bernoulli on the cantilever (tests/cantilever.rs, the
+    // README), so two of them may differ by ~1%. Contact force 5% RMS, 2% peak: the penalty
+    // contact rings at a period of a few us, sampled here every 1 us, and the ringing's phase
+    // differs between discretisations (FE only differs from whole-glass DE by ~2% too). Onset 5%:
+    // refining r = 1 -> 0.5 mm moves it by 5% (93.6 -> 89.1 us, tests/fracture.rs), the model's
+    // own resolution of that time. Place 2 cells: one cell is the lattice's resolution, and the
+    // crack's place moves by 6.5 mm under refinement.
+    assert!(d_auto < 0.01, "deflection RMS {d_auto}");
+    assert!((peak(&auto, defl) / peak(&whole, defl) - 1.0).abs() < 0.01);
+    assert!(f_auto < 0.05, "contact force RMS {f_auto}");
+    assert!((peak(&auto, force) / peak(&whole, force) - 1.0).abs() < 0.02);
+    assert!((auto.onset / whole.onset - 1.0).abs() < 0.05, "onset {} vs {}", auto.onset, whole.onset);
+    assert!((auto.onset_x - whole.onset_x).abs() <= 4e-3 + 1e-9, "onset x {} vs {}", auto.onset_x, whole.onset_x);
+    // cost: no more steps, under a third of the DEs
+    assert!(
+        auto.steps <= whole.steps && auto.de * 3 < whole.de,
+        "{} / {} steps, {} / {} DE",
+        auto.steps,
+        whole.steps,
+        auto.de,
+        whole.de
+    );
+}
