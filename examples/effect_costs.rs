@@ -5,7 +5,8 @@
 //! an FMU importer; "stress output" reads the probe stress (Eq. 9) at every communication point,
 //! "VTK" writes a field-output frame at every one.
 //!
-//!   cargo run --release --example effect_costs -- --duration 150e-6 --markdown costs.md
+//!   cargo run --release --example effect_costs -- --duration 150e-6 --markdown costs.md \
+//!       --png examples/figures/effect_costs.png
 //!
 //! Columns: DE and FE counts, the internal step, wall time per simulated ms, the ratio to the
 //! scene's first row, where the step time goes (FE / bonds / links / contact / integration, %),
@@ -31,6 +32,12 @@ struct Args {
     /// Also write the table as Markdown to this file.
     #[arg(long)]
     markdown: Option<String>,
+    /// Also draw the table as a bar chart (wall time per simulated ms) to this PNG.
+    #[arg(long)]
+    png: Option<String>,
+    /// TTF font for the PNG text.
+    #[arg(long, default_value = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf")]
+    font: String,
 }
 
 /// A variant: a label, the scene change and the output options.
@@ -39,10 +46,13 @@ struct Variant {
     change: fn(&mut Scene),
     stress_output: bool,
     vtk: bool,
+    /// Replace the penalty scale by the step-neutral one
+    /// (`StableStep::step_neutral_penalty_scale`).
+    neutral_gamma: bool,
 }
 
 const fn v(label: &'static str, change: fn(&mut Scene)) -> Variant {
-    Variant { label, change, stress_output: false, vtk: false }
+    Variant { label, change, stress_output: false, vtk: false, neutral_gamma: false }
 }
 
 fn elastic(s: &mut Scene) {
@@ -70,6 +80,10 @@ fn variants() -> Vec<(&'static str, Vec<Variant>)> {
                     s.de_zone = DeZone::Auto;
                     s.penalty_scale = 0.1;
                 }),
+                Variant {
+                    neutral_gamma: true,
+                    ..v("auto zone, step-neutral gamma, fracture", |s| s.de_zone = DeZone::Auto)
+                },
                 Variant { stress_output: true, ..v("combined, fracture + stress output", |_| {}) },
                 Variant { vtk: true, ..v("combined, fracture + VTK every 10 us", |_| {}) },
                 v("combined, fracture, supports fixed", |s| s.support_mode = SupportMode::Fixed),
@@ -93,6 +107,10 @@ fn variants() -> Vec<(&'static str, Vec<Variant>)> {
                     s.de_zone = DeZone::Auto;
                     s.penalty_scale = 0.1;
                 }),
+                Variant {
+                    neutral_gamma: true,
+                    ..v("auto zone, step-neutral gamma, fracture", |s| s.de_zone = DeZone::Auto)
+                },
                 v("combined, fracture, no interlayer (monolithic 24 mm)", |s| {
                     let glass = s.plies[0].material;
                     s.plies = vec![Ply { thickness: 24e-3, material: glass, glass: true }];
@@ -118,6 +136,12 @@ struct Row {
 
 fn run(scene: &Scene, var: &Variant, duration: f64, vtk_dir: &std::path::Path) -> Row {
     let mut m = Model::new(scene).unwrap_or_else(|e| panic!("{}: {e}", var.label));
+    if var.neutral_gamma {
+        let mut s = scene.clone();
+        s.penalty_scale = m.stable.step_neutral_penalty_scale(s.penalty_scale);
+        eprintln!("{}: step-neutral gamma {:.3}/mm", var.label, s.penalty_scale);
+        m = Model::new(&s).unwrap();
+    }
     let h = 10e-6;
     let n = (duration / h).round() as usize;
     let mut peak_force: f64 = 0.0;
@@ -207,4 +231,70 @@ fn main() {
     if let Some(path) = args.markdown {
         std::fs::write(&path, md).unwrap();
     }
+    if let Some(path) = args.png {
+        chart(&rows, &path, &args.font, args.radius).unwrap();
+    }
+}
+
+/// Horizontal bars of wall time per simulated ms, one panel per scene.
+fn chart(rows: &[Row], path: &str, font: &str, radius: f64) -> Result<(), Box<dyn std::error::Error>> {
+    use plotters::prelude::*;
+    let font = std::fs::read(font).map_err(|e| format!("font {font}: {e}"))?;
+    plotters::style::register_font("sans-serif", FontStyle::Normal, Box::leak(font.into_boxed_slice()))
+        .map_err(|_| "bad font")?;
+    let scenes: Vec<&str> = rows.iter().map(|r| r.scene).fold(vec![], |mut v, s| {
+        if !v.contains(&s) {
+            v.push(s);
+        }
+        v
+    });
+    let bar = 26u32;
+    let heights: Vec<u32> =
+        scenes.iter().map(|s| 70 + bar * rows.iter().filter(|r| r.scene == *s).count() as u32).collect();
+    let root = BitMapBackend::new(path, (1000, heights.iter().sum())).into_drawing_area();
+    root.fill(&WHITE)?;
+    let x_max = rows.iter().map(|r| r.per_ms).fold(0.0, f64::max) * 1.15;
+    let mut rest = root.clone();
+    for (scene, h) in scenes.iter().zip(&heights) {
+        let (area, below) = rest.split_vertically(*h);
+        rest = below;
+        let mine: Vec<&Row> = rows.iter().filter(|r| r.scene == *scene).collect();
+        let n = mine.len();
+        let mut c = ChartBuilder::on(&area)
+            .caption(format!("{scene}, r = {} mm: wall s per simulated ms", radius * 1e3), ("sans-serif", 18))
+            .margin(8)
+            .x_label_area_size(22)
+            .y_label_area_size(340)
+            .build_cartesian_2d(0.0..x_max, (0..n).into_segmented())?;
+        c.configure_mesh()
+            .disable_y_mesh()
+            .y_labels(n)
+            .y_label_formatter(&|v| match v {
+                SegmentValue::CenterOf(i) if *i < n => mine[n - 1 - *i].label.to_string(),
+                _ => String::new(),
+            })
+            .label_style(("sans-serif", 13))
+            .draw()?;
+        for (i, r) in mine.iter().enumerate() {
+            let y = n - 1 - i;
+            let color = if r.de == 0 {
+                BLUE.mix(0.6)
+            } else if r.fe < r.de / 4 {
+                RED.mix(0.6)
+            } else {
+                GREEN.mix(0.6)
+            };
+            c.draw_series(std::iter::once(Rectangle::new(
+                [(0.0, SegmentValue::Exact(y)), (r.per_ms, SegmentValue::Exact(y + 1))],
+                color.filled(),
+            )))?;
+            c.draw_series(std::iter::once(Text::new(
+                format!("{:.1} ({:.2}x)", r.per_ms, r.ratio),
+                (r.per_ms + 0.01 * x_max, SegmentValue::CenterOf(y)),
+                ("sans-serif", 12),
+            )))?;
+        }
+    }
+    root.present()?;
+    Ok(())
 }

@@ -23,7 +23,7 @@
       <String start="three_point_bending"/>
     </ScalarVariable>
     <!-- 2 -->
-    <ScalarVariable name="input_mode" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="1 force: impactor_force acts over the load patch; 2 motion: the rigid impactor follows impactor_position and impactor_velocity; 3 free: the impactor is integrated from impactor_mass and impactor_initial_velocity, impactor_force acting on it too">
+    <ScalarVariable name="input_mode" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="1 force: impactor_force acts over the load patch; 2 motion: the rigid impactor follows impactor_position and impactor_velocity; 3 free: the impactor is integrated from impactor_mass and impactor_initial_velocity, impactor_force acting on it too; when not set, the scene's input_mode applies (the start value is the default scene's; the cantilever's is 1)">
       <Integer start="3"/>
     </ScalarVariable>
     <!-- 3 -->

@@ -3,12 +3,13 @@
 //!
 //! Whole-glass DE is the reference: the lattice everywhere, no interface. The auto zone is DE
 //! within one thickness of the impact footprint (78-122 mm) and FE outside, coupled by the
-//! four-point links at gamma = 0.1/mm: converged to 0.4% on the cantilever at r = 1 mm (the
-//! README's gamma sweep), and soft enough that Eq. (24) does not cut the step below the FE and DE
-//! ones (at the fracture preset's 1/mm the links halve the step, and the combined run costs more
-//! than whole-glass DE). Times are printed, not asserted; what the test asserts about cost is
-//! deterministic: the auto run takes no more steps and has under a third of the DEs (an FE
-//! element-step costs less than a DE's bonds: 107 ns against 9 x 18.4 ns, `cargo bench`).
+//! four-point links at the step-neutral gamma (`StableStep::step_neutral_penalty_scale`: the
+//! stiffest whose Eq. (24) does not cut the step below the FE and DE terms; 0.22/mm here, inside
+//! the converged 0.1-1/mm of the README's gamma sweep). At the fracture preset's 1/mm the links
+//! halve the step and the combined run costs more than whole-glass DE (`effect_costs`). Times
+//! are printed, not asserted; what the test asserts about cost is deterministic: the auto run
+//! takes no more steps and has under a third of the DEs (an FE element-step costs less than a
+//! DE's bonds: 107 ns against 9 x 18.4 ns, `cargo bench`).
 
 use laminated_glass::scene::{DeZone, Scene};
 use laminated_glass::solver::{Inputs, Model};
@@ -24,11 +25,12 @@ struct Run {
     wall: f64,
 }
 
-fn run(zone: DeZone, gamma: f64) -> Run {
+fn run(zone: DeZone) -> Run {
     let mut s = Scene::three_point_bending_fracture();
     s.de_radius = 1e-3;
     s.de_zone = zone;
-    s.penalty_scale = gamma;
+    s.penalty_scale = Model::new(&s).unwrap().stable.step_neutral_penalty_scale(s.penalty_scale);
+    println!("{:?}: gamma = {:.3}/mm", s.de_zone, s.penalty_scale);
     let mut m = Model::new(&s).unwrap();
     let clock = Instant::now();
     let mut history = vec![];
@@ -59,9 +61,9 @@ fn rms(a: &Run, b: &Run, n: usize, c: fn(&(f64, f64)) -> f64) -> f64 {
 
 #[test]
 fn auto_zone_reproduces_whole_glass_de_and_costs_less() {
-    let whole = run(DeZone::Whole, 0.1);
-    let auto = run(DeZone::Auto, 0.1);
-    let fe = run(DeZone::None, 0.1);
+    let whole = run(DeZone::Whole);
+    let auto = run(DeZone::Auto);
+    let fe = run(DeZone::None);
     let n_pre = (whole.onset * 1e6).floor() as usize;
     let defl = |v: &(f64, f64)| v.0;
     let force = |v: &(f64, f64)| v.1;
@@ -105,14 +107,15 @@ fn auto_zone_reproduces_whole_glass_de_and_costs_less() {
     // contact rings at a period of a few us, sampled here every 1 us, and the ringing's phase
     // differs between discretisations (FE only differs from whole-glass DE by ~2% too). Onset 5%:
     // refining r = 1 -> 0.5 mm moves it by 5% (93.6 -> 89.1 us, tests/fracture.rs), the model's
-    // own resolution of that time. Place 2 cells: one cell is the lattice's resolution, and the
-    // crack's place moves by 6.5 mm under refinement.
+    // own resolution of that time. Place 6.5 mm: the crack's place moves by that much under the
+    // same refinement (95 -> 101.5 mm); the beam is symmetric about 100 mm, and the first bond
+    // may go on either side of the impactor's 4 mm footprint.
     assert!(d_auto < 0.01, "deflection RMS {d_auto}");
     assert!((peak(&auto, defl) / peak(&whole, defl) - 1.0).abs() < 0.01);
     assert!(f_auto < 0.05, "contact force RMS {f_auto}");
     assert!((peak(&auto, force) / peak(&whole, force) - 1.0).abs() < 0.02);
     assert!((auto.onset / whole.onset - 1.0).abs() < 0.05, "onset {} vs {}", auto.onset, whole.onset);
-    assert!((auto.onset_x - whole.onset_x).abs() <= 4e-3 + 1e-9, "onset x {} vs {}", auto.onset_x, whole.onset_x);
+    assert!((auto.onset_x - whole.onset_x).abs() <= 6.5e-3, "onset x {} vs {}", auto.onset_x, whole.onset_x);
     // cost: no more steps, under a third of the DEs
     assert!(
         auto.steps <= whole.steps && auto.de * 3 < whole.de,

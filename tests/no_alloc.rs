@@ -65,4 +65,12 @@ fn stepping_does_not_allocate() {
     let mut copy = m.clone();
     copy.fracture.as_mut().unwrap().reserve();
     assert_eq!(allocations_during(&mut copy, 200), 0, "fracture, after a copy");
+    // whole-glass DE with supports in contact with DE cells and a sphere impactor
+    let mut s = Scene::three_point_bending();
+    s.de_radius = 1e-3;
+    s.de_zone = laminated_glass::scene::DeZone::Whole;
+    s.impactor.as_mut().unwrap().shape = laminated_glass::scene::ImpactorShape::Sphere { radius: 0.0825 };
+    let mut m = Model::new(&s).unwrap();
+    assert!(!m.supports.de.is_empty());
+    assert_eq!(allocations_during(&mut m, 500), 0, "whole-glass DE, sphere");
 }

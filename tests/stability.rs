@@ -6,7 +6,7 @@
 //! 10% margin covers. An undamped run of 20,000 steps through impact, rebound and free
 //! vibration keeps its energy balance within 0.5%.
 
-use laminated_glass::scene::{Coupling, DeZone, Scene};
+use laminated_glass::scene::{Coupling, DeZone, ImpactorShape, Scene};
 use laminated_glass::solver::{time_step::max_frequency, Model};
 
 fn check(scene: &Scene) {
@@ -51,6 +51,14 @@ fn automatic_step_is_below_the_stability_limit() {
     s.de_zone = DeZone::None;
     check(&s);
     s.de_zone = DeZone::Whole;
+    check(&s);
+    // supports in contact with DE cells, the auto zone, a sphere impactor
+    let mut s = Scene::three_point_bending_fracture();
+    s.de_radius = 1e-3;
+    s.de_zone = DeZone::Whole;
+    check(&s);
+    s.de_zone = DeZone::Auto;
+    s.impactor.as_mut().unwrap().shape = ImpactorShape::Sphere { radius: 0.0825 };
     check(&s);
 }
 

@@ -40,7 +40,8 @@ pub mod state {
 pub struct Parameters {
     pub scene: String,
     pub coupling: String,
-    pub input_mode: i32,
+    /// None: the scene's input mode.
+    pub input_mode: Option<i32>,
     pub de_radius: Option<f64>,
     pub penalty_scale: Option<f64>,
     pub impactor_mass: Option<f64>,
@@ -59,7 +60,7 @@ impl Default for Parameters {
         Parameters {
             scene: "three_point_bending".into(),
             coupling: "four_point".into(),
-            input_mode: 3,
+            input_mode: None,
             de_radius: None,
             penalty_scale: None,
             impactor_mass: None,
@@ -263,12 +264,13 @@ impl Instance {
         Ok(scene)
     }
 
-    fn drive(&self) -> Res<Drive> {
+    fn drive(&self, scene: &Scene) -> Res<Drive> {
         match self.run.params.input_mode {
-            1 => Ok(Drive::Force),
-            2 => Ok(Drive::Motion),
-            3 => Ok(Drive::Free),
-            m => Err(format!("parameter input_mode = {m} is not 1 (force), 2 (motion) or 3 (free)")),
+            None => Ok(scene.input_mode),
+            Some(1) => Ok(Drive::Force),
+            Some(2) => Ok(Drive::Motion),
+            Some(3) => Ok(Drive::Free),
+            Some(m) => Err(format!("parameter input_mode = {m} is not 1 (force), 2 (motion) or 3 (free)")),
         }
     }
 
@@ -277,7 +279,7 @@ impl Instance {
         if self.run.model.is_none() {
             let scene = self.scene()?;
             let mut m = Model::new(&scene).map_err(|e| e.to_string())?;
-            m.set_drive(self.drive()?).map_err(|e| e.to_string())?;
+            m.set_drive(self.drive(&scene)?).map_err(|e| e.to_string())?;
             self.logger.log(
                 fmi2Status::fmi2OK,
                 "logEvents",
@@ -524,7 +526,7 @@ impl Instance {
             }
         }
         for (_, &v) in vrs.iter().zip(values) {
-            self.run.params.input_mode = v;
+            self.run.params.input_mode = Some(v);
             self.run.model = None;
         }
         Ok(())
@@ -534,11 +536,16 @@ impl Instance {
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Res {
         for (&r, v) in vrs.iter().zip(values.iter_mut()) {
             Self::variable(VarType::Integer, r)?;
-            if r != vr::INPUT_MODE {
-                self.model()?;
-            }
+            self.model()?;
             *v = match r {
-                vr::INPUT_MODE => self.run.params.input_mode,
+                // read back as the built model runs (0: the scene's own loading)
+                vr::INPUT_MODE => match self.run.model.as_ref().map(|m| m.drive) {
+                    Some(Drive::Force) => 1,
+                    Some(Drive::Motion) => 2,
+                    Some(Drive::Free) => 3,
+                    Some(Drive::Scene) => 0,
+                    None => unreachable!("built above"),
+                },
                 vr::CRACKED_PLIES => self.run.outputs.cracked_plies,
                 vr::BROKEN_BONDS => self.run.outputs.broken_bonds,
                 _ => unreachable!("checked above"),

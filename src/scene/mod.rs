@@ -86,6 +86,23 @@ pub enum Side {
     Above,
 }
 
+/// How the FMU's inputs drive a run (see [`crate::solver::drive`]). Stand-alone runs
+/// (`Model::new`) start with `scene`; the FMU uses the scene's mode unless its `input_mode`
+/// parameter is set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InputMode {
+    /// The scene's own loading (its force patch's ramp, its free impactor); inputs ignored.
+    Scene,
+    /// Input force over the load patch (the force patch, else the impactor's footprint).
+    Force,
+    /// Prescribed impactor motion.
+    Motion,
+    /// Free impactor plus the input force on it.
+    #[default]
+    Free,
+}
+
 /// How supports act.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -230,6 +247,9 @@ pub struct Scene {
     pub impactor: Option<Impactor>,
     /// The force patch, if any.
     pub force_patch: Option<ForcePatch>,
+    /// How the FMU's inputs drive the run; default `free`.
+    #[serde(default)]
+    pub input_mode: InputMode,
     /// Material point whose y-displacement is the `deflection` output, m.
     pub probe: [f64; 3],
     /// Material point whose cell's stress is reported (Eq. 9 for a DE, the element stress for

@@ -4,8 +4,8 @@
 //! the DE layer of Fig. 7), the choice made here is stated on the field.
 
 use super::{
-    Coupling, DeZone, ForcePatch, FractureSettings, Impactor, ImpactorShape, Material, Ply, Scene, SceneError, Side,
-    Support, SupportMode,
+    Coupling, DeZone, ForcePatch, FractureSettings, Impactor, ImpactorShape, InputMode, Material, Ply, Scene,
+    SceneError, Side, Support, SupportMode,
 };
 
 const MM: f64 = 1e-3;
@@ -43,6 +43,7 @@ impl Scene {
             support_material: Material::SUPPORT,
             impactor: None,
             force_patch: None,
+            input_mode: InputMode::Free,
             probe: [0.0; 3],
             stress_probe: [0.0; 3],
             duration: 1e-3,
@@ -82,6 +83,7 @@ impl Scene {
         };
         s.clamp_left_end = true;
         s.force_patch = Some(ForcePatch { x: l - 2.0 * MM, peak: -147.0, rise_time: 2e-3 });
+        s.input_mode = InputMode::Force;
         s.probe = [l, h, 0.5 * b];
         s.stress_probe = [0.5 * MM, 0.0, 0.5 * b];
         s.duration = 4e-3;

@@ -10,19 +10,8 @@
 
 use thiserror::Error;
 
-/// The input mode of a run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-pub enum Drive {
-    /// The scene's own loading.
-    #[default]
-    Scene,
-    /// Input force over the load patch.
-    Force,
-    /// Prescribed impactor motion.
-    Motion,
-    /// Free impactor plus input force.
-    Free,
-}
+/// The input mode of a run (the scene's `input_mode`).
+pub use crate::scene::InputMode as Drive;
 
 /// Input values, held constant over a communication step.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]

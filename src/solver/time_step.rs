@@ -38,6 +38,20 @@ impl StableStep {
     pub fn min(&self) -> f64 {
         self.fe.min(self.de).min(self.coupling).min(self.contact)
     }
+
+    /// The stiffest penalty scale gamma (1/mm) whose links do not shorten the step, for a model
+    /// built with `gamma`: K_c is linear in gamma, so Eq. (24) scales as gamma^(-1/2) and equals
+    /// the smallest other term at gamma (dt_ccr / min(dt_dcr, dt_fcr, contact))^2. Below it the
+    /// coupling costs no steps; above it every doubling of gamma costs sqrt(2) in steps. `gamma`
+    /// itself if there are no links.
+    pub fn step_neutral_penalty_scale(&self, gamma: f64) -> f64 {
+        let other = self.fe.min(self.de).min(self.contact);
+        if self.coupling.is_finite() && other.is_finite() {
+            gamma * (self.coupling / other).powi(2)
+        } else {
+            gamma
+        }
+    }
 }
 
 /// Evaluates Eq. (23)-(25) and the contact terms for a model.
