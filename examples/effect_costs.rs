@@ -5,9 +5,10 @@
 //! an FMU importer; "stress output" reads the probe stress (Eq. 9) at every communication point,
 //! "VTK" writes a field-output frame at every one.
 //!
-//!   cargo run --release --example effect_costs -- --duration 150e-6 --markdown costs.md \
+//!   cargo run --release --example effect_costs -- --duration 120e-6 --markdown costs.md \
 //!       --png examples/figures/effect_costs.png
 //!
+//! Each variant runs `--repeat` times, round robin, and its fastest run is reported.
 //! Columns: DE and FE counts, the internal step, wall time per simulated ms, the ratio to the
 //! scene's first row, where the step time goes (FE / bonds / links / contact / integration, %),
 //! and the run's crack onset and peak contact force, to see what a cheaper variant gives up.
@@ -21,11 +22,14 @@ use std::time::Instant;
 #[derive(Parser)]
 struct Args {
     /// Simulated time per variant, s (onset of cracking is at ~60-90 us in both scenes).
-    #[arg(long, default_value_t = 150e-6)]
+    #[arg(long, default_value_t = 120e-6)]
     duration: f64,
     /// DE radius r, m.
     #[arg(long, default_value_t = 0.5e-3)]
     radius: f64,
+    /// Runs of each variant (round robin); the fastest is reported.
+    #[arg(long, default_value_t = 3)]
+    repeat: usize,
     /// Run only the variants whose label contains this.
     #[arg(long)]
     only: Option<String>,
@@ -59,64 +63,70 @@ fn elastic(s: &mut Scene) {
     s.fracture.enabled = false;
 }
 
+/// The auto zone at the preset's gamma, at 0.1/mm and at the step-neutral gamma.
+const AUTO_ZONE: [Variant; 3] = [
+    v("auto zone, fracture", |s| s.de_zone = DeZone::Auto),
+    v("auto zone, gamma 0.1/mm, fracture", |s| {
+        s.de_zone = DeZone::Auto;
+        s.penalty_scale = 0.1;
+    }),
+    Variant { neutral_gamma: true, ..v("auto zone, step-neutral gamma, fracture", |s| s.de_zone = DeZone::Auto) },
+];
+
 fn variants() -> Vec<(&'static str, Vec<Variant>)> {
+    // the rows before the auto zone's, then those after
+    let with_auto = |mut head: Vec<Variant>, tail: Vec<Variant>| {
+        head.extend(AUTO_ZONE);
+        head.extend(tail);
+        head
+    };
     vec![
         (
             "three_point_bending_fracture",
-            vec![
-                v("FE only, elastic", |s| {
-                    s.de_zone = DeZone::None;
-                    elastic(s);
-                }),
-                v("combined (preset zone 70-130 mm), elastic", elastic),
-                v("combined, fracture", |_| {}),
-                v("DE only, elastic", |s| {
-                    s.de_zone = DeZone::Whole;
-                    elastic(s);
-                }),
-                v("DE only, fracture", |s| s.de_zone = DeZone::Whole),
-                v("auto zone, fracture", |s| s.de_zone = DeZone::Auto),
-                v("auto zone, gamma 0.1/mm, fracture", |s| {
-                    s.de_zone = DeZone::Auto;
-                    s.penalty_scale = 0.1;
-                }),
-                Variant {
-                    neutral_gamma: true,
-                    ..v("auto zone, step-neutral gamma, fracture", |s| s.de_zone = DeZone::Auto)
-                },
-                Variant { stress_output: true, ..v("combined, fracture + stress output", |_| {}) },
-                Variant { vtk: true, ..v("combined, fracture + VTK every 10 us", |_| {}) },
-                v("combined, fracture, supports fixed", |s| s.support_mode = SupportMode::Fixed),
-                v("combined, fracture, sphere impactor R = 82.5 mm", |s| {
-                    s.impactor.as_mut().unwrap().shape = ImpactorShape::Sphere { radius: 0.0825 }
-                }),
-            ],
+            with_auto(
+                vec![
+                    v("FE only, elastic", |s| {
+                        s.de_zone = DeZone::None;
+                        elastic(s);
+                    }),
+                    v("combined (preset zone 70-130 mm), elastic", elastic),
+                    v("combined, fracture", |_| {}),
+                    v("DE only, elastic", |s| {
+                        s.de_zone = DeZone::Whole;
+                        elastic(s);
+                    }),
+                    v("DE only, fracture", |s| s.de_zone = DeZone::Whole),
+                ],
+                vec![
+                    Variant { stress_output: true, ..v("combined, fracture + stress output", |_| {}) },
+                    Variant { vtk: true, ..v("combined, fracture + VTK every 10 us", |_| {}) },
+                    v("combined, fracture, supports fixed", |s| s.support_mode = SupportMode::Fixed),
+                    v("combined, fracture, sphere impactor R = 82.5 mm", |s| {
+                        s.impactor.as_mut().unwrap().shape = ImpactorShape::Sphere { radius: 0.0825 }
+                    }),
+                ],
+            ),
         ),
         (
             "laminated_beam",
-            vec![
-                v("FE only, elastic", |s| {
-                    s.de_zone = DeZone::None;
-                    elastic(s);
-                }),
-                v("combined (preset zone 50-150 mm), elastic", elastic),
-                v("combined, fracture", |_| {}),
-                v("DE only, fracture", |s| s.de_zone = DeZone::Whole),
-                v("auto zone, fracture", |s| s.de_zone = DeZone::Auto),
-                v("auto zone, gamma 0.1/mm, fracture", |s| {
-                    s.de_zone = DeZone::Auto;
-                    s.penalty_scale = 0.1;
-                }),
-                Variant {
-                    neutral_gamma: true,
-                    ..v("auto zone, step-neutral gamma, fracture", |s| s.de_zone = DeZone::Auto)
-                },
-                v("combined, fracture, no interlayer (monolithic 24 mm)", |s| {
-                    let glass = s.plies[0].material;
-                    s.plies = vec![Ply { thickness: 24e-3, material: glass, glass: true }];
-                }),
-                v("combined, fracture, supports fixed", |s| s.support_mode = SupportMode::Fixed),
-            ],
+            with_auto(
+                vec![
+                    v("FE only, elastic", |s| {
+                        s.de_zone = DeZone::None;
+                        elastic(s);
+                    }),
+                    v("combined (preset zone 50-150 mm), elastic", elastic),
+                    v("combined, fracture", |_| {}),
+                    v("DE only, fracture", |s| s.de_zone = DeZone::Whole),
+                ],
+                vec![
+                    v("combined, fracture, no interlayer (monolithic 24 mm)", |s| {
+                        let glass = s.plies[0].material;
+                        s.plies = vec![Ply { thickness: 24e-3, material: glass, glass: true }];
+                    }),
+                    v("combined, fracture, supports fixed", |s| s.support_mode = SupportMode::Fixed),
+                ],
+            ),
         ),
     ]
 }
@@ -179,20 +189,32 @@ fn run(scene: &Scene, var: &Variant, duration: f64, vtk_dir: &std::path::Path) -
 fn main() {
     let args = Args::parse();
     let vtk_dir = std::env::temp_dir().join(format!("lg-effect-costs-{}", std::process::id()));
-    let mut rows: Vec<Row> = vec![];
-    for (scene_name, vars) in variants() {
-        let mut first = None;
-        for var in vars.iter().filter(|v| args.only.as_ref().is_none_or(|o| v.label.contains(o.as_str()))) {
+    let all = variants();
+    let chosen: Vec<(&str, &Variant)> = all
+        .iter()
+        .flat_map(|(scene, vars)| vars.iter().map(move |v| (*scene, v)))
+        .filter(|(_, v)| args.only.as_ref().is_none_or(|o| v.label.contains(o.as_str())))
+        .collect();
+    // round robin over the variants, keeping each one's fastest run: a slow phase of the shared
+    // machine then hits every variant alike, and the minimum drops it
+    let mut rows: Vec<Option<Row>> = chosen.iter().map(|_| None).collect();
+    for pass in 0..args.repeat {
+        for ((scene_name, var), best) in chosen.iter().zip(rows.iter_mut()) {
             let mut s = Scene::preset(scene_name).unwrap();
             s.de_radius = args.radius;
             (var.change)(&mut s);
             let mut row = run(&s, var, args.duration, &vtk_dir);
             row.scene = scene_name;
-            let base = *first.get_or_insert(row.per_ms);
-            row.ratio = row.per_ms / base;
-            eprintln!("{scene_name}: {}: {:.2} s per simulated ms", row.label, row.per_ms);
-            rows.push(row);
+            eprintln!("pass {pass}, {scene_name}: {}: {:.2} s per simulated ms", row.label, row.per_ms);
+            if best.as_ref().is_none_or(|b| row.per_ms < b.per_ms) {
+                *best = Some(row);
+            }
         }
+    }
+    let mut rows: Vec<Row> = rows.into_iter().map(|r| r.expect("run")).collect();
+    for i in 0..rows.len() {
+        let first = rows.iter().find(|r| r.scene == rows[i].scene).unwrap().per_ms;
+        rows[i].ratio = rows[i].per_ms / first;
     }
     let _ = std::fs::remove_dir_all(&vtk_dir);
     let mut md = String::new();
@@ -223,9 +245,10 @@ fn main() {
         );
     }
     println!(
-        "wall time per simulated ms, {} us per variant at r = {} mm, 10 us communication steps\n",
+        "wall time per simulated ms, {} us per variant at r = {} mm, 10 us communication steps, fastest of {} runs\n",
         args.duration * 1e6,
-        args.radius * 1e3
+        args.radius * 1e3,
+        args.repeat
     );
     print!("{md}");
     if let Some(path) = args.markdown {

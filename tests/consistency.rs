@@ -154,11 +154,11 @@ fn link_forces_and_moments_are_the_gradient_of_their_energy() {
     }
 }
 
-#[test]
-fn contact_forces_are_the_gradient_of_their_energy() {
-    let r = 0.5e-3;
-    let mut imp = RigidImpactor {
-        mass: 0.1,
+/// An impactor whose lowest point is at y = 1 cm, over node 0 and DE 0 (radius r).
+fn one_node_one_de_impactor(shape: ContactShape, r: f64) -> RigidImpactor {
+    RigidImpactor {
+        shape,
+        mass: 1.0,
         bottom: 1e-2,
         nodes: vec![0],
         node_stiffness: vec![3e7],
@@ -166,7 +166,13 @@ fn contact_forces_are_the_gradient_of_their_energy() {
         de_stiffness: vec![5e7],
         radius: r,
         ..Default::default()
-    };
+    }
+}
+
+#[test]
+fn contact_forces_are_the_gradient_of_their_energy() {
+    let r = 0.5e-3;
+    let mut imp = one_node_one_de_impactor(ContactShape::Flat, r);
     let nodes = vec![Vec3::new(0.0, 1e-2 + 2e-6, 0.0)];
     let des = vec![Vec3::new(1e-3, 1e-2 - r + 3e-6, 0.0)];
     let eval = |imp: &mut RigidImpactor, n: &[Vec3], d: &[Vec3]| {
@@ -238,17 +244,7 @@ fn sphere_impactor_forces_are_the_gradient_of_their_energy() {
     // a headform-sized sphere over a node and a DE, both slightly inside it, off its axis
     let r = 0.5e-3;
     let radius = 0.0825;
-    let mut imp = RigidImpactor {
-        shape: ContactShape::Sphere { radius, x: 0.1, z: 0.005 },
-        mass: 4.5,
-        bottom: 1e-2,
-        nodes: vec![0],
-        node_stiffness: vec![3e7],
-        des: vec![0],
-        de_stiffness: vec![5e7],
-        radius: r,
-        ..Default::default()
-    };
+    let mut imp = one_node_one_de_impactor(ContactShape::Sphere { radius, x: 0.1, z: 0.005 }, r);
     // points at horizontal distance rho from the axis, 2-3 um inside the sphere's surface
     let surface = |rho: f64| 1e-2 + radius - (radius * radius - rho * rho).sqrt();
     let nodes = vec![Vec3::new(0.1 + 3e-3, surface(5e-3) + 2e-6, 0.005 + 4e-3)];
