@@ -18,6 +18,8 @@ use std::time::Instant;
 struct Run {
     /// (deflection, contact force) at every 1 us.
     history: Vec<(f64, f64)>,
+    /// x-range of the bonds that left the connective state, m.
+    damaged_x: (f64, f64),
     onset: f64,
     onset_x: f64,
     steps: u64,
@@ -39,7 +41,12 @@ fn run(zone: DeZone) -> Run {
         history.push((m.deflection(), m.contact_force()));
     }
     let (mut onset, mut onset_x) = (f64::NAN, f64::NAN);
+    let mut damaged_x = (f64::INFINITY, f64::NEG_INFINITY);
     if let Some(fr) = m.fracture.as_ref() {
+        for b in (0..m.bonds.len()).filter(|&b| fr.onset_time[b] >= 0.0) {
+            let x = 0.5 * (m.de_x0[m.bonds.i[b] as usize].x + m.de_x0[m.bonds.j[b] as usize].x);
+            damaged_x = (damaged_x.0.min(x), damaged_x.1.max(x));
+        }
         onset = fr.first_onset().expect("the beam cracks by 150 us");
         // x of the first bond to leave the connective state
         let b = (0..m.bonds.len())
@@ -48,7 +55,7 @@ fn run(zone: DeZone) -> Run {
             .unwrap();
         onset_x = 0.5 * (m.de_x0[m.bonds.i[b] as usize].x + m.de_x0[m.bonds.j[b] as usize].x);
     }
-    Run { history, onset, onset_x, steps: m.steps, de: m.counts.de, wall: clock.elapsed().as_secs_f64() }
+    Run { history, damaged_x, onset, onset_x, steps: m.steps, de: m.counts.de, wall: clock.elapsed().as_secs_f64() }
 }
 
 /// RMS of the difference of column `c` over the first `n` samples, relative to the reference's
@@ -116,6 +123,21 @@ fn auto_zone_reproduces_whole_glass_de_and_costs_less() {
     assert!((peak(&auto, force) / peak(&whole, force) - 1.0).abs() < 0.02);
     assert!((auto.onset / whole.onset - 1.0).abs() < 0.05, "onset {} vs {}", auto.onset, whole.onset);
     assert!((auto.onset_x - whole.onset_x).abs() <= 6.5e-3, "onset x {} vs {}", auto.onset_x, whole.onset_x);
+    // the auto rule: every bond that left the connective state in the whole-glass run (the crack
+    // is through the beam by 134 us) lies inside the auto zone
+    let zone = {
+        let mut s = Scene::three_point_bending_fracture();
+        s.de_radius = 1e-3;
+        s.auto_zone().unwrap()
+    };
+    println!(
+        "whole-glass DE: damaged bonds at x = {:.1}-{:.1} mm; auto zone {:.1}-{:.1} mm",
+        whole.damaged_x.0 * 1e3,
+        whole.damaged_x.1 * 1e3,
+        zone.min[0] * 1e3,
+        zone.max[0] * 1e3
+    );
+    assert!(whole.damaged_x.0 >= zone.min[0] && whole.damaged_x.1 <= zone.max[0]);
     // cost: no more steps, under a third of the DEs
     assert!(
         auto.steps <= whole.steps && auto.de * 3 < whole.de,

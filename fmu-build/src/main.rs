@@ -175,8 +175,10 @@ fn run(args: &Args) -> Result<(), String> {
         ));
     }
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    // with fmu-build in the set, features unify as in the build that runs us, so the
+    // dependencies are reused and only the cdylib is linked
     let status = Command::new(cargo)
-        .args(["build", "--release", "--lib", "-p", "laminated-glass"])
+        .args(["build", "--release", "-p", "laminated-glass", "-p", "fmu-build"])
         .current_dir(root())
         .status()
         .map_err(|e| e.to_string())?;

@@ -2,7 +2,9 @@
 //!
 //! * [`Drive::Scene`]: the scene's own loading (its force patch's ramp, its free impactor);
 //! * [`Drive::Force`]: the input force (N, y; negative pushes down) acts over the load patch: the
-//!   scene's force patch, or else the impactor's footprint (weighted by area); no impactor body;
+//!   scene's force patch, or else the impactor's contact points (weighted by area: a block's
+//!   footprint; for a sphere every top point within R of its axis, so give a sphere scene a force
+//!   patch for a concentrated load); no impactor body;
 //! * [`Drive::Motion`]: the rigid impactor follows the inputs: within a communication step from
 //!   t_c its bottom face is at y_0 + position + velocity (t - t_c);
 //! * [`Drive::Free`]: the impactor is integrated from its mass and initial velocity, with the
