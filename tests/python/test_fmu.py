@@ -225,4 +225,6 @@ def test_sphere_headform_at_11_m_s_with_auto_zone_scene_file(unzipdir, tmp_path)
     assert np.max(r["contact_force"]) > 0
     impact = 0.5 * 4.5 * 11.0 ** 2
     drift = np.max(np.abs(r["energy_balance"] - r["energy_balance"][0]))
+    print(f"headform: onset {r['crack_time'][-1] * 1e6:.1f} us, peak contact force {np.max(r['contact_force']):.0f} N, "
+          f"fracture energy {r['fracture_energy'][-1]:.3f} J, balance drift {drift:.2e} J of {impact:.0f} J")
     assert drift < 0.02 * impact, drift
