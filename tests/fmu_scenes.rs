@@ -1,7 +1,7 @@
 //! Scenes through the packaged FMU (issue 5): a scene file of other dimensions and material
 //! against Euler-Bernoulli (c), validation errors reaching the logger as fmi2Error (d), the
 //! stress output leaving the trajectory untouched (a), the `de_zone` override and VTK field
-//! output written at communication points.
+//! output written at communication points (a frame that cannot be written is fmi2Warning).
 
 mod common;
 #[path = "../fmu-build/src/importer.rs"]
@@ -209,6 +209,15 @@ fn field_output_writes_frames_at_the_interval_and_refuses_a_bad_directory() {
     let expected: Vec<String> =
         ["bonds", "de", "fe"].iter().flat_map(|k| (0..3).map(move |f| format!("{k}_{f:05}.vtk"))).collect();
     assert_eq!(names, expected);
+    // a frame that cannot be written (the directory replaced by a file) is a warning: the step
+    // itself is done, the time advances, and the frame is written at the next step that can
+    std::fs::remove_dir_all(&dir).unwrap();
+    std::fs::write(&dir, "not a directory").unwrap();
+    assert_eq!(i.do_step(5e-5, 1e-5), importer::WARNING);
+    assert!(i.messages().last().unwrap().contains("field output to"), "{:?}", i.messages());
+    std::fs::remove_file(&dir).unwrap();
+    assert_eq!(i.do_step(6e-5, 1e-5), OK, "{:?}", i.messages());
+    assert!(dir.join("de_00003.vtk").exists());
     // a directory that cannot be created (under a regular file)
     let file = temp("plain-file");
     std::fs::write(&file, "x").unwrap();

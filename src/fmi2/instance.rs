@@ -381,8 +381,14 @@ impl Instance {
             Ok(()) => {
                 self.run.time = t + h;
                 self.refresh_outputs();
-                self.field_output()?;
-                Ok(fmi2Status::fmi2OK)
+                // the step itself succeeded: a frame that cannot be written is a warning
+                match self.field_output() {
+                    Ok(()) => Ok(fmi2Status::fmi2OK),
+                    Err(e) => {
+                        self.logger.log(fmi2Status::fmi2Warning, "logStatusWarning", &format!("fmi2DoStep: {e}"));
+                        Ok(fmi2Status::fmi2Warning)
+                    }
+                }
             }
             Err(DriveError::Diverged { time }) => {
                 self.run.terminated = true;
