@@ -76,7 +76,5 @@ fn every_zone_and_shape_variant_reads_from_toml() {
     .unwrap();
     assert_eq!(sphere.impactor.unwrap().shape, ImpactorShape::Sphere { radius: 0.0825 });
     // and they round-trip
-    for s in [two] {
-        assert_eq!(toml::from_str::<Scene>(&s.to_toml()).unwrap(), s);
-    }
+    assert_eq!(toml::from_str::<Scene>(&two.to_toml()).unwrap(), two);
 }

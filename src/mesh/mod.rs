@@ -485,7 +485,8 @@ fn build_impactor(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, me
     let top = grid.ny as f64 * h;
     let zc = 0.5 * scene.width;
     // the area of [x0, x0 + wx] x [z0, z0 + wz] that may touch the impactor
-    let (shape, touch): (ContactShape, Box<dyn Fn(f64, f64, f64, f64) -> f64>) = match imp.shape {
+    type Touch = Box<dyn Fn(f64, f64, f64, f64) -> f64>;
+    let (shape, touch): (ContactShape, Touch) = match imp.shape {
         ImpactorShape::Block { size } => {
             let (fx0, fx1) = (imp.center_x - 0.5 * size[0], imp.center_x + 0.5 * size[0]);
             let (fz0, fz1) = (zc - 0.5 * size[2], zc + 0.5 * size[2]);
