@@ -228,3 +228,17 @@ def test_sphere_headform_at_11_m_s_with_auto_zone_scene_file(unzipdir, tmp_path)
     print(f"headform: onset {r['crack_time'][-1] * 1e6:.1f} us, peak contact force {np.max(r['contact_force']):.0f} N, "
           f"fracture energy {r['fracture_energy'][-1]:.3f} J, balance drift {drift:.2e} J of {impact:.0f} J")
     assert drift < 0.02 * impact, drift
+
+
+@pytest.mark.parametrize("zone", ["none", "whole", "auto"])
+def test_de_zone_parameter_overrides_the_scene(zone):
+    """FE only, DE only (supports pressing on DE cells) and the auto zone through fmpy, on the
+    elastic preset with a converged coupling (gamma = 1/mm): the deflection at 50 us agrees with
+    the preset's own zone to 1%, the difference of two discretisations each ~0.5% from
+    Euler-Bernoulli (tests/cantilever.rs); measured: 0.10%, 0.11%, 0.06%."""
+    out = ["deflection", "contact_force"]
+    start = {"de_radius": 1e-3, "penalty_scale": 1.0}
+    base = simulate_fmu(FMU, start_values=start, stop_time=5e-5, output_interval=H, output=out)
+    r = simulate_fmu(FMU, start_values={**start, "de_zone": zone}, stop_time=5e-5, output_interval=H, output=out)
+    assert np.all(np.isfinite(r["deflection"])) and r["deflection"][-1] < 0
+    assert abs(r["deflection"][-1] / base["deflection"][-1] - 1) < 0.01
