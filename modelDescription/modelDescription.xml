@@ -23,8 +23,8 @@
       <String start="three_point_bending"/>
     </ScalarVariable>
     <!-- 2 -->
-    <ScalarVariable name="input_mode" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="1 force: impactor_force acts over the load patch; 2 motion: the rigid impactor follows impactor_position and impactor_velocity; 3 free: the impactor is integrated from impactor_mass and impactor_initial_velocity, impactor_force acting on it too; when not set, the scene's input_mode applies (the start value is the default scene's; the cantilever's is 1)">
-      <Integer start="3"/>
+    <ScalarVariable name="input_mode" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="0: the scene's input_mode (3 for the default scene, 1 for the cantilever); 1 force: impactor_force acts over the load patch; 2 motion: the rigid impactor follows impactor_position and impactor_velocity; 3 free: the impactor is integrated from impactor_mass and impactor_initial_velocity, impactor_force acting on it too">
+      <Integer start="0"/>
     </ScalarVariable>
     <!-- 3 -->
     <ScalarVariable name="impactor_force" valueReference="0" causality="input" variability="continuous" description="y-force: on the load patch (force mode) or on the impactor (free mode); negative pushes down">
@@ -71,7 +71,7 @@
       <Real unit="1/mm" start="0.013"/>
     </ScalarVariable>
     <!-- 14 -->
-    <ScalarVariable name="coupling" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="DE/FE coupling: four_point or surface_center">
+    <ScalarVariable name="coupling" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="DE/FE coupling: four_point or surface_center; when not set, the scene's (four_point for every preset)">
       <String start="four_point"/>
     </ScalarVariable>
     <!-- 15 -->
@@ -87,8 +87,8 @@
       <String start=""/>
     </ScalarVariable>
     <!-- 18 -->
-    <ScalarVariable name="field_output_interval" valueReference="20" causality="parameter" variability="fixed" initial="exact" description="simulated time between VTK frames; overrides the scene's">
-      <Real unit="s" start="1e-05"/>
+    <ScalarVariable name="field_output_interval" valueReference="20" causality="parameter" variability="fixed" initial="exact" description="simulated time between VTK frames; 0: the scene's (1e-5 s if the scene has no field output)">
+      <Real unit="s" start="0"/>
     </ScalarVariable>
     <!-- 19 -->
     <ScalarVariable name="impactor_mass" valueReference="8" causality="parameter" variability="fixed" initial="exact" description="rigid impactor mass; overrides the scene's">

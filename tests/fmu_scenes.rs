@@ -1,5 +1,6 @@
 //! Scenes through the packaged FMU (issue 5): a scene file of other dimensions and material
-//! against Euler-Bernoulli (c), validation errors reaching the logger as fmi2Error (d), the
+//! against Euler-Bernoulli (c), validation errors reaching the logger as fmi2Error (d; a scene
+//! file is parsed when set and validated with the overrides applied, when the model is built), the
 //! stress output leaving the trajectory untouched (a), the `de_zone` override and VTK field
 //! output written at communication points (a frame that cannot be written is fmi2Warning).
 
@@ -41,6 +42,8 @@ fn other_cantilever() -> Scene {
     s.probe = [l, h, 0.5 * b];
     s.stress_probe = [1e-3, 0.0, 0.5 * b];
     s.duration = 3e-3;
+    // the importer applies the ramp as impactor_force
+    s.input_mode = laminated_glass::scene::InputMode::Force;
     s
 }
 
@@ -52,9 +55,8 @@ fn cantilever_of_another_size_and_material_matches_euler_bernoulli() {
     let fmu = fmu();
     let i = fmu.instantiate("c", None).unwrap();
     assert_eq!(i.set_string("scene", path.to_str().unwrap()), OK, "{:?}", i.messages());
-    // force mode: the importer applies the ramp, sampled at each step's midpoint (the impulse of
-    // the ramp over every step exactly)
-    assert_eq!(i.set_integer("input_mode", 1), OK);
+    // the file's force mode: the importer applies the ramp, sampled at each step's midpoint (the
+    // impulse of the ramp over every step exactly)
     assert_eq!(i.setup(0.0, None), OK);
     assert_eq!(i.enter_initialization(), OK);
     assert_eq!(i.exit_initialization(), OK, "{:?}", i.messages());
@@ -110,24 +112,50 @@ fn cantilever_of_another_size_and_material_matches_euler_bernoulli() {
 #[test]
 fn validation_errors_reach_the_logger_as_fmi2_error() {
     let fmu = fmu();
-    // a scene file with a negative mass: refused when the parameter is set
+    // a scene file with a negative mass: parsed when the parameter is set, refused when the model
+    // is built (after the overrides), at exitInitializationMode
     let mut s = Scene::three_point_bending();
     s.impactor.as_mut().unwrap().mass = -1.0;
     let path = temp("negative_mass.toml");
     std::fs::write(&path, s.to_toml()).unwrap();
     let i = fmu.instantiate("v", None).unwrap();
-    assert_eq!(i.set_string("scene", path.to_str().unwrap()), ERROR);
+    assert_eq!(i.set_string("scene", path.to_str().unwrap()), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), ERROR);
     let msg = i.messages().last().unwrap().clone();
     assert!(msg.contains("impactor.mass = -1e0 kg is invalid: finite and > 0"), "{msg}");
-    // a valid file with a DE material of nu = 0.3
+    // the override fixes it: impactor_mass set
+    assert_eq!(i.reset(), OK);
+    assert_eq!(i.set_string("scene", path.to_str().unwrap()), OK);
+    assert_eq!(i.set_real("impactor_mass", 0.125), OK);
+    assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), OK, "{:?}", i.messages());
+    // a DE material of nu = 0.3: refused with the scene's zone, valid with de_zone = none
     let mut s = Scene::three_point_bending();
     s.plies[0].material.poissons_ratio = 0.3;
     std::fs::write(&path, s.to_toml()).unwrap();
-    assert_eq!(i.set_string("scene", path.to_str().unwrap()), ERROR);
+    let i = fmu.instantiate("n", None).unwrap();
+    assert_eq!(i.set_string("scene", path.to_str().unwrap()), OK);
+    assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), ERROR);
     let msg = i.messages().last().unwrap().clone();
     assert!(msg.contains("plies[0].material.poissons_ratio = 3e-1 - is invalid: < 0.25"), "{msg}");
+    assert_eq!(i.reset(), OK);
+    assert_eq!(i.set_string("scene", path.to_str().unwrap()), OK);
+    assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.set_string("de_zone", "none"), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), OK, "{:?}", i.messages());
+    // a file that does not parse is refused when set
+    std::fs::write(&path, "length = 'long'").unwrap();
+    let i = fmu.instantiate("p", None).unwrap();
+    assert_eq!(i.set_string("scene", path.to_str().unwrap()), ERROR);
+    assert!(i.messages().last().unwrap().contains("negative_mass.toml"), "{:?}", i.messages());
     // an override that makes the preset invalid: r = 0.3 mm does not divide the 10 mm width;
     // found when the model is built, at exitInitializationMode
+    assert_eq!(i.reset(), OK);
     assert_eq!(i.set_real("de_radius", 0.3e-3), OK);
     assert_eq!(i.enter_initialization(), OK);
     assert_eq!(i.exit_initialization(), ERROR);
@@ -145,13 +173,11 @@ fn validation_errors_reach_the_logger_as_fmi2_error() {
     assert_eq!(j.set_string("de_zone", "everywhere"), ERROR);
     assert!(j.messages().last().unwrap().contains("de_zone = 'everywhere' is not scene, none, whole or auto"));
     assert_eq!(j.set_real("field_output_interval", -1e-5), ERROR);
-    // the auto zone around nothing: the cantilever has a force patch, a clamped block has none
-    let mut s = Scene::glass_block("block", [10e-3, 4e-3, 4e-3], Material::GLASS);
-    s.clamp_left_end = true;
+    // the auto zone around nothing: a free block without impactor or force patch
+    let s = Scene::glass_block("block", [10e-3, 4e-3, 4e-3], Material::GLASS);
     std::fs::write(&path, s.to_toml()).unwrap();
     assert_eq!(j.set_string("scene", path.to_str().unwrap()), OK);
     assert_eq!(j.set_string("de_zone", "auto"), OK);
-    assert_eq!(j.set_integer("input_mode", 1), OK);
     assert_eq!(j.enter_initialization(), OK);
     assert_eq!(j.exit_initialization(), ERROR);
     let msg = j.messages().last().unwrap().clone();

@@ -145,7 +145,24 @@ fn cases() -> Vec<Case> {
         ),
         case(|s| s.force_patch.as_mut().unwrap().x = 0.3, "force_patch.x", "m", "3e-1", "in [0, 2e-1] m"),
         case(|s| s.force_patch.as_mut().unwrap().rise_time = 0.0, "force_patch.rise_time", "s", "0e0", "> 0"),
-        case(|s| s.supports[1].x = [0.19, 0.21], "supports[1].x[0]", "m", "1.9e-1", "x[1] <= length"),
+        case(|s| s.supports[1].x = [0.19, 0.21], "supports[1].x[1]", "m", "2.1e-1", "in [0, length = 2e-1] m"),
+        // a support end between cells, and one narrower than a cell
+        case(|s| s.supports[0].x = [0.01, 0.0104], "supports[0].x[1]", "m", "1.04e-2", "a multiple of the cell size"),
+        case(|s| s.supports[0].x = [0.01, 0.01], "supports[0].x[1]", "m", "1e-2", "at least one cell"),
+        case(|s| s.force_patch.as_mut().unwrap().peak = f64::NAN, "force_patch.peak", "N", "NaN", "finite"),
+        // a mesh too fine for the memory: 5e9 cells
+        case(|s| s.de_radius = 1e-5, "de_radius", "m", "1e-5", "at most 1e7 cells"),
+        // the auto zone on a clamped beam (its peak tension is at the clamp, not under the load)
+        case(
+            |s| {
+                s.de_zone = DeZone::Auto;
+                s.clamp_left_end = true;
+            },
+            "de_zone",
+            "-",
+            "auto",
+            "without clamp_left_end",
+        ),
         case(|s| s.supports[0].height = 4.5e-3, "supports[0].height", "m", "4.5e-3", "multiple of 2r"),
         case(|s| s.probe = [0.1, -0.001, 0.005], "probe", "m", "-0.001", "a point of the beam"),
         case(|s| s.stress_probe = [0.1, 0.0, 0.02], "stress_probe", "m", "0.02", "a point of the beam"),
@@ -237,4 +254,11 @@ fn valid_variants_are_accepted() {
     let m = Model::new(&s).unwrap();
     assert_eq!(m.counts.de, (60 + 10) * 20 * 10);
     assert!(!m.supports.de.is_empty());
+    // nu >= 0.25 in a glass ply that the DE zone does not reach is fine (it stays FE)
+    let mut s = Scene::laminated_beam();
+    s.plies[2].material.poissons_ratio = 0.3;
+    s.de_zone = DeZone::Box { min: [0.05, 0.0, 0.0], max: [0.15, 0.01, 0.01] };
+    Model::new(&s).unwrap();
+    s.de_zone = DeZone::Box { min: [0.05, 0.0, 0.0], max: [0.15, 0.024, 0.01] };
+    assert!(s.validate().unwrap_err().to_string().contains("plies[2].material.poissons_ratio"));
 }

@@ -39,7 +39,8 @@ pub mod state {
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Parameters {
     pub scene: String,
-    pub coupling: String,
+    /// None: the scene's coupling.
+    pub coupling: Option<String>,
     /// None: the scene's input mode.
     pub input_mode: Option<i32>,
     pub de_radius: Option<f64>,
@@ -59,7 +60,7 @@ impl Default for Parameters {
     fn default() -> Parameters {
         Parameters {
             scene: "three_point_bending".into(),
-            coupling: "four_point".into(),
+            coupling: None,
             input_mode: None,
             de_radius: None,
             penalty_scale: None,
@@ -227,10 +228,11 @@ impl Instance {
         if let Some(s) = p.time_step_safety {
             scene.time_step_safety = s;
         }
-        scene.coupling = match p.coupling.as_str() {
-            "four_point" => Coupling::FourPoint,
-            "surface_center" => Coupling::SurfaceCenter,
-            other => return Err(format!("parameter coupling = '{other}' is not four_point or surface_center")),
+        scene.coupling = match p.coupling.as_deref() {
+            None => scene.coupling,
+            Some("four_point") => Coupling::FourPoint,
+            Some("surface_center") => Coupling::SurfaceCenter,
+            Some(other) => return Err(format!("parameter coupling = '{other}' is not four_point or surface_center")),
         };
         if let Some(f) = p.fracture {
             scene.fracture.enabled = f;
@@ -243,9 +245,8 @@ impl Instance {
             other => return Err(format!("parameter de_zone = '{other}' is not scene, none, whole or auto")),
         };
         if !p.field_output_directory.is_empty() {
-            let interval = scene.field_output.as_ref().map_or(1e-5, |f| f.interval);
-            scene.field_output =
-                Some(FieldOutput { directory: p.field_output_directory.clone(), interval, stress: true });
+            let (interval, stress) = scene.field_output.as_ref().map_or((1e-5, true), |f| (f.interval, f.stress));
+            scene.field_output = Some(FieldOutput { directory: p.field_output_directory.clone(), interval, stress });
         }
         if let (Some(dt), Some(f)) = (p.field_output_interval, scene.field_output.as_mut()) {
             f.interval = dt;
@@ -443,14 +444,10 @@ impl Instance {
             if !v.is_finite() {
                 return Err(format!("{} = {v} is not finite", var.name));
             }
-            let positive = matches!(
-                r,
-                vr::DE_RADIUS
-                    | vr::PENALTY_SCALE
-                    | vr::IMPACTOR_MASS
-                    | vr::TIME_STEP_SAFETY
-                    | vr::FIELD_OUTPUT_INTERVAL
-            );
+            let positive = matches!(r, vr::DE_RADIUS | vr::PENALTY_SCALE | vr::IMPACTOR_MASS | vr::TIME_STEP_SAFETY);
+            if r == vr::FIELD_OUTPUT_INTERVAL && v < 0.0 {
+                return Err(format!("field_output_interval = {v:.16e} s must be > 0 (0: the scene's)"));
+            }
             if positive && v <= 0.0 {
                 return Err(format!("{} = {v:.16e} {} must be > 0", var.name, var.unit.unwrap_or("")));
             }
@@ -470,7 +467,7 @@ impl Instance {
                         vr::IMPACTOR_MASS => self.run.params.impactor_mass = Some(v),
                         vr::IMPACTOR_INITIAL_VELOCITY => self.run.params.impactor_initial_velocity = Some(v),
                         vr::TIME_STEP_SAFETY => self.run.params.time_step_safety = Some(v),
-                        vr::FIELD_OUTPUT_INTERVAL => self.run.params.field_output_interval = Some(v),
+                        vr::FIELD_OUTPUT_INTERVAL => self.run.params.field_output_interval = (v > 0.0).then_some(v),
                         _ => unreachable!("checked above"),
                     }
                     self.run.model = None;
@@ -511,9 +508,7 @@ impl Instance {
                 vr::DE_RADIUS => scene.map_or(0.0, |s| s.de_radius),
                 vr::PENALTY_SCALE => scene.map_or(0.0, |s| s.penalty_scale),
                 vr::TIME_STEP_SAFETY => scene.map_or(0.0, |s| s.time_step_safety),
-                vr::FIELD_OUTPUT_INTERVAL => scene
-                    .and_then(|s| s.field_output.as_ref())
-                    .map_or(self.run.params.field_output_interval.unwrap_or(1e-5), |f| f.interval),
+                vr::FIELD_OUTPUT_INTERVAL => self.run.params.field_output_interval.unwrap_or(0.0),
                 vr::IMPACTOR_MASS => impactor.map_or(0.0, |i| i.mass),
                 vr::IMPACTOR_INITIAL_VELOCITY => impactor.map_or(0.0, |i| i.initial_velocity),
                 _ => unreachable!("checked above"),
@@ -527,12 +522,12 @@ impl Instance {
         for (&r, &v) in vrs.iter().zip(values) {
             let var = Self::variable(VarType::Integer, r)?;
             self.check_settable(var.name, var.causality)?;
-            if r == vr::INPUT_MODE && !(1..=3).contains(&v) {
-                return Err(format!("input_mode = {v} is not 1 (force), 2 (motion) or 3 (free)"));
+            if r == vr::INPUT_MODE && !(0..=3).contains(&v) {
+                return Err(format!("input_mode = {v} is not 0 (the scene's), 1 (force), 2 (motion) or 3 (free)"));
             }
         }
         for (_, &v) in vrs.iter().zip(values) {
-            self.run.params.input_mode = Some(v);
+            self.run.params.input_mode = (v != 0).then_some(v);
             self.run.model = None;
         }
         Ok(())
@@ -544,14 +539,8 @@ impl Instance {
             Self::variable(VarType::Integer, r)?;
             self.model()?;
             *v = match r {
-                // read back as the built model runs (0: the scene's own loading)
-                vr::INPUT_MODE => match self.run.model.as_ref().map(|m| m.drive) {
-                    Some(Drive::Force) => 1,
-                    Some(Drive::Motion) => 2,
-                    Some(Drive::Free) => 3,
-                    Some(Drive::Scene) => 0,
-                    None => unreachable!("built above"),
-                },
+                // as set; 0: the scene's input_mode
+                vr::INPUT_MODE => self.run.params.input_mode.unwrap_or(0),
                 vr::CRACKED_PLIES => self.run.outputs.cracked_plies,
                 vr::BROKEN_BONDS => self.run.outputs.broken_bonds,
                 _ => unreachable!("checked above"),
@@ -608,7 +597,7 @@ impl Instance {
         for (&r, v) in vrs.iter().zip(values) {
             match r {
                 vr::SCENE => self.run.params.scene = v.clone(),
-                vr::COUPLING => self.run.params.coupling = v.clone(),
+                vr::COUPLING => self.run.params.coupling = Some(v.clone()),
                 vr::DE_ZONE => self.run.params.de_zone = v.clone(),
                 _ => self.run.params.field_output_directory = v.clone(),
             }
@@ -622,10 +611,19 @@ impl Instance {
         vrs.iter()
             .map(|&r| {
                 Self::variable(VarType::String, r)?;
+                if r == vr::COUPLING && self.run.params.coupling.is_none() {
+                    // read back as the built model's scene has it
+                    let c = self.model()?.scene.coupling;
+                    return Ok(match c {
+                        Coupling::FourPoint => "four_point",
+                        Coupling::SurfaceCenter => "surface_center",
+                    }
+                    .to_string());
+                }
                 let p = &self.run.params;
                 Ok(match r {
                     vr::SCENE => p.scene.clone(),
-                    vr::COUPLING => p.coupling.clone(),
+                    vr::COUPLING => p.coupling.clone().expect("set: checked above"),
                     vr::DE_ZONE => p.de_zone.clone(),
                     _ => p.field_output_directory.clone(),
                 })

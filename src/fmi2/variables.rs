@@ -90,7 +90,7 @@ pub mod vr {
 /// All variables, in the order of ModelVariables.
 pub const VARIABLES: &[Variable] = &[
     var!("scene", vr::SCENE, String, Parameter, None, Some("three_point_bending"), "Scene preset (three_point_bending, three_point_bending_fracture, laminated_beam, cantilever) or a scene file (.toml), absolute or relative to resources/ (which holds the presets as files)"),
-    var!("input_mode", vr::INPUT_MODE, Integer, Parameter, None, Some("3"), "1 force: impactor_force acts over the load patch; 2 motion: the rigid impactor follows impactor_position and impactor_velocity; 3 free: the impactor is integrated from impactor_mass and impactor_initial_velocity, impactor_force acting on it too; when not set, the scene's input_mode applies (the start value is the default scene's; the cantilever's is 1)"),
+    var!("input_mode", vr::INPUT_MODE, Integer, Parameter, None, Some("0"), "0: the scene's input_mode (3 for the default scene, 1 for the cantilever); 1 force: impactor_force acts over the load patch; 2 motion: the rigid impactor follows impactor_position and impactor_velocity; 3 free: the impactor is integrated from impactor_mass and impactor_initial_velocity, impactor_force acting on it too"),
     var!("impactor_force", vr::IMPACTOR_FORCE, Real, Input, Some("N"), Some("0"), "y-force: on the load patch (force mode) or on the impactor (free mode); negative pushes down"),
     var!("impactor_position", vr::IMPACTOR_POSITION, Real, Input, Some("m"), Some("0"), "y-displacement of the impactor from its start position (motion mode)"),
     var!("impactor_velocity", vr::IMPACTOR_VELOCITY, Real, Input, Some("m/s"), Some("0"), "y-velocity of the impactor (motion mode)"),
@@ -102,11 +102,11 @@ pub const VARIABLES: &[Variable] = &[
     var!("broken_bonds", vr::BROKEN_BONDS, Integer, Output, None, None, "number of fully broken DE bonds"),
     var!("de_radius", vr::DE_RADIUS, Real, Parameter, Some("m"), Some("0.0005"), "DE sphere radius r (cell and FE size 2r); overrides the scene's"),
     var!("penalty_scale", vr::PENALTY_SCALE, Real, Parameter, Some("1/mm"), Some("0.013"), "gamma of Eq. (17) per mm: alpha = gamma K / 1 mm; overrides the scene's"),
-    var!("coupling", vr::COUPLING, String, Parameter, None, Some("four_point"), "DE/FE coupling: four_point or surface_center"),
+    var!("coupling", vr::COUPLING, String, Parameter, None, Some("four_point"), "DE/FE coupling: four_point or surface_center; when not set, the scene's (four_point for every preset)"),
     var!("fracture", vr::FRACTURE, Boolean, Parameter, None, Some("false"), "cohesive fracture of the DE bonds (Eq. 3-7, with contact of fragments) or elastic bonds only; when not set, the scene's own setting applies (the start value is the default scene's)"),
     var!("de_zone", vr::DE_ZONE, String, Parameter, None, Some("scene"), "where glass is DE: scene (the scene's zone), none (FE only), whole (DE only) or auto (a box around the impact point, one thickness beyond the footprint)"),
     var!("field_output_directory", vr::FIELD_OUTPUT_DIRECTORY, String, Parameter, None, Some(""), "directory for VTK frames (DEs with Eq. 9 stress, bonds, FE mesh), written at communication points; empty: the scene's field output (none for the presets)"),
-    var!("field_output_interval", vr::FIELD_OUTPUT_INTERVAL, Real, Parameter, Some("s"), Some("1e-05"), "simulated time between VTK frames; overrides the scene's"),
+    var!("field_output_interval", vr::FIELD_OUTPUT_INTERVAL, Real, Parameter, Some("s"), Some("0"), "simulated time between VTK frames; 0: the scene's (1e-5 s if the scene has no field output)"),
     var!("impactor_mass", vr::IMPACTOR_MASS, Real, Parameter, Some("kg"), Some("0.125"), "rigid impactor mass; overrides the scene's"),
     var!("impactor_initial_velocity", vr::IMPACTOR_INITIAL_VELOCITY, Real, Parameter, Some("m/s"), Some("-1"), "impactor y-velocity at t = 0 (negative = downward); overrides the scene's"),
     var!("time_step_safety", vr::TIME_STEP_SAFETY, Real, Parameter, None, Some("0.5"), "factor on the stable step of Eq. (22)-(25), in (0, 1]"),

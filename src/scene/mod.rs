@@ -289,11 +289,17 @@ pub enum SceneError {
 impl Scene {
     /// Reads a scene file (TOML; unknown fields are rejected) and validates it.
     pub fn from_file(path: &std::path::Path) -> Result<Scene, SceneError> {
-        let err = |message: String| SceneError::File { path: path.display().to_string(), message };
-        let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
-        let scene: Scene = toml::from_str(&text).map_err(|e| err(e.to_string()))?;
+        let scene = Scene::read_file(path)?;
         scene.validate()?;
         Ok(scene)
+    }
+
+    /// Reads a scene file without validating it (for callers that change fields first, like
+    /// the FMU's parameter overrides; `Model::new` validates).
+    pub fn read_file(path: &std::path::Path) -> Result<Scene, SceneError> {
+        let err = |message: String| SceneError::File { path: path.display().to_string(), message };
+        let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+        toml::from_str(&text).map_err(|e| err(e.to_string()))
     }
 
     /// The scene as TOML (the format of [`Scene::from_file`]).
@@ -301,7 +307,8 @@ impl Scene {
         toml::to_string(self).expect("a scene is representable in TOML")
     }
 
-    /// A preset name, or else a scene file path: absolute, or relative to `resources`.
+    /// A preset name, or else a scene file path: absolute, or relative to `resources`. The file
+    /// is parsed, not validated: validation comes with the discretisation, after any overrides.
     pub fn resolve(name_or_path: &str, resources: Option<&std::path::Path>) -> Result<Scene, SceneError> {
         match Scene::preset(name_or_path) {
             Ok(s) => Ok(s),
@@ -312,7 +319,7 @@ impl Scene {
                 } else {
                     resources.map(|r| r.join(p)).unwrap_or_else(|| p.to_path_buf())
                 };
-                Scene::from_file(&path)
+                Scene::read_file(&path)
             }
             Err(e) => Err(e),
         }
@@ -322,6 +329,10 @@ impl Scene {
     pub fn thickness(&self) -> f64 {
         self.plies.iter().map(|p| p.thickness).sum()
     }
+
+    /// The most cells a scene may have: about 1.2 kB each as DEs, 12 GB at this bound, half this
+    /// machine's memory.
+    pub const MAX_CELLS: f64 = 1e7;
 
     /// Cell size 2r, m.
     pub fn cell_size(&self) -> f64 {
@@ -386,6 +397,25 @@ impl Scene {
         }
     }
 
+    /// Glass cells whose centre lies in the box: of ply `ply`, or of every glass ply.
+    fn cells_in_box(&self, b: &ZoneBox, ply: Option<usize>) -> usize {
+        let h = self.cell_size();
+        let tol = 1e-9 * h;
+        let ext = [self.length, self.thickness(), self.width];
+        let inside = |d: usize, c: f64| c >= b.min[d] - tol && c < b.max[d] - tol;
+        let count = |d: usize| (0..(ext[d] / h).round() as usize).filter(|&i| inside(d, (i as f64 + 0.5) * h)).count();
+        let mut y0 = 0.0;
+        let mut layers = 0;
+        for (i, p) in self.plies.iter().enumerate() {
+            let n = (p.thickness / h).round() as usize;
+            if p.glass && ply.is_none_or(|q| q == i) {
+                layers += (0..n).filter(|&j| inside(1, y0 + (j as f64 + 0.5) * h)).count();
+            }
+            y0 += p.thickness;
+        }
+        count(0) * count(2) * layers
+    }
+
     /// Checks a DE zone box: ordered, inside the beam and holding at least one glass cell.
     fn validate_zone_box(&self, field: &str, b: &ZoneBox) -> Result<(), SceneError> {
         let ext = [self.length, self.thickness(), self.width];
@@ -405,20 +435,8 @@ impl Scene {
                 ));
             }
         }
-        // cell centres inside [min, max) along each axis; in y, those of glass plies
-        let h = self.cell_size();
-        let inside = |d: usize, c: f64| c >= b.min[d] - tol && c < b.max[d] - tol;
-        let count = |d: usize| (0..(ext[d] / h).round() as usize).filter(|&i| inside(d, (i as f64 + 0.5) * h)).count();
-        let mut y0 = 0.0;
-        let mut glass_layers = 0;
-        for p in &self.plies {
-            let n = (p.thickness / h).round() as usize;
-            if p.glass {
-                glass_layers += (0..n).filter(|&j| inside(1, y0 + (j as f64 + 0.5) * h)).count();
-            }
-            y0 += p.thickness;
-        }
-        if count(0) * count(2) * glass_layers == 0 {
+        if self.cells_in_box(b, None) == 0 {
+            let h = self.cell_size();
             return Err(self.invalid_text(
                 field,
                 text,
@@ -445,6 +463,15 @@ impl Scene {
                 return Err(self.invalid(name, v, "m", format!("a positive multiple of the cell size 2r = {h:e} m")));
             }
         }
+        let cells = (self.length / h).round() * (self.width / h).round() * (self.thickness() / h).round();
+        if cells > Scene::MAX_CELLS {
+            return Err(self.invalid(
+                "de_radius",
+                self.de_radius,
+                "m",
+                format!("large enough for at most {:e} cells (this gives {cells:e})", Scene::MAX_CELLS),
+            ));
+        }
         if self.plies.is_empty() {
             return Err(SceneError::Invalid {
                 scene: self.name.clone(),
@@ -464,14 +491,6 @@ impl Scene {
                 ));
             }
             self.validate_material(&format!("plies[{i}].material"), &p.material)?;
-            if p.glass && self.de_zone != DeZone::None && p.material.poissons_ratio >= 0.25 {
-                return Err(self.invalid(
-                    &format!("plies[{i}].material.poissons_ratio"),
-                    p.material.poissons_ratio,
-                    "-",
-                    "< 0.25 for a ply that may be DE (the 27-sphere shear spring of Eq. (2) is proportional to 1 - 4 nu)",
-                ));
-            }
         }
         self.validate_material("support_material", &self.support_material)?;
         if !finite_pos(self.penalty_scale) {
@@ -560,6 +579,14 @@ impl Scene {
                 }
             }
             DeZone::Auto => {
+                if self.clamp_left_end {
+                    return Err(self.invalid_text(
+                        "de_zone",
+                        "auto",
+                        "-",
+                        "a scene without clamp_left_end (auto places the zone under the load; a clamped beam's peak tension is at the clamp: give a box there)",
+                    ));
+                }
                 let b = self.auto_zone().ok_or_else(|| {
                     self.invalid_text(
                         "de_zone",
@@ -571,6 +598,18 @@ impl Scene {
                 self.validate_zone_box("de_zone (auto)", &b)?;
             }
             DeZone::None | DeZone::Whole => {}
+        }
+        let boxes = self.de_boxes();
+        for (i, p) in self.plies.iter().enumerate() {
+            let de = p.glass && boxes.iter().any(|b| self.cells_in_box(b, Some(i)) > 0);
+            if de && p.material.poissons_ratio >= 0.25 {
+                return Err(self.invalid(
+                    &format!("plies[{i}].material.poissons_ratio"),
+                    p.material.poissons_ratio,
+                    "-",
+                    "< 0.25 for a ply with DE cells (the 27-sphere shear spring of Eq. (2) is proportional to 1 - 4 nu)",
+                ));
+            }
         }
         let ext = [self.length, self.thickness(), self.width];
         for (name, p) in [("probe", self.probe), ("stress_probe", self.stress_probe)] {
@@ -598,10 +637,28 @@ impl Scene {
             if !finite_pos(p.rise_time) {
                 return Err(self.invalid("force_patch.rise_time", p.rise_time, "s", "finite and > 0"));
             }
+            if !p.peak.is_finite() {
+                return Err(self.invalid("force_patch.peak", p.peak, "N", "finite"));
+            }
         }
         for (i, s) in self.supports.iter().enumerate() {
-            if !(s.x[0] >= -1e-12 && s.x[1] <= self.length + 1e-12 && s.x[1] > s.x[0]) {
-                return Err(self.invalid(&format!("supports[{i}].x[0]"), s.x[0], "m", "0 <= x[0] < x[1] <= length"));
+            for (e, x) in s.x.iter().enumerate() {
+                if !(x.is_finite() && *x >= -1e-12 && *x <= self.length + 1e-12) || !(*x < 1e-12 || divides(*x)) {
+                    return Err(self.invalid(
+                        &format!("supports[{i}].x[{e}]"),
+                        *x,
+                        "m",
+                        format!("a multiple of the cell size 2r = {h:e} m in [0, length = {:e}] m", self.length),
+                    ));
+                }
+            }
+            if !(s.x[1] - s.x[0] >= h * (1.0 - 1e-9)) {
+                return Err(self.invalid(
+                    &format!("supports[{i}].x[1]"),
+                    s.x[1],
+                    "m",
+                    format!("at least one cell (2r = {h:e} m) beyond x[0] = {:e} m", s.x[0]),
+                ));
             }
             if !finite_pos(s.height) || !divides(s.height) {
                 return Err(self.invalid(&format!("supports[{i}].height"), s.height, "m", "a positive multiple of 2r"));

@@ -107,9 +107,16 @@ pub fn stable_step(m: &Model) -> StableStep {
         let mn = m.node_mass[m.supports.lower[p] as usize].min(m.node_mass[m.supports.upper[p] as usize]);
         s.contact = s.contact.min((mn / m.supports.stiffness[p]).sqrt());
     }
+    // a DE and a support node carry up to four quarter pairs each: their springs add up
+    let mut k_node = vec![0.0; m.node_x.len()];
+    let mut k_de = vec![0.0; m.de_x.len()];
     for p in 0..m.supports.de.len() {
-        let mn = m.node_mass[m.supports.de_node[p] as usize].min(m.de_mass[m.supports.de[p] as usize]);
-        s.contact = s.contact.min((mn / m.supports.de_stiffness[p]).sqrt());
+        k_node[m.supports.de_node[p] as usize] += m.supports.de_stiffness[p];
+        k_de[m.supports.de[p] as usize] += m.supports.de_stiffness[p];
+    }
+    for p in 0..m.supports.de.len() {
+        let (n, d) = (m.supports.de_node[p] as usize, m.supports.de[p] as usize);
+        s.contact = s.contact.min((m.node_mass[n] / k_node[n]).sqrt()).min((m.de_mass[d] / k_de[d]).sqrt());
     }
     s
 }

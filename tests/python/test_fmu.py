@@ -210,7 +210,9 @@ def test_sphere_headform_at_11_m_s_with_auto_zone_scene_file(unzipdir, tmp_path)
     """A scene file of our own, made from the packaged fracture preset: a 4.5 kg sphere of radius
     82.5 mm (an adult headform) at 11 m/s, DE zone `auto`, set by absolute path. The glass must
     crack under the head, stay finite, and keep its energy balance (fracture included) within 2%
-    of the impact energy (272 J): the hard case stays stable."""
+    of the impact energy (272 J): the hard case stays stable. 2%: an instability grows the energy
+    without bound, so any bound far under 100% catches it; the central-difference error of a
+    stable run is far smaller (measured 9.5e-3 J, 0.003%)."""
     text = open(os.path.join(unzipdir, "resources", "three_point_bending_fracture.toml")).read()
     text = text.replace("[impactor.shape.block]\nsize = [0.004, 0.004, 0.01]", "[impactor.shape.sphere]\nradius = 0.0825")
     text = text.replace("mass = 1.0", "mass = 4.5").replace("initial_velocity = -3.13", "initial_velocity = -11.0")
