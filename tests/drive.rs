@@ -113,3 +113,29 @@ fn bad_steps_and_inputs_are_refused_without_changing_the_state() {
     c.de_radius = 1e-3;
     assert!(matches!(Model::new(&c).unwrap().set_drive(Drive::Motion), Err(DriveError::Unsupported { .. })));
 }
+
+#[test]
+fn an_impactor_released_above_the_glass_flies_freely_until_it_touches() {
+    // 0.1 mm above the top at 1 m/s down: no contact force, the glass at rest and the impactor at
+    // y = v0 t exactly until t = gap / |v0| = 100 us; then it strikes
+    let mut s = Scene::three_point_bending();
+    s.de_radius = 1e-3;
+    s.impactor.as_mut().unwrap().gap = 1e-4;
+    let mut m = Model::new(&s).unwrap();
+    m.set_drive(Drive::Free).unwrap();
+    let h = 1e-5;
+    for k in 0..10 {
+        m.advance(h, &Inputs::default()).unwrap();
+        let t = (k + 1) as f64 * h;
+        let imp = m.impactor.as_ref().unwrap();
+        assert_eq!(imp.force, 0.0, "t = {t:e}");
+        // free flight: bottom = y0 + v0 t, to round-off of the summed steps
+        assert!((imp.bottom - (imp.initial_bottom - t)).abs() < 1e-15, "t = {t:e}");
+        // the lattice at rest: residual bond forces of round-off size only
+        assert!(m.deflection().abs() < 1e-15, "t = {t:e}: {}", m.deflection());
+    }
+    for _ in 0..2 {
+        m.advance(h, &Inputs::default()).unwrap();
+    }
+    assert!(m.contact_force() > 0.0 && m.deflection() < 0.0, "it struck by 120 us");
+}

@@ -483,7 +483,7 @@ fn build_impactor(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, me
     let Some(imp) = &scene.impactor else { return };
     let h = grid.h;
     let top = grid.ny as f64 * h;
-    let zc = 0.5 * scene.width;
+    let zc = imp.center_z()(scene);
     // the area of [x0, x0 + wx] x [z0, z0 + wz] that may touch the impactor
     type Touch = Box<dyn Fn(f64, f64, f64, f64) -> f64>;
     let (shape, touch): (ContactShape, Touch) = match imp.shape {
@@ -517,8 +517,8 @@ fn build_impactor(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, me
     let mut out = RigidImpactor {
         shape,
         mass: imp.mass,
-        initial_bottom: top,
-        bottom: top,
+        initial_bottom: top + imp.gap,
+        bottom: top + imp.gap,
         velocity: imp.initial_velocity,
         radius: scene.de_radius,
         ..Default::default()

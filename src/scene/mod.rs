@@ -134,6 +134,12 @@ pub struct Impactor {
     pub shape: ImpactorShape,
     /// x of the footprint centre (block) or of the sphere's centre, m.
     pub center_x: f64,
+    /// z of the footprint centre or of the sphere's centre, m; default mid-width.
+    #[serde(default)]
+    pub center_z: Option<f64>,
+    /// Height of its lowest point above the top surface at t = 0, m; default 0 (touching).
+    #[serde(default)]
+    pub gap: f64,
     /// Mass, kg.
     pub mass: f64,
     /// y-velocity at t = 0, m/s (negative = downward).
@@ -151,6 +157,13 @@ pub struct ForcePatch {
     pub peak: f64,
     /// Rise time t0, s.
     pub rise_time: f64,
+}
+
+impl Impactor {
+    /// z of the impactor's centre in `scene`, m: `center_z`, or mid-width.
+    pub fn center_z(&self) -> impl Fn(&Scene) -> f64 + '_ {
+        move |scene| self.center_z.unwrap_or(0.5 * scene.width)
+    }
 }
 
 impl ForcePatch {
@@ -367,12 +380,15 @@ impl Scene {
     /// runs every broken bond lies within a + H of mid-span (a the footprint half-width; test
     /// `auto_zone` compares with whole-glass DE). None if the scene has no impact point.
     pub fn auto_zone(&self) -> Option<ZoneBox> {
-        let (x, ax, az) = match (&self.impactor, &self.force_patch) {
-            (Some(imp), _) => match imp.shape {
-                ImpactorShape::Block { size } => (imp.center_x, 0.5 * size[0], 0.5 * size[2]),
-                ImpactorShape::Sphere { .. } => (imp.center_x, 0.0, 0.0),
-            },
-            (None, Some(p)) => (p.x, 0.0, 0.5 * self.width),
+        let (x, zc, ax, az) = match (&self.impactor, &self.force_patch) {
+            (Some(imp), _) => {
+                let zc = imp.center_z();
+                match imp.shape {
+                    ImpactorShape::Block { size } => (imp.center_x, zc(self), 0.5 * size[0], 0.5 * size[2]),
+                    ImpactorShape::Sphere { .. } => (imp.center_x, zc(self), 0.0, 0.0),
+                }
+            }
+            (None, Some(p)) => (p.x, 0.5 * self.width, 0.0, 0.5 * self.width),
             (None, None) => return None,
         };
         let (h, t) = (self.cell_size(), self.thickness());
@@ -381,7 +397,6 @@ impl Scene {
             (((lo / h + eps).floor() * h).max(0.0), ((hi / h - eps).ceil() * h).min(len))
         };
         let (x0, x1) = snap(x - ax - t, x + ax + t, self.length);
-        let zc = 0.5 * self.width;
         let (z0, z1) = snap(zc - az - t, zc + az + t, self.width);
         Some(ZoneBox { min: [x0, 0.0, z0], max: [x1, t, z1] })
     }
@@ -525,6 +540,19 @@ impl Scene {
             if !imp.initial_velocity.is_finite() {
                 return Err(self.invalid("impactor.initial_velocity", imp.initial_velocity, "m/s", "finite"));
             }
+            if let Some(z) = imp.center_z {
+                if !(z.is_finite() && (0.0..=self.width).contains(&z)) {
+                    return Err(self.invalid(
+                        "impactor.center_z",
+                        z,
+                        "m",
+                        format!("in [0, width = {:e}] m", self.width),
+                    ));
+                }
+            }
+            if !(imp.gap.is_finite() && imp.gap >= 0.0) {
+                return Err(self.invalid("impactor.gap", imp.gap, "m", "finite and >= 0"));
+            }
             let half = match imp.shape {
                 ImpactorShape::Block { size } => {
                     for (d, axis) in ["x", "y", "z"].iter().enumerate() {
@@ -537,12 +565,13 @@ impl Scene {
                             ));
                         }
                     }
-                    if size[2] > self.width * (1.0 + 1e-12) {
+                    let zc = imp.center_z()(self);
+                    if zc - 0.5 * size[2] < -1e-12 || zc + 0.5 * size[2] > self.width * (1.0 + 1e-12) {
                         return Err(self.invalid(
                             "impactor.shape.block.size[2]",
                             size[2],
                             "m",
-                            format!("<= the beam width {:e} m", self.width),
+                            format!("a footprint inside the beam width {:e} m around z = {zc:e} m", self.width),
                         ));
                     }
                     0.5 * size[0]

@@ -104,6 +104,8 @@ impl Scene {
         Impactor {
             shape: ImpactorShape::Block { size: [4.0 * MM, 4.0 * MM, 10.0 * MM] },
             center_x: 100.0 * MM,
+            center_z: None,
+            gap: 0.0,
             mass,
             initial_velocity: v0,
         }
