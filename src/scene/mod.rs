@@ -681,7 +681,7 @@ impl Scene {
                     ));
                 }
             }
-            if !(s.x[1] - s.x[0] >= h * (1.0 - 1e-9)) {
+            if s.x[1] - s.x[0] < h * (1.0 - 1e-9) {
                 return Err(self.invalid(
                     &format!("supports[{i}].x[1]"),
                     s.x[1],
