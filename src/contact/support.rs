@@ -29,16 +29,6 @@ pub struct SupportContacts {
 }
 
 impl SupportContacts {
-    /// Number of pairs (both kinds).
-    pub fn len(&self) -> usize {
-        self.lower.len() + self.de.len()
-    }
-
-    /// Whether there are no pairs.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
     /// Adds the contact forces; returns the energy if `ENERGY`.
     pub fn accumulate<const ENERGY: bool>(&self, x: &[Vec3], f: &mut [Vec3], de_x: &[Vec3], de_f: &mut [Vec3]) -> f64 {
         let mut energy = 0.0;

@@ -187,6 +187,33 @@ pub struct Instance {
 
 type Res<T = ()> = Result<T, String>;
 
+/// The `coupling` parameter's values.
+fn coupling_named(v: &str) -> Res<Coupling> {
+    match v {
+        "four_point" => Ok(Coupling::FourPoint),
+        "surface_center" => Ok(Coupling::SurfaceCenter),
+        other => Err(format!("coupling = '{other}' is not four_point or surface_center")),
+    }
+}
+
+fn coupling_name(c: Coupling) -> &'static str {
+    match c {
+        Coupling::FourPoint => "four_point",
+        Coupling::SurfaceCenter => "surface_center",
+    }
+}
+
+/// The `de_zone` parameter's values; None for `scene` (the scene's own zone).
+fn de_zone_named(v: &str) -> Res<Option<DeZone>> {
+    match v {
+        "scene" => Ok(None),
+        "none" => Ok(Some(DeZone::None)),
+        "whole" => Ok(Some(DeZone::Whole)),
+        "auto" => Ok(Some(DeZone::Auto)),
+        other => Err(format!("de_zone = '{other}' is not scene, none, whole or auto")),
+    }
+}
+
 impl Instance {
     /// A fresh instance.
     pub fn new(logger: Logger, resources: Option<PathBuf>) -> Instance {
@@ -228,22 +255,15 @@ impl Instance {
         if let Some(s) = p.time_step_safety {
             scene.time_step_safety = s;
         }
-        scene.coupling = match p.coupling.as_deref() {
-            None => scene.coupling,
-            Some("four_point") => Coupling::FourPoint,
-            Some("surface_center") => Coupling::SurfaceCenter,
-            Some(other) => return Err(format!("parameter coupling = '{other}' is not four_point or surface_center")),
-        };
+        if let Some(c) = &p.coupling {
+            scene.coupling = coupling_named(c).map_err(|e| format!("parameter {e}"))?;
+        }
         if let Some(f) = p.fracture {
             scene.fracture.enabled = f;
         }
-        scene.de_zone = match p.de_zone.as_str() {
-            "scene" => scene.de_zone,
-            "none" => DeZone::None,
-            "whole" => DeZone::Whole,
-            "auto" => DeZone::Auto,
-            other => return Err(format!("parameter de_zone = '{other}' is not scene, none, whole or auto")),
-        };
+        if let Some(z) = de_zone_named(&p.de_zone).map_err(|e| format!("parameter {e}"))? {
+            scene.de_zone = z;
+        }
         if !p.field_output_directory.is_empty() {
             let (interval, stress) = scene.field_output.as_ref().map_or((1e-5, true), |f| (f.interval, f.stress));
             scene.field_output = Some(FieldOutput { directory: p.field_output_directory.clone(), interval, stress });
@@ -584,11 +604,11 @@ impl Instance {
         for (&r, v) in vrs.iter().zip(values) {
             let var = Self::variable(VarType::String, r)?;
             self.check_settable(var.name, var.causality)?;
-            if r == vr::COUPLING && v != "four_point" && v != "surface_center" {
-                return Err(format!("coupling = '{v}' is not four_point or surface_center"));
+            if r == vr::COUPLING {
+                coupling_named(v)?;
             }
-            if r == vr::DE_ZONE && !["scene", "none", "whole", "auto"].contains(&v.as_str()) {
-                return Err(format!("de_zone = '{v}' is not scene, none, whole or auto"));
+            if r == vr::DE_ZONE {
+                de_zone_named(v)?;
             }
             if r == vr::SCENE {
                 Scene::resolve(v, self.resources.as_deref()).map_err(|e| format!("scene = '{v}': {e}"))?;
@@ -613,12 +633,7 @@ impl Instance {
                 Self::variable(VarType::String, r)?;
                 if r == vr::COUPLING && self.run.params.coupling.is_none() {
                     // read back as the built model's scene has it
-                    let c = self.model()?.scene.coupling;
-                    return Ok(match c {
-                        Coupling::FourPoint => "four_point",
-                        Coupling::SurfaceCenter => "surface_center",
-                    }
-                    .to_string());
+                    return Ok(coupling_name(self.model()?.scene.coupling).to_string());
                 }
                 let p = &self.run.params;
                 Ok(match r {

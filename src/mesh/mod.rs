@@ -423,13 +423,15 @@ fn build_supports(
                     }
                 }
                 mesh.supports.radius = scene.de_radius;
-                let side = match s.side {
-                    Side::Below => 1.0,
-                    Side::Above => -1.0,
+                // the support's surface layer facing the beam, and the sign of the gap
+                let (surface, side) = match s.side {
+                    Side::Below => (nyl, 1.0),
+                    Side::Above => (0, -1.0),
                 };
                 let quarter = point_stiffness(scene.contact_stiffness_scale, e_min, 0.25 * h * h, h);
                 for a in 0..=nxl {
                     for c in 0..=grid.nz {
+                        let support_node = local(a, surface, c);
                         // the node's tributary area, quarter by quarter: to the beam node where
                         // the cell beyond is FE, to the DE where it is DE
                         let mut fe_quarters = 0;
@@ -440,7 +442,7 @@ fn build_supports(
                                 }
                                 let cell = grid.cell_index(i0 + qa, cell_j, qc);
                                 if grid.cell_is_de[cell] {
-                                    mesh.supports.de_node.push(local(a, if side > 0.0 { nyl } else { 0 }, c));
+                                    mesh.supports.de_node.push(support_node);
                                     mesh.supports.de.push(de_id[cell]);
                                     mesh.supports.de_side.push(side);
                                     mesh.supports.de_stiffness.push(quarter);
@@ -455,16 +457,12 @@ fn build_supports(
                         let k =
                             point_stiffness(scene.contact_stiffness_scale, e_min, fe_quarters as f64 * 0.25 * h * h, h);
                         let beam = node_id[grid.point_index(i0 + a, beam_j, c)];
-                        match s.side {
-                            Side::Below => {
-                                mesh.supports.lower.push(local(a, nyl, c));
-                                mesh.supports.upper.push(beam);
-                            }
-                            Side::Above => {
-                                mesh.supports.lower.push(beam);
-                                mesh.supports.upper.push(local(a, 0, c));
-                            }
-                        }
+                        let (lower, upper) = match s.side {
+                            Side::Below => (support_node, beam),
+                            Side::Above => (beam, support_node),
+                        };
+                        mesh.supports.lower.push(lower);
+                        mesh.supports.upper.push(upper);
                         mesh.supports.stiffness.push(k);
                     }
                 }
@@ -483,7 +481,7 @@ fn build_impactor(grid: &Grid, de_id: &[u32], node_id: &[u32], scene: &Scene, me
     let Some(imp) = &scene.impactor else { return };
     let h = grid.h;
     let top = grid.ny as f64 * h;
-    let zc = imp.center_z()(scene);
+    let zc = imp.z(scene.width);
     // the area of [x0, x0 + wx] x [z0, z0 + wz] that may touch the impactor
     type Touch = Box<dyn Fn(f64, f64, f64, f64) -> f64>;
     let (shape, touch): (ContactShape, Touch) = match imp.shape {

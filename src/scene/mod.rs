@@ -160,9 +160,17 @@ pub struct ForcePatch {
 }
 
 impl Impactor {
-    /// z of the impactor's centre in `scene`, m: `center_z`, or mid-width.
-    pub fn center_z(&self) -> impl Fn(&Scene) -> f64 + '_ {
-        move |scene| self.center_z.unwrap_or(0.5 * scene.width)
+    /// z of the impactor's centre on a beam of `width`, m: `center_z`, or mid-width.
+    pub fn z(&self, width: f64) -> f64 {
+        self.center_z.unwrap_or(0.5 * width)
+    }
+
+    /// Half the footprint in x and z, m: the block's half size; a sphere touches at a point.
+    pub fn half_footprint(&self) -> (f64, f64) {
+        match self.shape {
+            ImpactorShape::Block { size } => (0.5 * size[0], 0.5 * size[2]),
+            ImpactorShape::Sphere { .. } => (0.0, 0.0),
+        }
     }
 }
 
@@ -380,15 +388,9 @@ impl Scene {
     /// runs every broken bond lies within a + H of mid-span (a the footprint half-width; test
     /// `auto_zone` compares with whole-glass DE). None if the scene has no impact point.
     pub fn auto_zone(&self) -> Option<ZoneBox> {
-        let (x, zc, ax, az) = match (&self.impactor, &self.force_patch) {
-            (Some(imp), _) => {
-                let zc = imp.center_z();
-                match imp.shape {
-                    ImpactorShape::Block { size } => (imp.center_x, zc(self), 0.5 * size[0], 0.5 * size[2]),
-                    ImpactorShape::Sphere { .. } => (imp.center_x, zc(self), 0.0, 0.0),
-                }
-            }
-            (None, Some(p)) => (p.x, 0.5 * self.width, 0.0, 0.5 * self.width),
+        let (x, zc, (ax, az)) = match (&self.impactor, &self.force_patch) {
+            (Some(imp), _) => (imp.center_x, imp.z(self.width), imp.half_footprint()),
+            (None, Some(p)) => (p.x, 0.5 * self.width, (0.0, 0.5 * self.width)),
             (None, None) => return None,
         };
         let (h, t) = (self.cell_size(), self.thickness());
@@ -553,7 +555,7 @@ impl Scene {
             if !(imp.gap.is_finite() && imp.gap >= 0.0) {
                 return Err(self.invalid("impactor.gap", imp.gap, "m", "finite and >= 0"));
             }
-            let half = match imp.shape {
+            match imp.shape {
                 ImpactorShape::Block { size } => {
                     for (d, axis) in ["x", "y", "z"].iter().enumerate() {
                         if !finite_pos(size[d]) {
@@ -565,7 +567,7 @@ impl Scene {
                             ));
                         }
                     }
-                    let zc = imp.center_z()(self);
+                    let zc = imp.z(self.width);
                     if zc - 0.5 * size[2] < -1e-12 || zc + 0.5 * size[2] > self.width * (1.0 + 1e-12) {
                         return Err(self.invalid(
                             "impactor.shape.block.size[2]",
@@ -574,15 +576,14 @@ impl Scene {
                             format!("a footprint inside the beam width {:e} m around z = {zc:e} m", self.width),
                         ));
                     }
-                    0.5 * size[0]
                 }
                 ImpactorShape::Sphere { radius } => {
                     if !finite_pos(radius) {
                         return Err(self.invalid("impactor.shape.sphere.radius", radius, "m", "finite and > 0"));
                     }
-                    0.0
                 }
-            };
+            }
+            let half = imp.half_footprint().0;
             if !(imp.center_x - half >= -1e-12 && imp.center_x + half <= self.length + 1e-12) {
                 return Err(self.invalid(
                     "impactor.center_x",

@@ -103,20 +103,23 @@ pub fn stable_step(m: &Model) -> StableStep {
             s.contact = s.contact.min((m.de_mass[d as usize] / k).sqrt());
         }
     }
-    for p in 0..m.supports.lower.len() {
-        let mn = m.node_mass[m.supports.lower[p] as usize].min(m.node_mass[m.supports.upper[p] as usize]);
-        s.contact = s.contact.min((mn / m.supports.stiffness[p]).sqrt());
-    }
-    // a DE and a support node carry up to four quarter pairs each: their springs add up
+    // support pairs: a node or a DE may carry several (a DE up to four quarter pairs, a support
+    // node at a DE zone's edge a node pair and DE pairs), whose springs add up
+    let sup = &m.supports;
     let mut k_node = vec![0.0; m.node_x.len()];
     let mut k_de = vec![0.0; m.de_x.len()];
-    for p in 0..m.supports.de.len() {
-        k_node[m.supports.de_node[p] as usize] += m.supports.de_stiffness[p];
-        k_de[m.supports.de[p] as usize] += m.supports.de_stiffness[p];
+    for p in 0..sup.lower.len() {
+        k_node[sup.lower[p] as usize] += sup.stiffness[p];
+        k_node[sup.upper[p] as usize] += sup.stiffness[p];
     }
-    for p in 0..m.supports.de.len() {
-        let (n, d) = (m.supports.de_node[p] as usize, m.supports.de[p] as usize);
-        s.contact = s.contact.min((m.node_mass[n] / k_node[n]).sqrt()).min((m.de_mass[d] / k_de[d]).sqrt());
+    for p in 0..sup.de.len() {
+        k_node[sup.de_node[p] as usize] += sup.de_stiffness[p];
+        k_de[sup.de[p] as usize] += sup.de_stiffness[p];
+    }
+    for (mass, k) in m.node_mass.iter().zip(&k_node).chain(m.de_mass.iter().zip(&k_de)) {
+        if *k > 0.0 {
+            s.contact = s.contact.min((mass / k).sqrt());
+        }
     }
     s
 }
