@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LaminatedGlass" guid="{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d03}" description="Laminated glass under impact: four-point combined DE/FE model of Xu &amp; Zang (2014)" generationTool="laminated-glass 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedGlass" guid="{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d04}" description="Laminated glass under impact: four-point combined DE/FE model of Xu &amp; Zang (2014)" generationTool="laminated-glass 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="LaminatedGlass" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
@@ -10,11 +10,13 @@
     <Unit name="Pa"><BaseUnit kg="1" m="-1" s="-2"/></Unit>
     <Unit name="J"><BaseUnit kg="1" m="2" s="-2"/></Unit>
     <Unit name="1/mm"><BaseUnit m="-1" factor="1000"/></Unit>
+    <Unit name="byte"><BaseUnit/></Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Errors: wrong calls, invalid values, failed steps"/>
     <Category name="logStatusWarning" description="Warnings"/>
-    <Category name="logEvents" description="Instance life cycle and communication steps"/>
+    <Category name="logEvents" description="Instance life cycle and communication steps (debug)"/>
+    <Category name="logProgress" description="Progress of a long fmi2DoStep, every 2 s of wall time (debug)"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="0.005" stepSize="1e-05"/>
   <ModelVariables>
@@ -103,38 +105,54 @@
       <Real start="0.5"/>
     </ScalarVariable>
     <!-- 22 -->
+    <ScalarVariable name="do_step_time_limit" valueReference="21" causality="parameter" variability="fixed" initial="exact" description="wall-clock limit of one fmi2DoStep: reached, the step stops at the last internal step (fmi2Discard, fmi2LastSuccessfulTime); 0: no limit (progress is logged every 2 s in category logProgress)">
+      <Real unit="s" start="0"/>
+    </ScalarVariable>
+    <!-- 23 -->
+    <ScalarVariable name="max_internal_steps" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="the most internal steps one fmi2DoStep may take: a longer communication step is refused before it starts (fmi2Error, nothing computed); 0: no limit">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- 24 -->
+    <ScalarVariable name="memory_limit" valueReference="22" causality="parameter" variability="fixed" initial="exact" description="a scene whose model would need more memory is refused at initialisation with the estimate; 0: half the machine's physical memory">
+      <Real unit="byte" start="0"/>
+    </ScalarVariable>
+    <!-- 25 -->
+    <ScalarVariable name="estimated_cost" valueReference="23" causality="output" variability="continuous" initial="calculated" description="wall seconds per simulated second on one core, estimated at initialisation from the element counts, the step and measured kernel costs (a scene above 1e5 is warned of)">
+      <Real/>
+    </ScalarVariable>
+    <!-- 26 -->
     <ScalarVariable name="von_mises_stress" valueReference="10" causality="output" variability="continuous" initial="calculated" description="von Mises stress of the scene's stress-probe cell (Eq. 9 for a DE)">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- 23 -->
+    <!-- 27 -->
     <ScalarVariable name="max_principal_stress" valueReference="11" causality="output" variability="continuous" initial="calculated" description="largest principal stress of the stress-probe cell">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- 24 -->
+    <!-- 28 -->
     <ScalarVariable name="kinetic_energy" valueReference="12" causality="output" variability="continuous" initial="calculated" description="kinetic energy (translation and DE rotation; the impactor unless prescribed)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 25 -->
+    <!-- 29 -->
     <ScalarVariable name="elastic_energy" valueReference="13" causality="output" variability="continuous" initial="calculated" description="elastic energy of hexahedra, bonds (incl. the recoverable cohesive part), links and contacts">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 26 -->
+    <!-- 30 -->
     <ScalarVariable name="external_work" valueReference="14" causality="output" variability="continuous" initial="calculated" description="work done by the inputs on the model">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 27 -->
+    <!-- 31 -->
     <ScalarVariable name="energy_balance" valueReference="15" causality="output" variability="continuous" initial="calculated" description="kinetic + elastic - external work + damping + fracture_energy: constant in a correct run">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 28 -->
+    <!-- 32 -->
     <ScalarVariable name="stable_time_step" valueReference="16" causality="output" variability="continuous" initial="calculated" description="internal step: time_step_safety x min(Eq. 22-25)">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- 29 -->
+    <!-- 33 -->
     <ScalarVariable name="fracture_energy" valueReference="19" causality="output" variability="continuous" initial="calculated" description="energy dissipated by fracture: connective bond energy at onset and irrecoverable cohesive work (Eq. 3-7)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 30 -->
+    <!-- 34 -->
     <ScalarVariable name="impactor_displacement" valueReference="17" causality="output" variability="continuous" initial="calculated" description="y-displacement of the impactor from its start position">
       <Real unit="m"/>
     </ScalarVariable>
@@ -147,15 +165,16 @@
       <Unknown index="9"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
       <Unknown index="25"/>
       <Unknown index="26"/>
       <Unknown index="27"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
       <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="6"/>
@@ -164,15 +183,16 @@
       <Unknown index="9"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
       <Unknown index="25"/>
       <Unknown index="26"/>
       <Unknown index="27"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
       <Unknown index="30"/>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -123,7 +123,7 @@ fn validation_errors_reach_the_logger_as_fmi2_error() {
     assert_eq!(i.enter_initialization(), OK);
     assert_eq!(i.exit_initialization(), ERROR);
     let msg = i.messages().last().unwrap().clone();
-    assert!(msg.contains("impactor.mass = -1e0 kg is invalid: finite and > 0"), "{msg}");
+    assert!(msg.contains("impactor.mass = -1e0 kg is invalid: in its physical range [1e-6, 1e5] kg"), "{msg}");
     // the override fixes it: impactor_mass set
     assert_eq!(i.reset(), OK);
     assert_eq!(i.set_string("scene", path.to_str().unwrap()), OK);

@@ -212,10 +212,11 @@ fn f_fracture_off_is_the_elastic_solver_bit_for_bit() {
     s.de_radius = 1.0 * MM;
     let mut off = s.clone();
     off.fracture.enabled = false;
-    // fracture on with an unreachable strength walks the fracture loops and never leaves the
-    // connective state: identical to the elastic solver for the whole run
+    // fracture on with an unreachable strength (the top of its range, 1e11 Pa: onset at a bond
+    // strain of 1.4) walks the fracture loops and never leaves the connective state: identical
+    // to the elastic solver for the whole run
     let mut strong = s.clone();
-    strong.fracture.tensile_strength = 1e30;
+    strong.fracture.tensile_strength = laminated_glass::scene::ranges::TENSILE_STRENGTH.1;
     let (mut a, mut b) = (Model::new(&off).unwrap(), Model::new(&strong).unwrap());
     assert!(a.fracture.is_none() && b.fracture.is_some());
     let n = (120.0 * US / a.dt) as usize;

@@ -27,19 +27,25 @@ fn case(
 
 fn cases() -> Vec<Case> {
     vec![
-        case(|s| s.de_radius = -1e-3, "de_radius", "m", "-1e-3", "finite and > 0"),
+        case(|s| s.de_radius = -1e-3, "de_radius", "m", "-1e-3", "physical range [1e-5, 5e-2] m"),
         case(|s| s.length = 0.2003, "length", "m", "2.003e-1", "multiple of the cell size 2r = 1e-3 m"),
-        case(|s| s.width = 0.0, "width", "m", "0e0", "positive multiple"),
+        case(|s| s.width = 0.0, "width", "m", "0e0", "physical range (0e0, 1e1] m"),
         case(|s| s.plies.clear(), "plies", "-", "[]", "at least one ply"),
         // a ply thickness the mesh size does not divide
         case(|s| s.plies[0].thickness = 20.5e-3, "plies[0].thickness", "m", "2.05e-2", "multiple of the cell size"),
-        case(|s| s.plies[0].material.density = -2500.0, "plies[0].material.density", "kg/m^3", "-2.5e3", "> 0"),
+        case(
+            |s| s.plies[0].material.density = -2500.0,
+            "plies[0].material.density",
+            "kg/m^3",
+            "-2.5e3",
+            "[1e0, 1e5] kg/m^3",
+        ),
         case(
             |s| s.plies[0].material.youngs_modulus = f64::NAN,
             "plies[0].material.youngs_modulus",
             "Pa",
             "NaN",
-            "finite",
+            "[1e3, 1e13] Pa",
         ),
         case(
             |s| s.plies[0].material.poissons_ratio = 0.5,
@@ -50,23 +56,29 @@ fn cases() -> Vec<Case> {
         ),
         // nu >= 0.25 for a DE material: the 27-sphere shear spring turns negative
         case(|s| s.plies[0].material.poissons_ratio = 0.3, "plies[0].material.poissons_ratio", "-", "3e-1", "< 0.25"),
-        case(|s| s.support_material.youngs_modulus = 0.0, "support_material.youngs_modulus", "Pa", "0e0", "> 0"),
-        case(|s| s.penalty_scale = 0.0, "penalty_scale", "1/mm", "0e0", "> 0"),
-        case(|s| s.time_step_safety = 1.5, "time_step_safety", "-", "1.5e0", "(0, 1]"),
-        case(|s| s.contact_stiffness_scale = -1.0, "contact_stiffness_scale", "-", "-1e0", "> 0"),
-        case(|s| s.mass_damping = -5.0, "mass_damping", "1/s", "-5e0", ">= 0"),
-        case(|s| s.fracture.tensile_strength = 0.0, "fracture.tensile_strength", "Pa", "0e0", "> 0"),
-        case(|s| s.fracture.fracture_energy = -10.0, "fracture.fracture_energy", "N/m", "-1e1", "> 0"),
-        case(|s| s.fracture.shear_factor = f64::INFINITY, "fracture.shear_factor", "-", "inf", "finite"),
-        case(|s| s.duration = 0.0, "duration", "s", "0e0", "> 0"),
+        case(
+            |s| s.support_material.youngs_modulus = 0.0,
+            "support_material.youngs_modulus",
+            "Pa",
+            "0e0",
+            "[1e3, 1e13] Pa",
+        ),
+        case(|s| s.penalty_scale = 0.0, "penalty_scale", "1/mm", "0e0", "[1e-6, 1e6] 1/mm"),
+        case(|s| s.time_step_safety = 1.5, "time_step_safety", "-", "1.5e0", "[1e-3, 1e0]"),
+        case(|s| s.contact_stiffness_scale = -1.0, "contact_stiffness_scale", "-", "-1e0", "[1e-6, 1e6]"),
+        case(|s| s.mass_damping = -5.0, "mass_damping", "1/s", "-5e0", "[0e0, 1e8] 1/s"),
+        case(|s| s.fracture.tensile_strength = 0.0, "fracture.tensile_strength", "Pa", "0e0", "[1e3, 1e11] Pa"),
+        case(|s| s.fracture.fracture_energy = -10.0, "fracture.fracture_energy", "N/m", "-1e1", "[1e-3, 1e6] N/m"),
+        case(|s| s.fracture.shear_factor = f64::INFINITY, "fracture.shear_factor", "-", "inf", "[1e-3, 1e3]"),
+        case(|s| s.duration = 0.0, "duration", "s", "0e0", "(0e0, 1e3] s"),
         // a negative mass
-        case(|s| s.impactor.as_mut().unwrap().mass = -0.125, "impactor.mass", "kg", "-1.25e-1", "> 0"),
+        case(|s| s.impactor.as_mut().unwrap().mass = -0.125, "impactor.mass", "kg", "-1.25e-1", "[1e-6, 1e5] kg"),
         case(
             |s| s.impactor.as_mut().unwrap().initial_velocity = f64::NAN,
             "impactor.initial_velocity",
             "m/s",
             "NaN",
-            "finite",
+            "[-1e4, 1e4] m/s",
         ),
         case(
             |s| s.impactor.as_mut().unwrap().center_x = 0.199,
@@ -109,7 +121,7 @@ fn cases() -> Vec<Case> {
             "impactor.shape.sphere.radius",
             "m",
             "-8e-2",
-            "> 0",
+            "(0e0, 1e1] m",
         ),
         // a DE zone outside the glass
         case(
@@ -159,12 +171,38 @@ fn cases() -> Vec<Case> {
             "an impactor or a force patch",
         ),
         case(|s| s.force_patch.as_mut().unwrap().x = 0.3, "force_patch.x", "m", "3e-1", "in [0, 2e-1] m"),
-        case(|s| s.force_patch.as_mut().unwrap().rise_time = 0.0, "force_patch.rise_time", "s", "0e0", "> 0"),
+        case(|s| s.force_patch.as_mut().unwrap().rise_time = 0.0, "force_patch.rise_time", "s", "0e0", "[1e-9, 1e3] s"),
         case(|s| s.supports[1].x = [0.19, 0.21], "supports[1].x[1]", "m", "2.1e-1", "in [0, length = 2e-1] m"),
         // a support end between cells, and one narrower than a cell
         case(|s| s.supports[0].x = [0.01, 0.0104], "supports[0].x[1]", "m", "1.04e-2", "a multiple of the cell size"),
         case(|s| s.supports[0].x = [0.01, 0.01], "supports[0].x[1]", "m", "1e-2", "at least one cell"),
-        case(|s| s.force_patch.as_mut().unwrap().peak = f64::NAN, "force_patch.peak", "N", "NaN", "finite"),
+        case(|s| s.force_patch.as_mut().unwrap().peak = f64::NAN, "force_patch.peak", "N", "NaN", "[-1e9, 1e9] N"),
+        // physical ranges: the values that made the step collapse or the build abort (issue 10)
+        case(|s| s.penalty_scale = 1e300, "penalty_scale", "1/mm", "1e300", "[1e-6, 1e6] 1/mm"),
+        case(|s| s.plies[0].material.density = 1e-300, "plies[0].material.density", "kg/m^3", "1e-300", "[1e0, 1e5]"),
+        case(|s| s.contact_stiffness_scale = 1e300, "contact_stiffness_scale", "-", "1e300", "[1e-6, 1e6]"),
+        case(|s| s.time_step_safety = 1e-300, "time_step_safety", "-", "1e-300", "[1e-3, 1e0]"),
+        case(|s| s.supports[0].height = 1e9, "supports[0].height", "m", "1e9", "(0e0, 1e1] m"),
+        case(|s| s.supports[0].height = 1e300, "supports[0].height", "m", "1e300", "(0e0, 1e1] m"),
+        case(
+            |s| s.impactor.as_mut().unwrap().initial_velocity = 1e20,
+            "impactor.initial_velocity",
+            "m/s",
+            "1e20",
+            "[-1e4, 1e4]",
+        ),
+        // supports count in the cell bound: at r = 0.1 mm the beam has 5e6 cells, a 1 m tall
+        // support block 1.25e7 more
+        case(
+            |s| {
+                s.de_radius = 1e-4;
+                s.supports[0].height = 1.0;
+            },
+            "de_radius",
+            "m",
+            "1e-4",
+            "at most 1e7 cells, beam and supports",
+        ),
         // a mesh too fine for the memory: 5e9 cells
         case(|s| s.de_radius = 1e-5, "de_radius", "m", "1e-5", "at most 1e7 cells"),
         // the auto zone on a clamped beam (its peak tension is at the clamp, not under the load)
@@ -186,7 +224,7 @@ fn cases() -> Vec<Case> {
             "field_output.interval",
             "s",
             "-1e-5",
-            "> 0",
+            "[1e-9, 1e3] s",
         ),
         case(
             |s| s.field_output = Some(FieldOutput { directory: String::new(), interval: 1e-5, stress: true }),
@@ -276,4 +314,22 @@ fn valid_variants_are_accepted() {
     Model::new(&s).unwrap();
     s.de_zone = DeZone::Box { min: [0.05, 0.0, 0.0], max: [0.15, 0.024, 0.01] };
     assert!(s.validate().unwrap_err().to_string().contains("plies[2].material.poissons_ratio"));
+}
+
+/// A stable step below the floor (0.1 ns) is refused when the model is built, naming the term of
+/// Eq. (22) that set it and the field to change: gamma = 10^6 /mm (inside its range) shortens
+/// Eq. (24) by 1000 from the preset's 58 ns.
+#[test]
+fn a_step_below_the_floor_is_refused_with_the_term_that_set_it() {
+    let mut s = Scene::three_point_bending();
+    s.penalty_scale = 1e6;
+    let err = Model::new(&s).unwrap_err();
+    let text = err.to_string();
+    assert!(matches!(err, SceneError::StepTooSmall { .. }), "{text}");
+    assert!(text.contains("Eq. (24), the DE/FE links"), "{text}");
+    assert!(text.contains("penalty_scale = 1e6 1/mm is too stiff"), "{text}");
+    assert!(text.contains("below the floor of 1e-10 s"), "{text}");
+    // the same scene at the preset's gamma builds
+    s.penalty_scale = Scene::three_point_bending().penalty_scale;
+    assert!(Model::new(&s).unwrap().dt >= laminated_glass::solver::budget::MIN_STEP);
 }

@@ -118,6 +118,18 @@ impl RigidImpactor {
         energy
     }
 
+    /// Contact energy at the given glass configuration, J: sum of k g^2 / 2 over the contact
+    /// points ([`RigidImpactor::accumulate`]'s energy, without touching the forces).
+    pub fn energy(&self, node_x: &[Vec3], de_x: &[Vec3]) -> f64 {
+        let gap = |p: &Vec3, reach: f64| match self.shape {
+            ContactShape::Flat => self.penetration(p.y + reach),
+            ContactShape::Sphere { radius, x, z } => self.sphere_contact(radius, x, z, p, reach).0,
+        };
+        let nodes = self.nodes.iter().zip(&self.node_stiffness).map(|(&n, &k)| (k, gap(&node_x[n as usize], 0.0)));
+        let des = self.des.iter().zip(&self.de_stiffness).map(|(&d, &k)| (k, gap(&de_x[d as usize], self.radius)));
+        nodes.chain(des).map(|(k, g)| 0.5 * k * g * g).sum()
+    }
+
     /// Contact force on DE `d` and its point of application relative to the DE's centre, if it
     /// may touch the impactor (for its averaged stress): (arm, force), m and N.
     pub fn force_on_de(&self, d: u32, de_x: &[Vec3]) -> Option<(Vec3, Vec3)> {

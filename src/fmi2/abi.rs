@@ -25,6 +25,11 @@ const SET: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE;
 const DO_STEP: u32 = STEP_COMPLETE;
 const STATUS: u32 = STEP_COMPLETE | STEP_FAILED | TERMINATED;
 const FMU_STATE: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+/// Freeing an FMU state is allowed even after fmi2Fatal, so that no state leaks.
+const FREE_FMU_STATE: u32 = FMU_STATE | FATAL;
+/// The most elements an array argument may have: far above any real call (the model has a few
+/// dozen variables), far below what would overflow a byte count.
+const MAX_ARRAY: usize = 1 << 24;
 
 fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     p.downcast_ref::<&str>()
@@ -64,25 +69,41 @@ fn with_instance(
     }
 }
 
-/// The slice behind (ptr, n), or an error for a null pointer with n > 0.
+/// Checks an array argument (ptr, n): null with n > 0, or n beyond [`MAX_ARRAY`].
+fn check_array<T>(ptr: *const T, n: usize, what: &str, max: usize) -> Result<(), String> {
+    if n > max {
+        return Err(format!("{what}: {n} elements is more than the {max} this FMU accepts in one call"));
+    }
+    if n > 0 && ptr.is_null() {
+        return Err(format!("{what} is a null pointer"));
+    }
+    Ok(())
+}
+
+/// The slice behind (ptr, n), or an error for a null pointer with n > 0 or an absurd n.
 unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+    check_array(ptr, n, what, MAX_ARRAY)?;
     if n == 0 {
         return Ok(&[]);
-    }
-    if ptr.is_null() {
-        return Err(format!("{what} is a null pointer"));
     }
     Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
 }
 
 unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+    check_array(ptr, n, what, MAX_ARRAY)?;
     if n == 0 {
         return Ok(&mut []);
     }
-    if ptr.is_null() {
-        return Err(format!("{what} is a null pointer"));
-    }
     Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+}
+
+/// The bytes of a serialized state: any length the address space allows.
+unsafe fn bytes<'a>(ptr: *const fmi2Byte, n: usize) -> Result<&'a [u8], String> {
+    check_array(ptr, n, "serializedState", isize::MAX as usize)?;
+    if n == 0 {
+        return Ok(&[]);
+    }
+    Ok(unsafe { std::slice::from_raw_parts(ptr as *const u8, n) })
 }
 
 unsafe fn string<'a>(p: fmi2String) -> Option<&'a str> {
@@ -115,7 +136,7 @@ pub extern "C" fn fmi2GetVersion() -> *const c_char {
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: fmi2String,
-    fmu_type: fmi2Type,
+    fmu_type: fmi2TypeRaw,
     guid: fmi2String,
     resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
@@ -130,14 +151,21 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let f = unsafe { *functions };
         let name = unsafe { string(instance_name) }.unwrap_or("");
         let mut logger = Logger::new(f.logger, f.componentEnvironment, name);
-        logger.events = logging_on != 0;
+        logger.set_debug(logging_on != 0, &[]);
         if instance_name.is_null() || name.is_empty() {
             logger.error("fmi2Instantiate: instanceName is missing or empty");
             return std::ptr::null_mut();
         }
-        if fmu_type != fmi2Type::fmi2CoSimulation {
-            logger.error("fmi2Instantiate: LaminatedGlass is a co-simulation FMU (fmuType must be fmi2CoSimulation)");
-            return std::ptr::null_mut();
+        match fmi2Type::try_from(fmu_type) {
+            Ok(fmi2Type::fmi2CoSimulation) => {}
+            Ok(fmi2Type::fmi2ModelExchange) => {
+                logger.error("fmi2Instantiate: LaminatedGlass is a co-simulation FMU only (fmuType = 0, ModelExchange, is not supported; 1 is CoSimulation)");
+                return std::ptr::null_mut();
+            }
+            Err(e) => {
+                logger.error(&format!("fmi2Instantiate: {e}; LaminatedGlass is a co-simulation FMU (1)"));
+                return std::ptr::null_mut();
+            }
         }
         match unsafe { string(guid) } {
             Some(g) if g == GUID => {}
@@ -173,13 +201,15 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
 ) -> fmi2Status {
     with_instance(c, "fmi2SetDebugLogging", ANY, |inst| {
         let cats = unsafe { slice(categories, n, "categories") }?;
+        let mut names = Vec::with_capacity(cats.len());
         for &cat in cats {
             let name = unsafe { string(cat) }.ok_or("a category is null or not UTF-8")?;
             if !super::logging::CATEGORIES.iter().any(|(c, _)| *c == name) {
                 return Err(format!("unknown log category '{name}'"));
             }
+            names.push(name);
         }
-        inst.logger.events = logging_on != 0;
+        inst.logger.set_debug(logging_on != 0, &names);
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -210,9 +240,9 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     with_instance(c, "fmi2ExitInitializationMode", EXIT_INIT, |inst| {
-        inst.exit_initialization()?;
+        let status = inst.exit_initialization()?;
         inst.run.state = STEP_COMPLETE;
-        Ok(fmi2Status::fmi2OK)
+        Ok(status)
     })
 }
 
@@ -363,15 +393,10 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, out: *mut fmi2FMUstat
         if out.is_null() {
             return Err("FMUstate is a null pointer".into());
         }
-        let snap = Box::new(inst.run.clone());
-        // SAFETY: checked non-null. An existing state is overwritten in place.
-        unsafe {
-            if !(*out).is_null() {
-                *((*out) as *mut Snapshot) = *snap;
-            } else {
-                *out = Box::into_raw(snap) as fmi2FMUstate;
-            }
-        }
+        let snap = inst.run.clone();
+        // SAFETY: checked non-null; an existing state must be one this instance handed out, and
+        // is overwritten in place.
+        unsafe { *out = inst.states.store(*out, snap)? };
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -379,11 +404,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, out: *mut fmi2FMUstat
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
     with_instance(c, "fmi2SetFMUstate", FMU_STATE, |inst| {
-        if s.is_null() {
-            return Err("FMUstate is a null pointer".into());
-        }
-        // SAFETY: a non-null state is one we returned from fmi2GetFMUstate.
-        inst.run = unsafe { &*(s as *const Snapshot) }.clone();
+        inst.run = inst.states.get(s)?.clone();
         inst.run.restore_capacity();
         Ok(fmi2Status::fmi2OK)
     })
@@ -391,16 +412,14 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> f
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
-    with_instance(c, "fmi2FreeFMUstate", FMU_STATE, |_| {
+    with_instance(c, "fmi2FreeFMUstate", FREE_FMU_STATE, |inst| {
         if s.is_null() {
             return Ok(fmi2Status::fmi2OK);
         }
-        // SAFETY: as above; the pointer is cleared so that it is not freed twice.
+        // SAFETY: checked non-null; the state is cleared so that it is not freed twice.
         unsafe {
-            if !(*s).is_null() {
-                drop(Box::from_raw(*s as *mut Snapshot));
-                *s = std::ptr::null_mut();
-            }
+            inst.states.free(*s)?;
+            *s = std::ptr::null_mut();
         }
         Ok(fmi2Status::fmi2OK)
     })
@@ -410,22 +429,13 @@ fn unsupported(c: fmi2Component, func: &str, what: &str) -> fmi2Status {
     with_instance(c, func, ANY | FATAL, |_| Err(format!("{what} is not supported by this FMU")))
 }
 
-/// The snapshot behind a state pointer.
-unsafe fn snapshot<'a>(s: fmi2FMUstate) -> Result<&'a Snapshot, String> {
-    if s.is_null() {
-        return Err("FMUstate is a null pointer".into());
-    }
-    // SAFETY: a non-null state is one we returned from fmi2GetFMUstate / fmi2DeSerializeFMUstate.
-    Ok(unsafe { &*(s as *const Snapshot) })
-}
-
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-    with_instance(c, "fmi2SerializedFMUstateSize", FMU_STATE, |_| {
+    with_instance(c, "fmi2SerializedFMUstateSize", FMU_STATE, |inst| {
         if size.is_null() {
             return Err("size is a null pointer".into());
         }
-        let n = unsafe { snapshot(s) }?.to_bytes()?.len();
+        let n = inst.states.get(s)?.to_bytes()?.len();
         unsafe { *size = n };
         Ok(fmi2Status::fmi2OK)
     })
@@ -438,8 +448,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    with_instance(c, "fmi2SerializeFMUstate", FMU_STATE, |_| {
-        let data = unsafe { snapshot(s) }?.to_bytes()?;
+    with_instance(c, "fmi2SerializeFMUstate", FMU_STATE, |inst| {
+        let data = inst.states.get(s)?.to_bytes()?;
         if data.len() > size {
             return Err(format!(
                 "the buffer holds {size} bytes, the state needs {} (fmi2SerializedFMUstateSize)",
@@ -459,19 +469,14 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     s: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    with_instance(c, "fmi2DeSerializeFMUstate", FMU_STATE, |_| {
+    with_instance(c, "fmi2DeSerializeFMUstate", FMU_STATE, |inst| {
         if s.is_null() {
             return Err("FMUstate is a null pointer".into());
         }
-        let data = unsafe { slice(bytes as *const u8, size, "serializedState") }?;
-        let snap = Box::new(Snapshot::from_bytes(data)?);
-        unsafe {
-            if !(*s).is_null() {
-                *((*s) as *mut Snapshot) = *snap;
-            } else {
-                *s = Box::into_raw(snap) as fmi2FMUstate;
-            }
-        }
+        let data = unsafe { self::bytes(bytes, size) }?;
+        let snap = Snapshot::from_bytes(data)?;
+        // SAFETY: checked non-null; as in fmi2GetFMUstate.
+        unsafe { *s = inst.states.store(*s, snap)? };
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -527,18 +532,27 @@ pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, _kind: fmi2StatusKind, _value: *mut fmi2Status) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    _kind: fmi2StatusKindRaw,
+    _value: *mut fmi2Status,
+) -> fmi2Status {
     unsupported(c, "fmi2GetStatus", "fmi2GetStatus (no asynchronous steps)")
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    kind: fmi2StatusKindRaw,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     with_instance(c, "fmi2GetRealStatus", STATUS, |inst| {
         if value.is_null() {
             return Err("value is a null pointer".into());
         }
+        let kind = fmi2StatusKind::try_from(kind)?;
         if kind != fmi2StatusKind::fmi2LastSuccessfulTime {
-            return Err(format!("status kind {kind:?} is not a Real status"));
+            return Err(format!("status kind {kind:?} is not a Real status (2, LastSuccessfulTime, is)"));
         }
         unsafe { *value = inst.time() };
         Ok(fmi2Status::fmi2OK)
@@ -548,7 +562,7 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, kind: fmi2StatusKin
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(
     c: fmi2Component,
-    _kind: fmi2StatusKind,
+    _kind: fmi2StatusKindRaw,
     _value: *mut fmi2Integer,
 ) -> fmi2Status {
     unsupported(c, "fmi2GetIntegerStatus", "Integer status values")
@@ -557,15 +571,16 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(
     c: fmi2Component,
-    kind: fmi2StatusKind,
+    kind: fmi2StatusKindRaw,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     with_instance(c, "fmi2GetBooleanStatus", STATUS, |inst| {
         if value.is_null() {
             return Err("value is a null pointer".into());
         }
+        let kind = fmi2StatusKind::try_from(kind)?;
         if kind != fmi2StatusKind::fmi2Terminated {
-            return Err(format!("status kind {kind:?} is not a Boolean status"));
+            return Err(format!("status kind {kind:?} is not a Boolean status (3, Terminated, is)"));
         }
         unsafe { *value = if inst.terminated() { fmi2True } else { fmi2False } };
         Ok(fmi2Status::fmi2OK)
@@ -575,7 +590,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStringStatus(
     c: fmi2Component,
-    _kind: fmi2StatusKind,
+    _kind: fmi2StatusKindRaw,
     _value: *mut fmi2String,
 ) -> fmi2Status {
     unsupported(c, "fmi2GetStringStatus", "String status values")

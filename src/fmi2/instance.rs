@@ -1,14 +1,18 @@
 //! One FMU instance: its state machine, parameters, inputs and the model, with safe methods the
 //! C ABI ([`super::abi`]) calls. Nothing here is global: every instance owns all it uses.
 
+use super::fmu_states::FmuStates;
 use super::logging::Logger;
 use super::types::fmi2Status;
 use super::variables::{find, vr, Causality, VarType};
 use crate::de::stress::{max_principal, von_mises};
 use crate::scene::{Coupling, DeZone, FieldOutput, Scene};
-use crate::solver::{Drive, DriveError, Inputs, Model};
+use crate::solver::{budget, Drive, DriveError, Inputs, Model, StepGuard};
 use std::ffi::CString;
 use std::path::PathBuf;
+
+/// Wall time between two progress messages of a long fmi2DoStep (category `logProgress`), s.
+pub const PROGRESS_EVERY: f64 = 2.0;
 
 /// Instance states, as bit flags for the per-function masks (Reference FMUs).
 pub mod state {
@@ -54,6 +58,12 @@ pub struct Parameters {
     /// Empty: the scene's field output.
     pub field_output_directory: String,
     pub field_output_interval: Option<f64>,
+    /// Wall-clock limit of one fmi2DoStep, s (None: none).
+    pub do_step_time_limit: Option<f64>,
+    /// The most internal steps one fmi2DoStep may take (None: no limit).
+    pub max_internal_steps: Option<i32>,
+    /// The most memory the model may need, bytes (None: half the machine's memory).
+    pub memory_limit: Option<f64>,
 }
 
 impl Default for Parameters {
@@ -71,6 +81,9 @@ impl Default for Parameters {
             de_zone: "scene".into(),
             field_output_directory: String::new(),
             field_output_interval: None,
+            do_step_time_limit: None,
+            max_internal_steps: None,
+            memory_limit: None,
         }
     }
 }
@@ -96,6 +109,26 @@ pub struct Outputs {
     pub broken_bonds: i32,
 }
 
+impl Outputs {
+    /// The first Real output that is not finite, by name.
+    fn non_finite(&self) -> Option<&'static str> {
+        [
+            ("contact_force", self.contact_force),
+            ("deflection", self.deflection),
+            ("kinetic_energy", self.kinetic),
+            ("elastic_energy", self.elastic),
+            ("external_work", self.external_work),
+            ("energy_balance", self.balance),
+            ("impactor_displacement", self.impactor_displacement),
+            ("fracture_energy", self.fracture_energy),
+            ("crack_time", self.crack_time),
+        ]
+        .into_iter()
+        .find(|(_, v)| !v.is_finite())
+        .map(|(n, _)| n)
+    }
+}
+
 /// Everything of an instance that evolves; an FMU state (fmi2GetFMUstate) is a deep copy of it.
 #[derive(Clone, serde::Serialize, serde::Deserialize)]
 pub struct Snapshot {
@@ -115,35 +148,72 @@ pub struct Snapshot {
 
 /// First bytes of a serialized FMU state: magic and format version.
 const STATE_MAGIC: &[u8; 8] = b"LGFMUST\0";
-const STATE_VERSION: u32 = 3;
+const STATE_VERSION: u32 = 4;
+/// Magic, version, body length (u64 LE), CRC-32 of the body (u32 LE).
+const STATE_HEADER: usize = 8 + 4 + 8 + 4;
 
 impl Snapshot {
-    /// The serialized form (fmi2SerializeFMUstate): magic, format version (u32 LE), the crate
-    /// version string, then the state in bincode. It holds values only, no pointers.
+    /// The serialized form (fmi2SerializeFMUstate): magic, format version (u32 LE), the length
+    /// of the body (u64 LE) and its CRC-32 (u32 LE), then the body: the crate version string and
+    /// the state in bincode. It holds values only, no pointers.
     pub fn to_bytes(&self) -> Result<Vec<u8>, String> {
-        let mut out = STATE_MAGIC.to_vec();
-        out.extend_from_slice(&STATE_VERSION.to_le_bytes());
         let body = bincode::serialize(&(env!("CARGO_PKG_VERSION"), self)).map_err(|e| e.to_string())?;
+        let mut out = Vec::new();
+        out.try_reserve_exact(STATE_HEADER + body.len())
+            .map_err(|e| format!("no memory for a serialized state of {} bytes: {e}", body.len()))?;
+        out.extend_from_slice(STATE_MAGIC);
+        out.extend_from_slice(&STATE_VERSION.to_le_bytes());
+        out.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        out.extend_from_slice(&crc32fast::hash(&body).to_le_bytes());
         out.extend_from_slice(&body);
         Ok(out)
     }
 
-    /// Parses [`Snapshot::to_bytes`]; refuses other formats and versions.
+    /// Parses [`Snapshot::to_bytes`]; refuses other formats and versions, a length that is not
+    /// the buffer's, and a body whose CRC-32 does not match (every burst of up to 32 flipped
+    /// bits, so every single-bit flip, is caught; other corruption with probability 1 - 2^-32).
     pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot, String> {
-        if bytes.len() < 12 || &bytes[..8] != STATE_MAGIC {
-            return Err("the bytes are not a serialized LaminatedGlass FMU state".into());
+        if bytes.len() < STATE_HEADER || &bytes[..8] != STATE_MAGIC {
+            return Err(format!("the {} bytes are not a serialized LaminatedGlass FMU state (no header)", bytes.len()));
         }
-        let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
+        let word = |a: usize, b: usize| -> u64 {
+            let mut w = [0u8; 8];
+            w[..b - a].copy_from_slice(&bytes[a..b]);
+            u64::from_le_bytes(w)
+        };
+        let version = word(8, 12) as u32;
         if version != STATE_VERSION {
             return Err(format!("serialized FMU state format {version} is not this binary's {STATE_VERSION}"));
         }
-        let (crate_version, mut snap): (String, Snapshot) =
-            bincode::deserialize(&bytes[12..]).map_err(|e| format!("corrupt FMU state: {e}"))?;
+        let (len, crc) = (word(12, 20), word(20, 24) as u32);
+        let body = &bytes[STATE_HEADER..];
+        if len != body.len() as u64 {
+            return Err(format!(
+                "serialized FMU state is truncated or padded: its header says {len} bytes of body, the buffer holds {}",
+                body.len()
+            ));
+        }
+        let actual = crc32fast::hash(body);
+        if actual != crc {
+            return Err(format!(
+                "serialized FMU state is corrupt: CRC-32 {actual:08x} of the body, the header says {crc:08x}"
+            ));
+        }
+        use bincode::Options;
+        // the limit stops a length field from asking for more memory than the buffer could hold
+        let (crate_version, mut snap): (String, Snapshot) = bincode::options()
+            .with_fixint_encoding()
+            .with_limit(body.len() as u64)
+            .deserialize(body)
+            .map_err(|e| format!("corrupt FMU state: {e}"))?;
         if crate_version != env!("CARGO_PKG_VERSION") {
             return Err(format!(
                 "FMU state written by laminated-glass {crate_version}, this is {}",
                 env!("CARGO_PKG_VERSION")
             ));
+        }
+        if state::name(snap.state) == "unknown" {
+            return Err(format!("corrupt FMU state: instance state {:#x} is not a state", snap.state));
         }
         snap.restore_capacity();
         Ok(snap)
@@ -183,9 +253,21 @@ pub struct Instance {
     pub run: Snapshot,
     /// Strings handed out by fmi2GetString, valid until the next call.
     pub(crate) string_buffer: Vec<CString>,
+    /// The FMU states handed out.
+    pub(crate) states: FmuStates,
 }
 
 type Res<T = ()> = Result<T, String>;
+
+/// Half the machine's physical memory (MemTotal of /proc/meminfo), bytes; 8 GiB where that
+/// cannot be read.
+fn default_memory_limit() -> f64 {
+    let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|t| {
+        let line = t.lines().find(|l| l.starts_with("MemTotal:"))?;
+        line.split_whitespace().nth(1)?.parse::<f64>().ok()
+    });
+    total.map_or(8.0 * 1024f64.powi(3), |kib| 0.5 * kib * 1024.0)
+}
 
 /// The `coupling` parameter's values.
 fn coupling_named(v: &str) -> Res<Coupling> {
@@ -217,7 +299,7 @@ fn de_zone_named(v: &str) -> Res<Option<DeZone>> {
 impl Instance {
     /// A fresh instance.
     pub fn new(logger: Logger, resources: Option<PathBuf>) -> Instance {
-        Instance { logger, resources, run: Snapshot::new(), string_buffer: vec![] }
+        Instance { logger, resources, run: Snapshot::new(), string_buffer: vec![], states: FmuStates::default() }
     }
 
     /// Back to the just-instantiated state (fmi2Reset).
@@ -299,6 +381,8 @@ impl Instance {
     fn model(&mut self) -> Res<&mut Model> {
         if self.run.model.is_none() {
             let scene = self.scene()?;
+            scene.validate().map_err(|e| e.to_string())?;
+            self.reserve_memory(&scene)?;
             let mut m = Model::new(&scene).map_err(|e| e.to_string())?;
             m.set_drive(self.drive(&scene)?).map_err(|e| e.to_string())?;
             self.logger.log(
@@ -311,6 +395,28 @@ impl Instance {
             self.refresh_outputs();
         }
         Ok(self.run.model.as_mut().unwrap())
+    }
+
+    /// Refuses a scene whose model would need more than `memory_limit`, and reserves its
+    /// estimated size once, fallibly: an allocator that cannot give it is an error here rather
+    /// than an abort of the host in the middle of the build.
+    fn reserve_memory(&self, scene: &Scene) -> Res {
+        let need = budget::memory_estimate(scene);
+        let (limit, what) = match self.run.params.memory_limit {
+            Some(l) => (l, "memory_limit"),
+            None => (default_memory_limit(), "half the machine's memory (memory_limit = 0)"),
+        };
+        if need > limit {
+            return Err(format!(
+                "scene '{}' needs about {need:.3e} bytes (estimated from its cell counts), more than {what} = {limit:.3e} bytes: a larger de_radius, a smaller DE zone or a higher memory_limit",
+                scene.name
+            ));
+        }
+        let mut probe: Vec<u8> = Vec::new();
+        probe.try_reserve_exact(need as usize).map_err(|e| {
+            format!("scene '{}' needs about {need:.3e} bytes, which could not be reserved: {e}", scene.name)
+        })?;
+        Ok(())
     }
 
     fn refresh_outputs(&mut self) {
@@ -334,7 +440,8 @@ impl Instance {
             impactor_displacement: m.impactor.as_ref().map_or(0.0, |i| i.bottom - i.initial_bottom),
             fracture_energy,
             crack: fracture.is_some_and(|fr| fr.first_onset().is_some()),
-            crack_time: fracture.and_then(|fr| fr.first_onset()).unwrap_or(-1.0),
+            // model time runs from 0 at the experiment's start time
+            crack_time: fracture.and_then(|fr| fr.first_onset()).map_or(-1.0, |t| self.run.start_time + t),
             cracked_plies: fracture.map_or(0, |fr| fr.cracked_plies() as i32),
             broken_bonds: fracture.map_or(0, |fr| fr.broken_bonds() as i32),
         };
@@ -373,13 +480,33 @@ impl Instance {
         Ok(())
     }
 
-    /// fmi2ExitInitializationMode: the model is built here at the latest.
-    pub fn exit_initialization(&mut self) -> Res {
-        self.model()?;
-        self.field_output()
+    /// fmi2ExitInitializationMode: the model is built here at the latest; fmi2Warning for a
+    /// scene whose estimated cost is above [`budget::COST_WARNING`].
+    pub fn exit_initialization(&mut self) -> Res<fmi2Status> {
+        let m = self.model()?;
+        let (cost, dt, name) = (m.estimated_cost(), m.dt, m.scene.name.clone());
+        self.field_output()?;
+        self.logger.log(
+            fmi2Status::fmi2OK,
+            "logEvents",
+            &format!("estimated cost {cost:.3e} wall s per simulated s on one core (dt = {dt:.3e} s)"),
+        );
+        if cost > budget::COST_WARNING {
+            return Ok(self.warn(&format!(
+                "scene '{name}' will take about {cost:.3e} wall s per simulated s ({:.3e} s per simulated ms) on one core, more than {:.0e}: set do_step_time_limit or max_internal_steps to bound a communication step",
+                cost * 1e-3,
+                budget::COST_WARNING
+            )));
+        }
+        Ok(fmi2Status::fmi2OK)
     }
 
-    /// fmi2DoStep.
+    /// fmi2DoStep. Refused before it starts (fmi2Error, the instance as it was) for a wrong
+    /// communication point, h <= 0, a step past the stop time or one that would take more than
+    /// `max_internal_steps`; stopped by `do_step_time_limit` (fmi2Discard at the last internal
+    /// step reached, fmi2LastSuccessfulTime); a state or output that is no longer finite is
+    /// fmi2Discard and Terminated. A motion input whose position jumps beyond what its velocities
+    /// explain is fmi2Warning (the jump's work enters `external_work`).
     pub fn do_step(&mut self, t: f64, h: f64) -> Res<fmi2Status> {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!("communicationStepSize = {h:.16e} s must be finite and > 0"));
@@ -397,32 +524,100 @@ impl Instance {
             }
         }
         let inputs = self.run.inputs;
+        let (limit, max_steps) = (self.run.params.do_step_time_limit, self.run.params.max_internal_steps);
+        let logger = self.logger.clone();
         let model = self.model()?;
-        match model.advance(h, &inputs) {
+        let steps = model.steps_for(h);
+        if let Some(n) = max_steps {
+            if steps > n as f64 {
+                return Err(format!(
+                    "a communication step of {h:.6e} s takes {steps:.0} internal steps of {:.6e} s, more than max_internal_steps = {n}: take shorter communication steps or raise the limit (nothing was computed)",
+                    model.dt
+                ));
+            }
+        }
+        let t0 = model.time;
+        let mut report = |tm: f64, t_end: f64, n: u64, wall: f64| {
+            let done = (tm - t0) / (t_end - t0);
+            logger.log(
+                fmi2Status::fmi2OK,
+                "logProgress",
+                &format!(
+                    "fmi2DoStep from {t:.6e} s: {:.1}% of the step, {n} internal steps in {wall:.1} s wall, about {:.0} s to go",
+                    100.0 * done,
+                    wall * (1.0 - done) / done.max(1e-12)
+                ),
+            );
+        };
+        let every = if logger.progress { PROGRESS_EVERY } else { f64::INFINITY };
+        let mut guard = StepGuard::new(limit.unwrap_or(f64::INFINITY), every, Some(&mut report));
+        let result = model.advance_guarded(h, &inputs, &mut guard);
+        let (model_time, jump) = (model.time, model.position_jump);
+        match result {
             Ok(()) => {
                 self.run.time = t + h;
                 self.refresh_outputs();
-                // the step itself succeeded: a frame that cannot be written is a warning
-                match self.field_output() {
-                    Ok(()) => Ok(fmi2Status::fmi2OK),
-                    Err(e) => {
-                        self.logger.log(fmi2Status::fmi2Warning, "logStatusWarning", &format!("fmi2DoStep: {e}"));
-                        Ok(fmi2Status::fmi2Warning)
-                    }
+                if let Some(name) = self.run.outputs.non_finite() {
+                    return Ok(self.discard(&format!(
+                        "fmi2DoStep: output {name} is no longer finite at {:.16e} s (the state overflowed)",
+                        self.run.time
+                    )));
                 }
+                let mut status = fmi2Status::fmi2OK;
+                if jump.0 != 0.0 {
+                    status = self.warn(&format!(
+                        "fmi2DoStep: impactor_position = {:.6e} m moves the impactor {:.6e} m at {t:.6e} s beyond where the previous position and velocity inputs had it (position and velocity inputs disagree, or the motion jumps); the work of the jump, {:.6e} J, enters external_work",
+                        inputs.position, jump.0, jump.1
+                    ));
+                }
+                // the step itself succeeded: a frame that cannot be written is a warning
+                if let Err(e) = self.field_output() {
+                    status = self.warn(&format!("fmi2DoStep: {e}"));
+                }
+                Ok(status)
             }
-            Err(DriveError::Diverged { time }) => {
-                self.run.terminated = true;
+            Err(DriveError::Interrupted { time, limit }) => {
+                self.run.time = t + (time - t0);
+                self.refresh_outputs();
                 self.run.state = state::STEP_FAILED;
                 self.logger.log(
                     fmi2Status::fmi2Discard,
                     "logStatusError",
-                    &format!("fmi2DoStep: the solution diverged at model time {time:.16e} s; the simulation cannot continue (Terminated)"),
+                    &format!(
+                        "fmi2DoStep: do_step_time_limit = {limit:e} s reached at {:.16e} s of the step to {:.16e} s (fmi2LastSuccessfulTime); restore an FMU state and take shorter steps, or raise the limit",
+                        self.run.time,
+                        t + h
+                    ),
                 );
                 Ok(fmi2Status::fmi2Discard)
             }
+            Err(DriveError::Diverged { time }) => {
+                // the state is not finite: the last successful time stays the step's start
+                Ok(self.discard(&format!(
+                    "fmi2DoStep: the solution diverged (non-finite state) at {:.16e} s",
+                    t + (model_time.min(time) - t0)
+                )))
+            }
             Err(e) => Err(e.to_string()),
         }
+    }
+
+    /// Ends the run after a non-finite state: fmi2Discard, Terminated.
+    fn discard(&mut self, message: &str) -> fmi2Status {
+        self.run.terminated = true;
+        self.run.state = state::STEP_FAILED;
+        self.logger.log(
+            fmi2Status::fmi2Discard,
+            "logStatusError",
+            &format!("{message}; the simulation cannot continue (Terminated)"),
+        );
+        fmi2Status::fmi2Discard
+    }
+
+    /// Logs a warning; returns fmi2Warning.
+    fn warn(&self, message: &str) -> fmi2Status {
+        self.logger.log(fmi2Status::fmi2Warning, "logStatusWarning", message);
+        fmi2Status::fmi2Warning
     }
 
     /// Time of the last completed communication point, s.
@@ -465,8 +660,24 @@ impl Instance {
                 return Err(format!("{} = {v} is not finite", var.name));
             }
             let positive = matches!(r, vr::DE_RADIUS | vr::PENALTY_SCALE | vr::IMPACTOR_MASS | vr::TIME_STEP_SAFETY);
-            if r == vr::FIELD_OUTPUT_INTERVAL && v < 0.0 {
-                return Err(format!("field_output_interval = {v:.16e} s must be > 0 (0: the scene's)"));
+            let zero_is_default = matches!(r, vr::FIELD_OUTPUT_INTERVAL | vr::DO_STEP_TIME_LIMIT | vr::MEMORY_LIMIT);
+            if zero_is_default && v < 0.0 {
+                return Err(format!("{} = {v:.16e} {} must be > 0 (0: the default)", var.name, var.unit.unwrap_or("")));
+            }
+            let range = match r {
+                vr::IMPACTOR_FORCE => Some(Inputs::FORCE_RANGE),
+                vr::IMPACTOR_POSITION => Some(Inputs::POSITION_RANGE),
+                vr::IMPACTOR_VELOCITY => Some(Inputs::VELOCITY_RANGE),
+                _ => None,
+            };
+            if let Some((lo, hi)) = range {
+                if !(lo..=hi).contains(&v) {
+                    return Err(format!(
+                        "{} = {v:.16e} {} is outside its physical range [{lo:e}, {hi:e}]",
+                        var.name,
+                        var.unit.unwrap_or("")
+                    ));
+                }
             }
             if positive && v <= 0.0 {
                 return Err(format!("{} = {v:.16e} {} must be > 0", var.name, var.unit.unwrap_or("")));
@@ -488,6 +699,8 @@ impl Instance {
                         vr::IMPACTOR_INITIAL_VELOCITY => self.run.params.impactor_initial_velocity = Some(v),
                         vr::TIME_STEP_SAFETY => self.run.params.time_step_safety = Some(v),
                         vr::FIELD_OUTPUT_INTERVAL => self.run.params.field_output_interval = (v > 0.0).then_some(v),
+                        vr::DO_STEP_TIME_LIMIT => self.run.params.do_step_time_limit = (v > 0.0).then_some(v),
+                        vr::MEMORY_LIMIT => self.run.params.memory_limit = (v > 0.0).then_some(v),
                         _ => unreachable!("checked above"),
                     }
                     self.run.model = None;
@@ -529,6 +742,9 @@ impl Instance {
                 vr::PENALTY_SCALE => scene.map_or(0.0, |s| s.penalty_scale),
                 vr::TIME_STEP_SAFETY => scene.map_or(0.0, |s| s.time_step_safety),
                 vr::FIELD_OUTPUT_INTERVAL => self.run.params.field_output_interval.unwrap_or(0.0),
+                vr::DO_STEP_TIME_LIMIT => self.run.params.do_step_time_limit.unwrap_or(0.0),
+                vr::MEMORY_LIMIT => self.run.params.memory_limit.unwrap_or(0.0),
+                vr::ESTIMATED_COST => self.run.model.as_ref().map_or(0.0, |m| m.estimated_cost()),
                 vr::IMPACTOR_MASS => impactor.map_or(0.0, |i| i.mass),
                 vr::IMPACTOR_INITIAL_VELOCITY => impactor.map_or(0.0, |i| i.initial_velocity),
                 _ => unreachable!("checked above"),
@@ -545,10 +761,19 @@ impl Instance {
             if r == vr::INPUT_MODE && !(0..=3).contains(&v) {
                 return Err(format!("input_mode = {v} is not 0 (the scene's), 1 (force), 2 (motion) or 3 (free)"));
             }
+            if r == vr::MAX_INTERNAL_STEPS && v < 0 {
+                return Err(format!("max_internal_steps = {v} must be >= 0 (0: no limit)"));
+            }
         }
-        for (_, &v) in vrs.iter().zip(values) {
-            self.run.params.input_mode = (v != 0).then_some(v);
-            self.run.model = None;
+        for (&r, &v) in vrs.iter().zip(values) {
+            match r {
+                vr::INPUT_MODE => {
+                    self.run.params.input_mode = (v != 0).then_some(v);
+                    self.run.model = None;
+                }
+                vr::MAX_INTERNAL_STEPS => self.run.params.max_internal_steps = (v != 0).then_some(v),
+                _ => unreachable!("checked above: the settable Integers"),
+            }
         }
         Ok(())
     }
@@ -563,6 +788,7 @@ impl Instance {
                 vr::INPUT_MODE => self.run.params.input_mode.unwrap_or(0),
                 vr::CRACKED_PLIES => self.run.outputs.cracked_plies,
                 vr::BROKEN_BONDS => self.run.outputs.broken_bonds,
+                vr::MAX_INTERNAL_STEPS => self.run.params.max_internal_steps.unwrap_or(0),
                 _ => unreachable!("checked above"),
             };
         }
@@ -575,9 +801,11 @@ impl Instance {
             let var = Self::variable(VarType::Boolean, r)?;
             self.check_settable(var.name, var.causality)?;
         }
-        for (_, &v) in vrs.iter().zip(values) {
-            // the only settable Boolean
-            self.run.params.fracture = Some(v);
+        for (&r, &v) in vrs.iter().zip(values) {
+            match r {
+                vr::FRACTURE => self.run.params.fracture = Some(v),
+                _ => unreachable!("checked above: the settable Booleans"),
+            }
             self.run.model = None;
         }
         Ok(())

@@ -5,10 +5,11 @@ use super::types::*;
 use std::ffi::CString;
 
 /// Log categories, as declared in modelDescription.xml.
-pub const CATEGORIES: [(&str, &str); 3] = [
+pub const CATEGORIES: [(&str, &str); 4] = [
     ("logStatusError", "Errors: wrong calls, invalid values, failed steps"),
     ("logStatusWarning", "Warnings"),
-    ("logEvents", "Instance life cycle and communication steps"),
+    ("logEvents", "Instance life cycle and communication steps (debug)"),
+    ("logProgress", "Progress of a long fmi2DoStep, every 2 s of wall time (debug)"),
 ];
 
 /// The importer's logger, with the instance name and environment it was instantiated with.
@@ -19,6 +20,8 @@ pub struct Logger {
     pub(crate) instance_name: CString,
     /// Whether `logEvents` messages are passed on (fmi2SetDebugLogging).
     pub events: bool,
+    /// Whether `logProgress` messages are passed on (fmi2SetDebugLogging).
+    pub progress: bool,
 }
 
 // The environment pointer is the importer's; we only hand it back.
@@ -31,12 +34,12 @@ fn c_string(s: &str) -> CString {
 impl Logger {
     /// A logger for `callback`.
     pub fn new(callback: fmi2CallbackLogger, environment: fmi2ComponentEnvironment, instance_name: &str) -> Logger {
-        Logger { callback, environment, instance_name: c_string(instance_name), events: false }
+        Logger { callback, environment, instance_name: c_string(instance_name), events: false, progress: false }
     }
 
     /// Sends `message` with `status` in `category`.
     pub fn log(&self, status: fmi2Status, category: &str, message: &str) {
-        if category == "logEvents" && !self.events {
+        if (category == "logEvents" && !self.events) || (category == "logProgress" && !self.progress) {
             return;
         }
         if let Some(cb) = self.callback {
@@ -44,6 +47,19 @@ impl Logger {
             let cat = c_string(category);
             // SAFETY: the importer gave us this function for exactly this call.
             unsafe { cb(self.environment, self.instance_name.as_ptr(), status, cat.as_ptr(), msg.as_ptr()) };
+        }
+    }
+
+    /// Turns the debug categories named (all of them for none) on or off (fmi2SetDebugLogging);
+    /// errors and warnings are always passed on.
+    pub fn set_debug(&mut self, on: bool, categories: &[&str]) {
+        for c in ["logEvents", "logProgress"] {
+            if categories.is_empty() || categories.contains(&c) {
+                match c {
+                    "logEvents" => self.events = on,
+                    _ => self.progress = on,
+                }
+            }
         }
     }
 

@@ -7,6 +7,7 @@
 //! method -> `solver::Model`.
 
 pub mod abi;
+pub mod fmu_states;
 pub mod instance;
 pub mod logging;
 pub mod types;

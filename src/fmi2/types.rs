@@ -18,7 +18,7 @@ pub type fmi2Byte = c_char;
 pub const fmi2True: fmi2Boolean = 1;
 pub const fmi2False: fmi2Boolean = 0;
 
-/// fmi2Status.
+/// fmi2Status. Only ever returned to the importer (never received), so a `repr(C)` enum is sound.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum fmi2Status {
@@ -30,22 +30,54 @@ pub enum fmi2Status {
     fmi2Pending = 5,
 }
 
-/// fmi2Type.
-#[repr(C)]
+/// fmi2Type. It arrives from the importer as a C int ([`fmi2TypeRaw`]): a Rust enum holding any
+/// other value would be undefined behaviour, so the exported functions take the integer and
+/// convert it with [`TryFrom`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum fmi2Type {
     fmi2ModelExchange = 0,
     fmi2CoSimulation = 1,
 }
 
-/// fmi2StatusKind.
-#[repr(C)]
+/// fmi2Type as it crosses the C boundary.
+pub type fmi2TypeRaw = c_int;
+
+impl TryFrom<fmi2TypeRaw> for fmi2Type {
+    type Error = String;
+    fn try_from(v: fmi2TypeRaw) -> Result<fmi2Type, String> {
+        match v {
+            0 => Ok(fmi2Type::fmi2ModelExchange),
+            1 => Ok(fmi2Type::fmi2CoSimulation),
+            other => Err(format!("fmuType = {other} is not an fmi2Type (0 ModelExchange, 1 CoSimulation)")),
+        }
+    }
+}
+
+/// fmi2StatusKind; received as a C int ([`fmi2StatusKindRaw`]) and converted with [`TryFrom`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum fmi2StatusKind {
     fmi2DoStepStatus = 0,
     fmi2PendingStatus = 1,
     fmi2LastSuccessfulTime = 2,
     fmi2Terminated = 3,
+}
+
+/// fmi2StatusKind as it crosses the C boundary.
+pub type fmi2StatusKindRaw = c_int;
+
+impl TryFrom<fmi2StatusKindRaw> for fmi2StatusKind {
+    type Error = String;
+    fn try_from(v: fmi2StatusKindRaw) -> Result<fmi2StatusKind, String> {
+        match v {
+            0 => Ok(fmi2StatusKind::fmi2DoStepStatus),
+            1 => Ok(fmi2StatusKind::fmi2PendingStatus),
+            2 => Ok(fmi2StatusKind::fmi2LastSuccessfulTime),
+            3 => Ok(fmi2StatusKind::fmi2Terminated),
+            other => Err(format!(
+                "status kind {other} is not an fmi2StatusKind (0 DoStepStatus, 1 PendingStatus, 2 LastSuccessfulTime, 3 Terminated)"
+            )),
+        }
+    }
 }
 
 pub type fmi2CallbackLogger =

@@ -73,10 +73,14 @@ pub mod vr {
     pub const TIME_STEP_SAFETY: u32 = 18;
     pub const FRACTURE_ENERGY: u32 = 19;
     pub const FIELD_OUTPUT_INTERVAL: u32 = 20;
+    pub const DO_STEP_TIME_LIMIT: u32 = 21;
+    pub const MEMORY_LIMIT: u32 = 22;
+    pub const ESTIMATED_COST: u32 = 23;
     // Integer
     pub const INPUT_MODE: u32 = 0;
     pub const CRACKED_PLIES: u32 = 1;
     pub const BROKEN_BONDS: u32 = 2;
+    pub const MAX_INTERNAL_STEPS: u32 = 3;
     // Boolean
     pub const CRACK: u32 = 0;
     pub const FRACTURE: u32 = 1;
@@ -110,6 +114,10 @@ pub const VARIABLES: &[Variable] = &[
     var!("impactor_mass", vr::IMPACTOR_MASS, Real, Parameter, Some("kg"), Some("0.125"), "rigid impactor mass; overrides the scene's"),
     var!("impactor_initial_velocity", vr::IMPACTOR_INITIAL_VELOCITY, Real, Parameter, Some("m/s"), Some("-1"), "impactor y-velocity at t = 0 (negative = downward); overrides the scene's"),
     var!("time_step_safety", vr::TIME_STEP_SAFETY, Real, Parameter, None, Some("0.5"), "factor on the stable step of Eq. (22)-(25), in (0, 1]"),
+    var!("do_step_time_limit", vr::DO_STEP_TIME_LIMIT, Real, Parameter, Some("s"), Some("0"), "wall-clock limit of one fmi2DoStep: reached, the step stops at the last internal step (fmi2Discard, fmi2LastSuccessfulTime); 0: no limit (progress is logged every 2 s in category logProgress)"),
+    var!("max_internal_steps", vr::MAX_INTERNAL_STEPS, Integer, Parameter, None, Some("0"), "the most internal steps one fmi2DoStep may take: a longer communication step is refused before it starts (fmi2Error, nothing computed); 0: no limit"),
+    var!("memory_limit", vr::MEMORY_LIMIT, Real, Parameter, Some("byte"), Some("0"), "a scene whose model would need more memory is refused at initialisation with the estimate; 0: half the machine's physical memory"),
+    var!("estimated_cost", vr::ESTIMATED_COST, Real, Output, None, None, "wall seconds per simulated second on one core, estimated at initialisation from the element counts, the step and measured kernel costs (a scene above 1e5 is warned of)"),
     var!("von_mises_stress", vr::VON_MISES_STRESS, Real, Output, Some("Pa"), None, "von Mises stress of the scene's stress-probe cell (Eq. 9 for a DE)"),
     var!("max_principal_stress", vr::MAX_PRINCIPAL_STRESS, Real, Output, Some("Pa"), None, "largest principal stress of the stress-probe cell"),
     var!("kinetic_energy", vr::KINETIC_ENERGY, Real, Output, Some("J"), None, "kinetic energy (translation and DE rotation; the impactor unless prescribed)"),
@@ -131,10 +139,11 @@ const UNITS: &[(&str, [i32; 3], f64)] = &[
     ("Pa", [1, -1, -2], 1.0),
     ("J", [1, 2, -2], 1.0),
     ("1/mm", [0, -1, 0], 1000.0),
+    ("byte", [0, 0, 0], 1.0),
 ];
 
 /// The model's GUID; change it with the interface.
-pub const GUID: &str = "{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d03}";
+pub const GUID: &str = "{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d04}";
 
 /// Looks up a variable by type and value reference.
 pub fn find(ty: VarType, vr: u32) -> Option<&'static Variable> {

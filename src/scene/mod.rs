@@ -293,6 +293,49 @@ pub struct Scene {
     pub field_output: Option<FieldOutput>,
 }
 
+/// The physical range of every numeric scene field, SI units: wide enough for any glass,
+/// interlayer and impact this model is for (the limits are 10^2 to 10^4 beyond the presets'
+/// values), narrow enough that the arithmetic of a step stays far from overflow and the model
+/// from absurd sizes. Refused outside, with the field, its value and the range.
+pub mod ranges {
+    /// DE radius r, m: 10 um to 5 cm.
+    pub const DE_RADIUS: (f64, f64) = (1e-5, 0.05);
+    /// Largest length, width, support height, impactor size or gap, m.
+    pub const LENGTH: f64 = 10.0;
+    /// Thickest ply, m.
+    pub const THICKNESS: f64 = 0.1;
+    /// Density, kg/m^3 (aerogel to beyond osmium).
+    pub const DENSITY: (f64, f64) = (1.0, 1e5);
+    /// Young's modulus, Pa (soft foam to beyond diamond).
+    pub const YOUNGS_MODULUS: (f64, f64) = (1e3, 1e13);
+    /// gamma of Eq. (17), 1/mm.
+    pub const PENALTY_SCALE: (f64, f64) = (1e-6, 1e6);
+    /// Smallest time_step_safety (the largest is 1).
+    pub const TIME_STEP_SAFETY: (f64, f64) = (1e-3, 1.0);
+    /// Contact penalty scale.
+    pub const CONTACT_STIFFNESS_SCALE: (f64, f64) = (1e-6, 1e6);
+    /// Largest mass-proportional damping, 1/s.
+    pub const MASS_DAMPING: f64 = 1e8;
+    /// Tensile strength, Pa.
+    pub const TENSILE_STRENGTH: (f64, f64) = (1e3, 1e11);
+    /// Fracture energy, N/m.
+    pub const FRACTURE_ENERGY: (f64, f64) = (1e-3, 1e6);
+    /// Shear factor eta.
+    pub const SHEAR_FACTOR: (f64, f64) = (1e-3, 1e3);
+    /// Longest duration, field-output interval or rise time, s.
+    pub const DURATION: f64 = 1e3;
+    /// Impactor mass, kg.
+    pub const IMPACTOR_MASS: (f64, f64) = (1e-6, 1e5);
+    /// Largest impactor speed, m/s.
+    pub const SPEED: f64 = 1e4;
+    /// Largest force, N.
+    pub const FORCE: f64 = 1e9;
+    /// Shortest rise time of a force patch, s.
+    pub const RISE_TIME: f64 = 1e-9;
+    /// Shortest field-output interval, s.
+    pub const FIELD_OUTPUT_INTERVAL: f64 = 1e-9;
+}
+
 /// A scene that cannot be discretised or run, with the field, its value and what is allowed.
 #[derive(Debug, Error, PartialEq)]
 pub enum SceneError {
@@ -302,6 +345,17 @@ pub enum SceneError {
     /// No preset of that name.
     #[error("unknown scene preset '{0}' (known: three_point_bending, three_point_bending_fracture, laminated_beam, cantilever)")]
     UnknownPreset(String),
+    /// The stable step is below [`crate::solver::budget::MIN_STEP`].
+    #[error("scene '{scene}': the internal step {dt:e} s = time_step_safety {safety:e} x {term_value:e} s of {term} is below the floor of {floor:e} s: {advice}")]
+    StepTooSmall {
+        scene: String,
+        dt: f64,
+        safety: f64,
+        term_value: f64,
+        term: &'static str,
+        advice: String,
+        floor: f64,
+    },
     /// A scene file that cannot be read or parsed.
     #[error("scene file '{path}': {message}")]
     File { path: String, message: String },
@@ -358,6 +412,25 @@ impl Scene {
     /// Cell size 2r, m.
     pub fn cell_size(&self) -> f64 {
         2.0 * self.de_radius
+    }
+
+    /// Checks that `value` lies in its physical range [lo, hi] (lo excluded if `open`).
+    fn within(
+        &self,
+        field: &str,
+        value: f64,
+        unit: &'static str,
+        lo: f64,
+        hi: f64,
+        open: bool,
+    ) -> Result<(), SceneError> {
+        let above = if open { value > lo } else { value >= lo };
+        if above && value <= hi {
+            Ok(())
+        } else {
+            let left = if open { "(" } else { "[" };
+            Err(self.invalid(field, value, unit, format!("in its physical range {left}{lo:e}, {hi:e}] {unit}")))
+        }
     }
 
     fn invalid(&self, field: &str, value: f64, unit: &'static str, allowed: impl Into<String>) -> SceneError {
@@ -466,27 +539,36 @@ impl Scene {
 
     /// Checks what the discretisation and the solver rely on.
     pub fn validate(&self) -> Result<(), SceneError> {
+        use ranges::*;
         let finite_pos = |v: f64| v.is_finite() && v > 0.0;
-        if !finite_pos(self.de_radius) {
-            return Err(self.invalid("de_radius", self.de_radius, "m", "finite and > 0"));
-        }
+        self.within("de_radius", self.de_radius, "m", DE_RADIUS.0, DE_RADIUS.1, false)?;
         let h = self.cell_size();
         let divides = |len: f64| {
             let n = len / h;
             n.round() >= 1.0 && (n - n.round()).abs() < 1e-6
         };
         for (name, v) in [("length", self.length), ("width", self.width)] {
-            if !finite_pos(v) || !divides(v) {
+            self.within(name, v, "m", 0.0, LENGTH, true)?;
+            if !divides(v) {
                 return Err(self.invalid(name, v, "m", format!("a positive multiple of the cell size 2r = {h:e} m")));
             }
         }
-        let cells = (self.length / h).round() * (self.width / h).round() * (self.thickness() / h).round();
+        for (i, p) in self.plies.iter().enumerate() {
+            self.within(&format!("plies[{i}].thickness"), p.thickness, "m", 0.0, THICKNESS, true)?;
+        }
+        for (i, s) in self.supports.iter().enumerate() {
+            self.within(&format!("supports[{i}].height"), s.height, "m", 0.0, LENGTH, true)?;
+        }
+        let (cells, _, _) = crate::solver::budget::item_counts(self);
         if cells > Scene::MAX_CELLS {
             return Err(self.invalid(
                 "de_radius",
                 self.de_radius,
                 "m",
-                format!("large enough for at most {:e} cells (this gives {cells:e})", Scene::MAX_CELLS),
+                format!(
+                    "large enough for at most {:e} cells, beam and supports (this gives {cells:e})",
+                    Scene::MAX_CELLS
+                ),
             ));
         }
         if self.plies.is_empty() {
@@ -510,38 +592,23 @@ impl Scene {
             self.validate_material(&format!("plies[{i}].material"), &p.material)?;
         }
         self.validate_material("support_material", &self.support_material)?;
-        if !finite_pos(self.penalty_scale) {
-            return Err(self.invalid("penalty_scale", self.penalty_scale, "1/mm", "finite and > 0"));
-        }
-        if !(self.time_step_safety > 0.0 && self.time_step_safety <= 1.0) {
-            return Err(self.invalid("time_step_safety", self.time_step_safety, "-", "in (0, 1]"));
-        }
-        if !finite_pos(self.contact_stiffness_scale) {
-            return Err(self.invalid("contact_stiffness_scale", self.contact_stiffness_scale, "-", "finite and > 0"));
-        }
-        if !(self.mass_damping.is_finite() && self.mass_damping >= 0.0) {
-            return Err(self.invalid("mass_damping", self.mass_damping, "1/s", "finite and >= 0"));
-        }
+        self.within("penalty_scale", self.penalty_scale, "1/mm", PENALTY_SCALE.0, PENALTY_SCALE.1, false)?;
+        self.within("time_step_safety", self.time_step_safety, "-", TIME_STEP_SAFETY.0, 1.0, false)?;
+        let (lo, hi) = CONTACT_STIFFNESS_SCALE;
+        self.within("contact_stiffness_scale", self.contact_stiffness_scale, "-", lo, hi, false)?;
+        self.within("mass_damping", self.mass_damping, "1/s", 0.0, MASS_DAMPING, false)?;
         let fr = &self.fracture;
-        if !finite_pos(fr.tensile_strength) {
-            return Err(self.invalid("fracture.tensile_strength", fr.tensile_strength, "Pa", "finite and > 0"));
-        }
-        if !finite_pos(fr.fracture_energy) {
-            return Err(self.invalid("fracture.fracture_energy", fr.fracture_energy, "N/m", "finite and > 0"));
-        }
-        if !finite_pos(fr.shear_factor) {
-            return Err(self.invalid("fracture.shear_factor", fr.shear_factor, "-", "finite and > 0"));
-        }
-        if !finite_pos(self.duration) {
-            return Err(self.invalid("duration", self.duration, "s", "finite and > 0"));
-        }
+        let (lo, hi) = TENSILE_STRENGTH;
+        self.within("fracture.tensile_strength", fr.tensile_strength, "Pa", lo, hi, false)?;
+        let (lo, hi) = FRACTURE_ENERGY;
+        self.within("fracture.fracture_energy", fr.fracture_energy, "N/m", lo, hi, false)?;
+        let (lo, hi) = SHEAR_FACTOR;
+        self.within("fracture.shear_factor", fr.shear_factor, "-", lo, hi, false)?;
+        self.within("duration", self.duration, "s", 0.0, DURATION, true)?;
         if let Some(imp) = &self.impactor {
-            if !finite_pos(imp.mass) {
-                return Err(self.invalid("impactor.mass", imp.mass, "kg", "finite and > 0"));
-            }
-            if !imp.initial_velocity.is_finite() {
-                return Err(self.invalid("impactor.initial_velocity", imp.initial_velocity, "m/s", "finite"));
-            }
+            self.within("impactor.mass", imp.mass, "kg", IMPACTOR_MASS.0, IMPACTOR_MASS.1, false)?;
+            let v = SPEED;
+            self.within("impactor.initial_velocity", imp.initial_velocity, "m/s", -v, v, false)?;
             if let Some(z) = imp.center_z {
                 if !(z.is_finite() && (0.0..=self.width).contains(&z)) {
                     return Err(self.invalid(
@@ -553,17 +620,23 @@ impl Scene {
                 }
             }
             if !(imp.gap.is_finite() && imp.gap >= 0.0) {
-                return Err(self.invalid("impactor.gap", imp.gap, "m", "finite and >= 0"));
+                return Err(self.invalid(
+                    "impactor.gap",
+                    imp.gap,
+                    "m",
+                    "finite and >= 0 (an impactor starts on or above the glass; in motion mode a position input may push it in)",
+                ));
             }
+            self.within("impactor.gap", imp.gap, "m", 0.0, LENGTH, false)?;
             match imp.shape {
                 ImpactorShape::Block { size } => {
                     for (d, axis) in ["x", "y", "z"].iter().enumerate() {
-                        if !finite_pos(size[d]) {
+                        if !(finite_pos(size[d]) && size[d] <= LENGTH) {
                             return Err(self.invalid(
                                 &format!("impactor.shape.block.size[{d}]"),
                                 size[d],
                                 "m",
-                                format!("finite and > 0 (the block's {axis} size)"),
+                                format!("in (0, {LENGTH:e}] m (the block's {axis} size)"),
                             ));
                         }
                     }
@@ -578,9 +651,7 @@ impl Scene {
                     }
                 }
                 ImpactorShape::Sphere { radius } => {
-                    if !finite_pos(radius) {
-                        return Err(self.invalid("impactor.shape.sphere.radius", radius, "m", "finite and > 0"));
-                    }
+                    self.within("impactor.shape.sphere.radius", radius, "m", 0.0, LENGTH, true)?;
                 }
             }
             let half = imp.half_footprint().0;
@@ -653,9 +724,7 @@ impl Scene {
             }
         }
         if let Some(f) = &self.field_output {
-            if !finite_pos(f.interval) {
-                return Err(self.invalid("field_output.interval", f.interval, "s", "finite and > 0"));
-            }
+            self.within("field_output.interval", f.interval, "s", FIELD_OUTPUT_INTERVAL, DURATION, false)?;
             if f.directory.is_empty() {
                 return Err(self.invalid_text("field_output.directory", "\"\"", "-", "a directory path"));
             }
@@ -664,12 +733,8 @@ impl Scene {
             if !(p.x >= 0.0 && p.x <= self.length) {
                 return Err(self.invalid("force_patch.x", p.x, "m", format!("in [0, {:e}] m", self.length)));
             }
-            if !finite_pos(p.rise_time) {
-                return Err(self.invalid("force_patch.rise_time", p.rise_time, "s", "finite and > 0"));
-            }
-            if !p.peak.is_finite() {
-                return Err(self.invalid("force_patch.peak", p.peak, "N", "finite"));
-            }
+            self.within("force_patch.rise_time", p.rise_time, "s", RISE_TIME, DURATION, false)?;
+            self.within("force_patch.peak", p.peak, "N", -FORCE, FORCE, false)?;
         }
         for (i, s) in self.supports.iter().enumerate() {
             for (e, x) in s.x.iter().enumerate() {
@@ -698,12 +763,10 @@ impl Scene {
     }
 
     fn validate_material(&self, field: &str, m: &Material) -> Result<(), SceneError> {
-        if !(m.density.is_finite() && m.density > 0.0) {
-            return Err(self.invalid(&format!("{field}.density"), m.density, "kg/m^3", "finite and > 0"));
-        }
-        if !(m.youngs_modulus.is_finite() && m.youngs_modulus > 0.0) {
-            return Err(self.invalid(&format!("{field}.youngs_modulus"), m.youngs_modulus, "Pa", "finite and > 0"));
-        }
+        use ranges::*;
+        self.within(&format!("{field}.density"), m.density, "kg/m^3", DENSITY.0, DENSITY.1, false)?;
+        let (lo, hi) = YOUNGS_MODULUS;
+        self.within(&format!("{field}.youngs_modulus"), m.youngs_modulus, "Pa", lo, hi, false)?;
         if !(m.poissons_ratio > -1.0 && m.poissons_ratio < 0.5) {
             return Err(self.invalid(&format!("{field}.poissons_ratio"), m.poissons_ratio, "-", "in (-1, 0.5)"));
         }

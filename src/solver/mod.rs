@@ -10,6 +10,7 @@
 //! forces derived from a rigid-motion-invariant energy the scheme conserves linear and angular
 //! momentum exactly (up to round-off).
 
+pub mod budget;
 pub mod crack_report;
 pub mod drive;
 pub mod energy;
@@ -27,7 +28,7 @@ use crate::mesh::{self, CellRef, Counts, Mesh, PointProbe};
 use crate::scene::{ForcePatch, Scene, SceneError};
 use crate::{Mat3, Vec3};
 pub use crack_report::PlyCracks;
-pub use drive::{Drive, DriveError, Inputs};
+pub use drive::{Drive, DriveError, Inputs, StepGuard};
 pub use energy::{Energy, Potential};
 use nalgebra::UnitQuaternion;
 pub use time_step::StableStep;
@@ -123,6 +124,11 @@ pub struct Model {
     /// Length of the previous step, s (0 before the first: the first kick is a half step
     /// from the initial velocities at t = 0).
     prev_dt: f64,
+    /// Motion mode: how far the impactor's position input moved it at the start of the last
+    /// communication step beyond where the previous inputs had it (m; 0 for a motion whose
+    /// positions follow its velocities), and the work of that jump on the glass, J (in
+    /// `energy.external_work`).
+    pub position_jump: (f64, f64),
 }
 
 /// Where step time goes: wall time per stage, summed over the steps taken, s.
@@ -145,7 +151,42 @@ impl Model {
     /// velocity, touching the top surface).
     pub fn new(scene: &Scene) -> Result<Model, SceneError> {
         let mesh = mesh::build(scene)?;
-        Ok(Model::from_mesh(scene.clone(), mesh))
+        let model = Model::from_mesh(scene.clone(), mesh);
+        model.check_step()?;
+        Ok(model)
+    }
+
+    /// Refuses a step below [`budget::MIN_STEP`], naming the term of Eq. (22) that set it.
+    fn check_step(&self) -> Result<(), SceneError> {
+        if self.dt >= budget::MIN_STEP {
+            return Ok(());
+        }
+        let s = &self.scene;
+        let st = &self.stable;
+        let (term, advice) = if st.min() == st.coupling {
+            ("Eq. (24), the DE/FE links", format!("penalty_scale = {:e} 1/mm is too stiff", s.penalty_scale))
+        } else if st.min() == st.contact {
+            (
+                "the contact penalties",
+                format!("contact_stiffness_scale = {:e} is too stiff for the masses", s.contact_stiffness_scale),
+            )
+        } else if st.min() == st.de {
+            ("Eq. (23), the DE lattice", "the glass density is too low or its modulus too high for de_radius".into())
+        } else {
+            (
+                "Eq. (25), the hexahedra",
+                "a density too low, a modulus too high or nu too close to 0.5 for the cell size".into(),
+            )
+        };
+        Err(SceneError::StepTooSmall {
+            scene: s.name.clone(),
+            dt: self.dt,
+            safety: s.time_step_safety,
+            term_value: st.min(),
+            term,
+            advice,
+            floor: budget::MIN_STEP,
+        })
     }
 
     fn from_mesh(scene: Scene, mut m: Mesh) -> Model {
@@ -209,6 +250,7 @@ impl Model {
             inputs: Inputs::default(),
             input_time: 0.0,
             prev_dt: 0.0,
+            position_jump: (0.0, 0.0),
             scene,
         };
         model.stable = time_step::stable_step(&model);
@@ -268,6 +310,18 @@ impl Model {
     /// last internal step shortened). On an invalid h or input nothing changes; a non-finite
     /// state afterwards is reported as [`DriveError::Diverged`].
     pub fn advance(&mut self, h: f64, inputs: &Inputs) -> Result<(), DriveError> {
+        self.advance_guarded(h, inputs, &mut StepGuard::default())
+    }
+
+    /// Number of internal steps [`Model::advance`] takes for a communication step h, s.
+    pub fn steps_for(&self, h: f64) -> f64 {
+        (h / self.dt - 1e-9).ceil().max(1.0)
+    }
+
+    /// [`Model::advance`] under a guard: it stops at the end of the internal step at which the
+    /// guard's wall-clock limit is reached ([`DriveError::Interrupted`], the state consistent at
+    /// that model time), and reports progress through the guard.
+    pub fn advance_guarded(&mut self, h: f64, inputs: &Inputs, guard: &mut StepGuard) -> Result<(), DriveError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(DriveError::InvalidInput { what: "communication step size h (s)", value: h });
         }
@@ -280,22 +334,39 @@ impl Model {
                 return Err(DriveError::InvalidInput { what, value: v });
             }
         }
+        self.position_jump = (0.0, 0.0);
+        if let Some(imp) = self.impactor.as_mut().filter(|_| self.drive == Drive::Motion) {
+            // The prescribed body moves to its new position at fixed glass: the work it does is
+            // the change of the contact energy (exact for the penalty), and the velocity change
+            // since the last inputs explains up to |dv| h of the move (a smooth motion sampled at
+            // the communication points moves about |dv| h / 2 beyond p + v h).
+            let new_bottom = imp.initial_bottom + inputs.position;
+            let before = imp.energy(&self.node_x, &self.de_x);
+            let jump = new_bottom - imp.bottom;
+            imp.bottom = new_bottom;
+            imp.velocity = inputs.velocity;
+            let work = imp.energy(&self.node_x, &self.de_x) - before;
+            self.energy.external_work += work;
+            let explained = (inputs.velocity - self.inputs.velocity).abs() * (self.time - self.input_time);
+            let tolerance = explained + 1e-9 * self.scene.cell_size();
+            self.position_jump = (if jump.abs() > tolerance { jump } else { 0.0 }, work);
+        }
         self.inputs = *inputs;
         self.input_time = self.time;
-        if let Some(imp) = self.impactor.as_mut().filter(|_| self.drive == Drive::Motion) {
-            imp.bottom = imp.initial_bottom + inputs.position;
-            imp.velocity = inputs.velocity;
-        }
         let t_end = self.time + h;
-        self.advance_to(t_end);
+        self.advance_to_guarded(t_end, guard)?;
         self.time = t_end;
-        let finite = self.node_x.iter().chain(&self.de_x).all(|x| x.iter().all(|v| v.is_finite()))
-            && self.impactor.as_ref().is_none_or(|i| i.bottom.is_finite() && i.force.is_finite());
-        if finite {
+        if self.state_is_finite() {
             Ok(())
         } else {
             Err(DriveError::Diverged { time: self.time })
         }
+    }
+
+    /// Whether every position (and the impactor) is finite.
+    pub fn state_is_finite(&self) -> bool {
+        self.node_x.iter().chain(&self.de_x).all(|x| x.iter().all(|v| v.is_finite()))
+            && self.impactor.as_ref().is_none_or(|i| i.bottom.is_finite() && i.force.is_finite())
     }
 
     /// Zeroes and recomputes all forces and moments at the current configuration; returns the
@@ -616,8 +687,26 @@ impl Model {
 
     /// Advances to time `t_end` (the last step shortened to land on it).
     pub fn advance_to(&mut self, t_end: f64) {
+        // without a wall-clock limit the guard never interrupts; a diverged state shows in
+        // `state_is_finite`
+        let _ = self.advance_to_guarded(t_end, &mut StepGuard::default());
+    }
+
+    /// How many steps pass between two checks for a non-finite state (a check walks every
+    /// position once: 1/256 of a step's cost at most).
+    const FINITE_CHECK_EVERY: u64 = 256;
+
+    /// Advances to `t_end` under `guard`; stops early, at the end of a step, when the guard's
+    /// wall-clock limit is reached or the state turns non-finite. The loop is bounded by the step
+    /// count even where t + dt rounds to t.
+    fn advance_to_guarded(&mut self, t_end: f64, guard: &mut StepGuard) -> Result<(), DriveError> {
         let dt = self.dt;
-        while self.time < t_end - 1e-9 * dt {
+        let max_steps = ((t_end - self.time) / dt).ceil().max(0.0) as u64 + 1;
+        guard.start();
+        for k in 0..max_steps {
+            if self.time >= t_end - 1e-9 * dt {
+                break;
+            }
             let remaining = t_end - self.time;
             if remaining < dt {
                 self.dt = remaining;
@@ -626,6 +715,13 @@ impl Model {
             } else {
                 self.step();
             }
+            if (k + 1) % Self::FINITE_CHECK_EVERY == 0 && !self.state_is_finite() {
+                return Err(DriveError::Diverged { time: self.time });
+            }
+            if guard.after_step(self.time, t_end) && self.time < t_end - 1e-9 * dt {
+                return Err(DriveError::Interrupted { time: self.time, limit: guard.wall_limit });
+            }
         }
+        Ok(())
     }
 }

@@ -1,0 +1,94 @@
+//! What a run costs, known before it runs: the memory a scene's model needs (estimated from the
+//! scene alone, before anything is allocated), the floor below which the stable step is refused,
+//! and the wall time per simulated second, estimated from the element counts, the step and the
+//! measured single-thread cost of each kernel. The FMU refuses a scene above its memory limit
+//! and warns of one above [`COST_WARNING`] at initialisation.
+
+use super::Model;
+use crate::scene::Scene;
+
+/// The smallest internal step a model may have, s: 0.1 ns, 10^10 steps per simulated second.
+/// Every preset steps at 10^-8 s or more; a step below this comes from a parameter out of any
+/// physical range (a penalty or contact stiffness 10^6 times too stiff, a density 10^6 times too
+/// low, a safety factor of 10^-3) and would make a communication step of 1 ms take 10^7 steps.
+pub const MIN_STEP: f64 = 1e-10;
+
+/// Estimated cost (wall seconds per simulated second) above which the FMU warns at
+/// initialisation: 100 s per simulated millisecond.
+pub const COST_WARNING: f64 = 1e5;
+
+/// Measured single-thread cost of one item in one step, s (`cargo bench --bench kernels`, the
+/// three-point bending model at r = 1 mm, on the project's 2-core machine).
+pub mod kernel_cost {
+    /// One hexahedron's internal forces.
+    pub const FE_ELEMENT: f64 = 124e-9;
+    /// One DE bond (elastic; a cohesive bond costs about as much).
+    pub const BOND: f64 = 31e-9;
+    /// One DE/FE link.
+    pub const LINK: f64 = 5e-9;
+    /// The velocity and position update of one FE node.
+    pub const NODE: f64 = 4e-9;
+    /// The velocity, position and rotation update of one DE.
+    pub const DE: f64 = 30e-9;
+}
+
+/// Memory of a model, bytes per item: the state arrays of the solver, the discretisation's
+/// lists, and what the builder holds at once (its grid maps and the mesh moved into the model),
+/// from the sizes of the arrays in [`Model`] and [`crate::mesh::Mesh`]; checked against the
+/// heap's peak by `tests/budget.rs`.
+pub mod item_bytes {
+    /// An FE node: 4 vectors and an inverse mass in the model, position, mass and fixity in the mesh.
+    pub const NODE: f64 = 4.0 * 24.0 + 8.0 + 24.0 + 24.0 + 8.0 + 3.0 + 9.0;
+    /// A hexahedron: 8 node indices and its kind.
+    pub const HEX: f64 = 34.0;
+    /// A DE: 6 vectors, quaternion, rotation matrix, 4 scalars, bond list start.
+    pub const DE: f64 = 6.0 * 24.0 + 32.0 + 72.0 + 32.0 + 4.0 + 24.0;
+    /// A DE bond (kinds 1 and 2, 9 per interior DE): indices, half vector, stiffnesses, two
+    /// bond-list entries, and with fracture its state, history and onset data.
+    pub const BOND: f64 = 8.0 + 24.0 + 16.0 + 8.0 + 64.0;
+    /// A cell of the builder's grid (ply, DE flag, node and DE maps).
+    pub const CELL: f64 = 1.0 + 1.0 + 4.0 + 4.0;
+    /// Factor for vectors grown by pushing (capacity up to twice the length).
+    pub const GROWTH: f64 = 2.0;
+}
+
+/// Counts of a scene's discretisation from its fields alone, upper bounds: (cells, FE nodes, DEs).
+pub fn item_counts(scene: &Scene) -> (f64, f64, f64) {
+    let h = scene.cell_size();
+    let n = |len: f64| (len / h).round();
+    let (nx, nz) = (n(scene.length), n(scene.width));
+    let ny: f64 = scene.plies.iter().map(|p| n(p.thickness)).sum();
+    let mut cells = nx * ny * nz;
+    let mut nodes = (nx + 1.0) * (ny + 1.0) * (nz + 1.0);
+    for s in &scene.supports {
+        let (sx, sy) = (n(s.x[1] - s.x[0]), n(s.height));
+        cells += sx * sy * nz;
+        nodes += (sx + 1.0) * (sy + 1.0) * (nz + 1.0);
+    }
+    let glass: f64 = scene.plies.iter().filter(|p| p.glass).map(|p| nx * nz * n(p.thickness)).sum();
+    let de = if scene.de_zone == crate::scene::DeZone::None { 0.0 } else { glass };
+    (cells, nodes, de)
+}
+
+/// Memory the model of `scene` needs, bytes: an upper estimate before anything is allocated.
+pub fn memory_estimate(scene: &Scene) -> f64 {
+    use item_bytes::*;
+    let (cells, nodes, de) = item_counts(scene);
+    GROWTH * (nodes * NODE + cells * HEX + de * (DE + 9.0 * BOND)) + cells * CELL
+}
+
+impl Model {
+    /// Estimated wall seconds per simulated second on one core: the kernel costs of
+    /// [`kernel_cost`] times the counts, divided by the step.
+    pub fn estimated_cost(&self) -> f64 {
+        use kernel_cost::*;
+        let c = &self.counts;
+        let hexes = (c.glass_fe + c.interlayer_fe + c.support_fe) as f64;
+        let per_step = hexes * FE_ELEMENT
+            + c.bonds as f64 * BOND
+            + c.links as f64 * LINK
+            + c.nodes as f64 * NODE
+            + c.de as f64 * DE;
+        per_step / self.dt
+    }
+}
