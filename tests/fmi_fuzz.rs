@@ -65,7 +65,13 @@ struct Log {
     messages: Mutex<Vec<(i32, String)>>,
 }
 
-unsafe extern "C" fn logger(env: *mut c_void, _name: *const c_char, status: i32, _cat: *const c_char, msg: *const c_char) {
+unsafe extern "C" fn logger(
+    env: *mut c_void,
+    _name: *const c_char,
+    status: i32,
+    _cat: *const c_char,
+    msg: *const c_char,
+) {
     let log = unsafe { &*(env as *const Log) };
     let text = if msg.is_null() { String::new() } else { unsafe { CStr::from_ptr(msg) }.to_string_lossy().into() };
     log.messages.lock().unwrap().push((status, text));
@@ -128,7 +134,20 @@ fn step_size() -> impl Strategy<Value = f64> {
 
 /// Integers that break things.
 fn int() -> impl Strategy<Value = i32> {
-    prop_oneof![Just(0), Just(1), Just(2), Just(3), Just(4), Just(5), Just(7), Just(100), Just(-1), Just(i32::MAX), Just(i32::MIN), any::<i32>()]
+    prop_oneof![
+        Just(0),
+        Just(1),
+        Just(2),
+        Just(3),
+        Just(4),
+        Just(5),
+        Just(7),
+        Just(100),
+        Just(-1),
+        Just(i32::MAX),
+        Just(i32::MIN),
+        any::<i32>()
+    ]
 }
 
 /// Value references: the table's, and unknown ones.
@@ -529,7 +548,12 @@ impl Runner<'_> {
                         self.pool.push(s);
                     }
                     if expect_error {
-                        prop_assert_eq!(st, fmi2Status::fmi2Error, "a corrupt serialized state ({:?}) was accepted", bytes);
+                        prop_assert_eq!(
+                            st,
+                            fmi2Status::fmi2Error,
+                            "a corrupt serialized state ({:?}) was accepted",
+                            bytes
+                        );
                     }
                     st
                 }
@@ -549,7 +573,15 @@ impl Runner<'_> {
                 }
                 Call::Unsupported(k) => match k {
                     0 => fmi2CancelStep(c),
-                    1 => fmi2GetDirectionalDerivative(c, std::ptr::null(), 0, std::ptr::null(), 0, std::ptr::null(), std::ptr::null_mut()),
+                    1 => fmi2GetDirectionalDerivative(
+                        c,
+                        std::ptr::null(),
+                        0,
+                        std::ptr::null(),
+                        0,
+                        std::ptr::null(),
+                        std::ptr::null_mut(),
+                    ),
                     2 => fmi2SetRealInputDerivatives(c, std::ptr::null(), 0, std::ptr::null(), std::ptr::null()),
                     _ => fmi2GetRealOutputDerivatives(c, std::ptr::null(), 0, std::ptr::null(), std::ptr::null_mut()),
                 },
@@ -615,7 +647,14 @@ fn run_sequence(seq: &Sequence) -> Result<(), TestCaseError> {
         )
     };
     let valid = seq.fmu_type == 1 && seq.good_guid && !seq.null_name;
-    prop_assert_eq!(!c.is_null(), valid, "fmi2Instantiate(fmuType = {}, good GUID {}, null name {})", seq.fmu_type, seq.good_guid, seq.null_name);
+    prop_assert_eq!(
+        !c.is_null(),
+        valid,
+        "fmi2Instantiate(fmuType = {}, good GUID {}, null name {})",
+        seq.fmu_type,
+        seq.good_guid,
+        seq.null_name
+    );
     if c.is_null() {
         if seq.with_logger {
             prop_assert!(!log.messages.lock().unwrap().is_empty(), "a refused fmi2Instantiate logged nothing");

@@ -2,8 +2,14 @@
 //! `modelDescription.xml`, `binaries/linux64/LaminatedGlass.so`, `resources/` and
 //! `documentation/index.html`. It checks that the committed modelDescription.xml is the one the
 //! variable table generates and that the library needs nothing beyond libc, libm, libpthread,
-//! libdl and libgcc_s (and the loader). With `--simulate` it then unpacks the archive, loads the
-//! binary from it and runs the default experiment through the FMI API.
+//! libdl and libgcc_s (and the loader), none of them newer than glibc 2.17. With `--simulate` it
+//! then unpacks the archive, loads the binary from it and runs the default experiment through
+//! the FMI API.
+//!
+//! Old hosts: the binary is linked against glibc 2.17 (RHEL/CentOS 7; RHEL 8 has 2.28, Ubuntu
+//! 20.04 2.31) by cargo-zigbuild with zig as the linker, both from PyPI, which fmu-build installs
+//! itself into a venv under target/ on first use. `--native` links with the host's toolchain
+//! instead (the binary then needs the host's glibc).
 //!
 //!   cargo run --release -p fmu-build -- --simulate
 
@@ -31,7 +37,17 @@ struct Args {
     /// Communication step, s.
     #[arg(long, default_value_t = 1e-5)]
     step: f64,
+    /// Link with the host's toolchain instead of cargo-zigbuild against glibc 2.17.
+    #[arg(long)]
+    native: bool,
 }
+
+/// The newest glibc symbol version the linux64 binary may need.
+const GLIBC_FLOOR: (u32, u32) = (2, 17);
+/// The zigbuild target: the host's triple with the glibc version to link against.
+const ZIG_TARGET: &str = "x86_64-unknown-linux-gnu.2.17";
+/// The PyPI packages of the old-host build, pinned to the versions it was checked with.
+const ZIG_PACKAGES: [&str; 2] = ["ziglang==0.17.1", "cargo-zigbuild==0.24.1"];
 
 const ALLOWED: [&str; 7] =
     ["libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "libgcc_s.so.1", "ld-linux-x86-64.so.2", "librt.so.1"];
@@ -64,6 +80,109 @@ fn needed_libraries(data: &[u8]) -> Result<Vec<String>, String> {
         }
     }
     Ok(out)
+}
+
+/// (library, version) of every symbol version the ELF shared object needs (SHT_GNU_VERNEED).
+fn needed_versions(data: &[u8]) -> Result<Vec<(String, String)>, String> {
+    use object::read::elf::{FileHeader, SectionHeader};
+    use object::Endianness;
+    let header = object::elf::FileHeader64::<Endianness>::parse(data).map_err(|e| e.to_string())?;
+    let endian = header.endian().map_err(|e| e.to_string())?;
+    let sections = header.sections(endian, data).map_err(|e| e.to_string())?;
+    let mut out = vec![];
+    let Some((mut needs, link)) = sections.gnu_verneed(endian, data).map_err(|e| e.to_string())? else {
+        return Ok(out);
+    };
+    let strings = sections.section(link).and_then(|s| s.strings(endian, data)).map_err(|e| e.to_string())?;
+    let strings = strings.ok_or("SHT_GNU_VERNEED without a string table")?;
+    while let Some((need, mut aux)) = needs.next().map_err(|e| e.to_string())? {
+        let lib = String::from_utf8_lossy(need.file(endian, strings).map_err(|e| e.to_string())?).to_string();
+        while let Some(a) = aux.next().map_err(|e| e.to_string())? {
+            let v = String::from_utf8_lossy(a.name(endian, strings).map_err(|e| e.to_string())?).to_string();
+            out.push((lib.clone(), v));
+        }
+    }
+    Ok(out)
+}
+
+/// The glibc versions above [`GLIBC_FLOOR`] among `versions`, and the newest one.
+fn glibc_beyond_floor(versions: &[(String, String)]) -> (Vec<String>, Option<(u32, u32)>) {
+    let parse = |v: &str| -> Option<(u32, u32)> {
+        let rest = v.strip_prefix("GLIBC_")?;
+        let mut it = rest.split('.').map(|x| x.parse::<u32>().ok());
+        Some((it.next()??, it.next().flatten().unwrap_or(0)))
+    };
+    let mut newest = None;
+    let mut beyond = vec![];
+    for (lib, v) in versions {
+        if let Some(ver) = parse(v) {
+            newest = newest.max(Some(ver));
+            if ver > GLIBC_FLOOR {
+                beyond.push(format!("{v} ({lib})"));
+            }
+        }
+    }
+    (beyond, newest)
+}
+
+/// A venv under target/ with cargo-zigbuild and ziglang from PyPI; returns its bin directory.
+fn zig_tools() -> Result<PathBuf, String> {
+    let venv = target_dir().join("zigbuild-venv");
+    let bin = venv.join("bin");
+    let stamp = venv.join("installed.txt");
+    let want = ZIG_PACKAGES.join(" ");
+    if std::fs::read_to_string(&stamp).ok().as_deref() == Some(want.as_str()) && bin.join("cargo-zigbuild").exists() {
+        return Ok(bin);
+    }
+    let run = |cmd: &mut Command, what: &str| -> Result<(), String> {
+        let st = cmd.status().map_err(|e| format!("{what}: {e}"))?;
+        if st.success() {
+            Ok(())
+        } else {
+            Err(format!("{what} failed ({st}); `--native` builds without the glibc 2.17 floor"))
+        }
+    };
+    if !bin.join("python").exists() {
+        run(Command::new("python3").args(["-m", "venv"]).arg(&venv), "python3 -m venv")?;
+    }
+    println!("fmu-build: installing {want} into {}", venv.display());
+    run(Command::new(bin.join("pip")).args(["install", "-q"]).args(ZIG_PACKAGES), "pip install")?;
+    std::fs::write(&stamp, want).map_err(|e| e.to_string())?;
+    Ok(bin)
+}
+
+/// Builds the cdylib; returns the path of the .so.
+fn build_library(native: bool) -> Result<PathBuf, String> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    if native {
+        // with fmu-build in the set, features unify as in the build that runs us, so the
+        // dependencies are reused and only the cdylib is linked
+        let status = Command::new(cargo)
+            .args(["build", "--release", "-p", "laminated-glass", "-p", "fmu-build"])
+            .current_dir(root())
+            .status()
+            .map_err(|e| e.to_string())?;
+        if !status.success() {
+            return Err("cargo build of the cdylib failed".into());
+        }
+        return Ok(target_dir().join("release").join("liblaminated_glass.so"));
+    }
+    let bin = zig_tools()?;
+    let path = std::env::join_paths(
+        std::iter::once(bin.clone()).chain(std::env::split_paths(&std::env::var_os("PATH").unwrap_or_default())),
+    )
+    .map_err(|e| e.to_string())?;
+    let status = Command::new(bin.join("cargo-zigbuild"))
+        .args(["zigbuild", "--release", "-p", "laminated-glass", "--target", ZIG_TARGET])
+        .env("PATH", path)
+        .env("CARGO", &cargo)
+        .current_dir(root())
+        .status()
+        .map_err(|e| format!("cargo-zigbuild: {e}"))?;
+    if !status.success() {
+        return Err(format!("cargo zigbuild --target {ZIG_TARGET} failed; `--native` builds without the glibc floor"));
+    }
+    Ok(target_dir().join("x86_64-unknown-linux-gnu").join("release").join("liblaminated_glass.so"))
 }
 
 fn documentation() -> String {
@@ -174,32 +293,59 @@ fn run(args: &Args) -> Result<(), String> {
             md_path.display()
         ));
     }
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    // with fmu-build in the set, features unify as in the build that runs us, so the
-    // dependencies are reused and only the cdylib is linked
-    let status = Command::new(cargo)
-        .args(["build", "--release", "-p", "laminated-glass", "-p", "fmu-build"])
-        .current_dir(root())
-        .status()
-        .map_err(|e| e.to_string())?;
-    if !status.success() {
-        return Err("cargo build of the cdylib failed".into());
-    }
-    let so = target_dir().join("release").join("liblaminated_glass.so");
+    let so = build_library(args.native)?;
     let data = std::fs::read(&so).map_err(|e| format!("{}: {e}", so.display()))?;
     let needed = needed_libraries(&data)?;
     let foreign: Vec<&String> = needed.iter().filter(|n| !ALLOWED.contains(&n.as_str())).collect();
     if !foreign.is_empty() {
         return Err(format!("{} needs {foreign:?} beyond libc, libm, libpthread, libdl and libgcc_s", so.display()));
     }
+    let (beyond, newest) = glibc_beyond_floor(&needed_versions(&data)?);
+    if !args.native && !beyond.is_empty() {
+        return Err(format!("{} needs {beyond:?}, newer than glibc {}.{}", so.display(), GLIBC_FLOOR.0, GLIBC_FLOOR.1));
+    }
+    let newest = newest.map_or("none".to_string(), |(a, b)| format!("GLIBC_{a}.{b}"));
     let out_dir = target_dir().join("fmu");
     std::fs::create_dir_all(&out_dir).map_err(|e| e.to_string())?;
     let out = out_dir.join("LaminatedGlass.fmu");
     package(&so, &xml, &out)?;
     let size = std::fs::metadata(&out).map_err(|e| e.to_string())?.len();
-    println!("wrote {} ({size} bytes; the library needs {needed:?})", out.display());
+    println!("wrote {} ({size} bytes; the library needs {needed:?}, glibc symbols up to {newest})", out.display());
     if args.simulate {
         simulate(&out, args.stop_time, args.step)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn glibc_versions_beyond_the_floor_are_found() {
+        let v = |lib: &str, ver: &str| (lib.to_string(), ver.to_string());
+        let (beyond, newest) = glibc_beyond_floor(&[
+            v("libc.so.6", "GLIBC_2.2.5"),
+            v("libc.so.6", "GLIBC_2.17"),
+            v("libgcc_s.so.1", "GCC_3.0"),
+        ]);
+        assert!(beyond.is_empty());
+        assert_eq!(newest, Some((2, 17)));
+        let (beyond, newest) = glibc_beyond_floor(&[v("libc.so.6", "GLIBC_2.34"), v("libm.so.6", "GLIBC_2.29")]);
+        assert_eq!(beyond, ["GLIBC_2.34 (libc.so.6)", "GLIBC_2.29 (libm.so.6)"]);
+        assert_eq!(newest, Some((2, 34)));
+    }
+
+    /// The packaged binary (`fmu-build --simulate`, run first by tests/run.sh) needs no glibc
+    /// symbol newer than 2.17, read from its SHT_GNU_VERNEED section.
+    #[test]
+    fn the_packaged_binary_loads_on_glibc_2_17() {
+        let so = target_dir().join("fmu/unpacked/binaries/linux64/LaminatedGlass.so");
+        let data = std::fs::read(&so).unwrap_or_else(|e| panic!("{}: {e}: run fmu-build first", so.display()));
+        let versions = needed_versions(&data).unwrap();
+        assert!(versions.iter().any(|(lib, _)| lib == "libc.so.6"), "{versions:?}");
+        let (beyond, newest) = glibc_beyond_floor(&versions);
+        assert!(beyond.is_empty(), "{beyond:?}");
+        assert!(newest.is_some_and(|v| v <= GLIBC_FLOOR), "{newest:?}");
+    }
 }
