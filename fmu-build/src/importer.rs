@@ -144,6 +144,11 @@ impl Fmu {
 
     /// Instantiates a co-simulation slave.
     pub fn instantiate(&self, name: &str, guid: Option<&str>) -> Result<Instance<'_>, Vec<String>> {
+        self.instantiate_as(name, guid, 1)
+    }
+
+    /// Instantiates with the given fmuType (0 ModelExchange, 1 CoSimulation, or any integer).
+    pub fn instantiate_as(&self, name: &str, guid: Option<&str>, fmu_type: c_int) -> Result<Instance<'_>, Vec<String>> {
         let log = Box::new(Log(Mutex::new(vec![])));
         let callbacks = Box::new(Callbacks {
             logger: Some(log_message),
@@ -164,7 +169,7 @@ impl Fmu {
         let n = CString::new(name).unwrap();
         let g = CString::new(guid.unwrap_or(&self.guid)).unwrap();
         let res = CString::new(format!("file://{}", self.resources.display())).unwrap();
-        let c = unsafe { f(n.as_ptr(), 1, g.as_ptr(), res.as_ptr(), &*callbacks, 0, 0) };
+        let c = unsafe { f(n.as_ptr(), fmu_type, g.as_ptr(), res.as_ptr(), &*callbacks, 0, 0) };
         if c.is_null() {
             return Err(log.0.lock().unwrap().iter().map(|m| m.2.clone()).collect());
         }
@@ -188,6 +193,20 @@ impl Instance<'_> {
     /// Log messages so far.
     pub fn messages(&self) -> Vec<String> {
         self.log.0.lock().unwrap().iter().map(|m| m.2.clone()).collect()
+    }
+
+    /// Log entries so far: (status, category, message).
+    pub fn log_entries(&self) -> Vec<(c_int, String, String)> {
+        self.log.0.lock().unwrap().clone()
+    }
+
+    /// fmi2SetDebugLogging.
+    pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> Status {
+        let f: unsafe extern "C" fn(*mut c_void, c_int, usize, *const *const c_char) -> c_int =
+            self.fmu.sym("fmi2SetDebugLogging");
+        let owned: Vec<CString> = categories.iter().map(|c| CString::new(*c).unwrap()).collect();
+        let ptrs: Vec<*const c_char> = owned.iter().map(|c| c.as_ptr()).collect();
+        unsafe { f(self.c, on as c_int, ptrs.len(), ptrs.as_ptr()) }
     }
 
     pub fn setup(&self, start: f64, stop: Option<f64>) -> Status {

@@ -421,10 +421,10 @@ impl Instance {
 
     fn refresh_outputs(&mut self) {
         let Some(m) = self.run.model.as_mut() else { return };
-        let (kinetic, _) = m.kinetic_energy_half_step();
         // (re-evaluating the forces at the state the next step starts from changes nothing: bond
         // state changes and the cohesive work depend on the configuration only)
         let potential = m.compute_forces::<true>();
+        let kinetic = m.kinetic_energy_synchronized();
         let elastic = potential.total();
         let fracture = m.fracture.as_ref();
         let fracture_energy = fracture.map_or(0.0, |fr| fr.dissipated(potential.cohesive));

@@ -564,6 +564,34 @@ impl Model {
         (0.5 * (k + rot), 0.5 * rot)
     }
 
+    /// Kinetic energy at the current time t_n, J, in the form the central-difference scheme
+    /// conserves: K_n = 1/2 sum m v_{n-1/2} . v_{n+1/2}, with v_{n+1/2} = v_{n-1/2} + k_n M^-1 f_n
+    /// the next kick (k_n = (dt_{n-1} + dt)/2). With K_n + E(x_n) - W the scheme's invariant is
+    /// exact for linear forces at any stable step (for x'' = -w^2 x, v_{n-1/2} v_{n+1/2} + w^2
+    /// x_n^2 is constant), where the mean of the half-step kinetic energies is off by a fraction
+    /// (w dt)^2 / 8 of the energy in the mode w: a few per cent when a jump or a contact puts
+    /// energy into the stiffest modes. The forces must be those at the current configuration
+    /// (after [`Model::compute_forces`]).
+    pub fn kinetic_energy_synchronized(&self) -> f64 {
+        let kick = 0.5 * (self.prev_dt + self.dt);
+        let mut k = 0.0;
+        for n in 0..self.node_v.len() {
+            let v = self.node_v[n];
+            k += self.node_mass[n] * v.dot(&(v + self.node_f[n].component_mul(&self.node_inv_mass[n]) * kick));
+        }
+        for d in 0..self.de_v.len() {
+            let (v, w) = (self.de_v[d], self.de_omega[d]);
+            k += self.de_mass[d] * v.dot(&(v + self.de_f[d] * (self.de_inv_mass[d] * kick)));
+            k += self.de_inertia[d] * w.dot(&(w + self.de_m[d] * (self.de_inv_inertia[d] * kick)));
+        }
+        if let Some(imp) = self.impactor.as_ref().filter(|_| self.drive != Drive::Motion) {
+            let extra = if self.drive == Drive::Free { self.inputs.force } else { 0.0 };
+            let v = imp.velocity;
+            k += imp.mass * v * (v + kick * (imp.force + extra) / imp.mass);
+        }
+        0.5 * k
+    }
+
     /// Total linear momentum, N s.
     pub fn linear_momentum(&self) -> Vec3 {
         let mut p = Vec3::zeros();
@@ -696,32 +724,40 @@ impl Model {
     /// position once: 1/256 of a step's cost at most).
     const FINITE_CHECK_EVERY: u64 = 256;
 
-    /// Advances to `t_end` under `guard`; stops early, at the end of a step, when the guard's
-    /// wall-clock limit is reached or the state turns non-finite. The loop is bounded by the step
-    /// count even where t + dt rounds to t.
+    /// Advances to `t_end` under `guard` in n = ceil((t_end - t) / dt) equal steps of
+    /// (t_end - t) / n <= dt: a run in equal communication steps is a uniform central-difference
+    /// run, whose energy invariant K + E - W holds at every communication point (a shortened last
+    /// step would perturb it by a fraction (w dt)^2 of the energy in the stiffest excited modes
+    /// at every communication point). Stops early, at the end of a step, when the guard's
+    /// wall-clock limit is reached or the state turns non-finite.
     fn advance_to_guarded(&mut self, t_end: f64, guard: &mut StepGuard) -> Result<(), DriveError> {
-        let dt = self.dt;
-        let max_steps = ((t_end - self.time) / dt).ceil().max(0.0) as u64 + 1;
+        let stable = self.dt;
+        let span = t_end - self.time;
+        if !(span > 1e-9 * stable) {
+            return Ok(());
+        }
+        let n = self.steps_for(span) as u64;
+        self.dt = span / n as f64;
         guard.start();
-        for k in 0..max_steps {
-            if self.time >= t_end - 1e-9 * dt {
+        let t0 = self.time;
+        let mut result = Ok(());
+        for k in 0..n {
+            self.step();
+            // the time as a multiple of the step, not a running sum
+            self.time = t0 + (k + 1) as f64 * self.dt;
+            if (k + 1) % Self::FINITE_CHECK_EVERY == 0 && !self.state_is_finite() {
+                result = Err(DriveError::Diverged { time: self.time });
                 break;
             }
-            let remaining = t_end - self.time;
-            if remaining < dt {
-                self.dt = remaining;
-                self.step();
-                self.dt = dt;
-            } else {
-                self.step();
-            }
-            if (k + 1) % Self::FINITE_CHECK_EVERY == 0 && !self.state_is_finite() {
-                return Err(DriveError::Diverged { time: self.time });
-            }
-            if guard.after_step(self.time, t_end) && self.time < t_end - 1e-9 * dt {
-                return Err(DriveError::Interrupted { time: self.time, limit: guard.wall_limit });
+            if guard.after_step(self.time, t_end) && k + 1 < n {
+                result = Err(DriveError::Interrupted { time: self.time, limit: guard.wall_limit });
+                break;
             }
         }
-        Ok(())
+        if result.is_ok() {
+            self.time = t_end;
+        }
+        self.dt = stable;
+        result
     }
 }

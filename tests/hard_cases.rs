@@ -1,0 +1,245 @@
+//! Named hard cases (issue 10), each with its expected behaviour: finite outputs and a bounded
+//! energy balance, or a clean refusal (a validation error naming the field) / a divergence
+//! reported as such. Run with `--nocapture` for the table the README shows.
+//!
+//! The energy balance E_kin + E_pot - W_ext + D_damping + D_fracture is evaluated every 20 steps;
+//! its drift is measured against the run's energy scale (the largest of the initial energy, the
+//! external work and the energy the glass took up). The central-difference scheme's energy error
+//! is a bounded oscillation of order (omega dt)^2 at the step's fraction of the stability limit
+//! (0.5 to 0.7, `tests/stability.rs`): the elastic runs of `stability.rs` stay within 0.5%, the
+//! fracture runs of `fracture.rs` within 2% (bond breaking releases energy within a step). The
+//! bounds here are those two, stated per case; a case that breaks them is unstable.
+
+mod common;
+
+use laminated_glass::scene::{DeZone, Impactor, ImpactorShape, Scene, SceneError};
+use laminated_glass::solver::{Drive, DriveError, Inputs, Model};
+
+const MM: f64 = 1e-3;
+const US: f64 = 1e-6;
+
+/// What a run did.
+#[derive(Debug)]
+struct Outcome {
+    /// Largest |balance - initial| / energy scale.
+    drift: f64,
+    /// Energy scale, J.
+    scale: f64,
+    steps: u64,
+    dt: f64,
+    /// Peak |contact force|, N, and peak |deflection|, m.
+    peak_force: f64,
+    peak_deflection: f64,
+    broken_bonds: usize,
+}
+
+/// Runs `model` for `duration`, the balance every 20 steps and the peaks after every step;
+/// an error if the state turned non-finite (checked every 100 steps and at the end).
+fn run(mut m: Model, duration: f64) -> Result<Outcome, String> {
+    let mut initial = None;
+    let (mut drift, mut scale): (f64, f64) = (0.0, 0.0);
+    let (mut peak_force, mut peak_deflection): (f64, f64) = (0.0, 0.0);
+    let mut k = 0u64;
+    while m.time < duration - 0.5 * m.dt {
+        if k % 20 == 0 {
+            m.step_with_energy();
+            let e = &m.energy;
+            let b = e.balance();
+            let b0 = *initial.get_or_insert(b);
+            scale = scale.max(b0.abs()).max(e.external_work.abs()).max(e.kinetic + e.potential.total());
+            drift = drift.max((b - b0).abs());
+        } else {
+            m.step();
+        }
+        peak_force = peak_force.max(m.contact_force().abs());
+        peak_deflection = peak_deflection.max(m.deflection().abs());
+        k += 1;
+        if k % 100 == 0 && !m.state_is_finite() {
+            return Err(format!("non-finite state at {:e} s", m.time));
+        }
+    }
+    if !m.state_is_finite() {
+        return Err(format!("non-finite state at {:e} s", m.time));
+    }
+    Ok(Outcome {
+        drift: drift / scale.max(1e-300),
+        scale,
+        steps: m.steps,
+        dt: m.dt,
+        peak_force,
+        peak_deflection,
+        broken_bonds: m.fracture.as_ref().map_or(0, |f| f.broken_bonds()),
+    })
+}
+
+fn row(case: &str, o: &Outcome, bound: f64) {
+    println!(
+        "| {case} | {:.2e} s | {} | {:.3e} | {:.3e} | {} | {:.2e} of {:.3e} J | < {:.1}% |",
+        o.dt,
+        o.steps,
+        o.peak_force,
+        o.peak_deflection,
+        o.broken_bonds,
+        o.drift,
+        o.scale,
+        100.0 * bound
+    );
+}
+
+/// Builds and runs `scene` (its own free impactor); asserts finite outputs and a drift below `bound`.
+fn stable(case: &str, scene: &Scene, duration: f64, bound: f64) -> Outcome {
+    let m = Model::new(scene).unwrap_or_else(|e| panic!("{case}: {e}"));
+    let o = run(m, duration).unwrap_or_else(|e| panic!("{case}: {e}"));
+    row(case, &o, bound);
+    assert!(o.drift < bound, "{case}: energy balance drifted by {:.3e} of {:.3e} J", o.drift, o.scale);
+    o
+}
+
+fn three_point_bending(r: f64) -> Scene {
+    let mut s = Scene::three_point_bending();
+    s.de_radius = r;
+    s
+}
+
+fn headform() -> Impactor {
+    Impactor {
+        shape: ImpactorShape::Sphere { radius: 82.5 * MM },
+        center_x: 0.0,
+        center_z: None,
+        gap: 0.0,
+        mass: 4.5,
+        initial_velocity: -11.1,
+    }
+}
+
+#[test]
+fn stiff_and_soft_penalties_from_1e_3_to_1e3_per_mm() {
+    // gamma over six decades: the step follows Eq. (24) (shorter as gamma^-1/2 above the
+    // step-neutral value) and the run stays stable; 30 us takes the impact's first contact
+    for gamma in [1e-3, 1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3] {
+        let mut s = three_point_bending(1.0 * MM);
+        s.penalty_scale = gamma;
+        stable(&format!("penalty_scale {gamma:e} /mm"), &s, 30.0 * US, 5e-3);
+    }
+}
+
+#[test]
+fn near_incompressible_pvb() {
+    // nu = 0.48 (the paper's), 0.499, 0.4999: the dilatational wave speed grows as
+    // (1 - 2 nu)^-1/2 (29x from 0.48 to 0.4999), the hexahedra's Eq. (25) term takes over from
+    // the links' and sets a step 3.3x shorter at 0.4999
+    let mut dts = vec![];
+    for nu in [0.48, 0.499, 0.4999] {
+        let mut s = Scene::laminated_beam();
+        s.de_radius = 1.0 * MM;
+        s.plies[1].material.poissons_ratio = nu;
+        let o = stable(&format!("laminated, PVB nu = {nu}"), &s, 60.0 * US, 2e-2);
+        dts.push(o.dt);
+    }
+    assert!(dts[2] < dts[0], "the step shortens with nu: {dts:?}");
+}
+
+#[test]
+fn a_headform_at_11_m_s_on_every_preset() {
+    // 4.5 kg, R = 82.5 mm, 11.1 m/s (277 J) on beams made for 0.125-1 kg at 1-3 m/s: the glass
+    // takes up far more than it can carry; elastic presets deform hugely, the fracture presets
+    // break. 200 us: the headform travels 2.2 mm. Finite throughout, balance within the
+    // fracture bound.
+    for name in Scene::PRESETS {
+        let mut s = Scene::preset(name).unwrap();
+        s.de_radius = 1.0 * MM;
+        let mut imp = headform();
+        imp.center_x = 0.5 * s.length;
+        if s.clamp_left_end {
+            imp.center_x = s.length - 2.0 * MM;
+        }
+        s.impactor = Some(imp);
+        s.force_patch = None;
+        s.input_mode = laminated_glass::scene::InputMode::Free;
+        stable(&format!("headform 4.5 kg 11.1 m/s on {name}"), &s, 200.0 * US, 2e-2);
+    }
+}
+
+#[test]
+fn thin_plies_and_the_coarsest_mesh() {
+    // a ply one cell thick (the DE zone one sphere through the thickness)
+    let mut s = three_point_bending(1.0 * MM);
+    s.plies[0].thickness = 2.0 * MM;
+    s.de_zone = DeZone::Box { min: [70.0 * MM, 0.0, 0.0], max: [130.0 * MM, 2.0 * MM, 10.0 * MM] };
+    s.probe[1] = 0.0;
+    s.stress_probe = [0.101, 0.0, 0.005];
+    s.supports.iter_mut().for_each(|sup| sup.height = 2.0 * MM);
+    stable("3PB with one 2 mm ply (one cell)", &s, 100.0 * US, 5e-3);
+    // the coarsest mesh the default scene accepts: 2r = 2 mm divides 200, 20, 10 and 4 mm
+    let s = three_point_bending(1.0 * MM);
+    stable("3PB at its coarsest mesh r = 1 mm", &s, 100.0 * US, 5e-3);
+    // the next coarser is refused with the field that does not fit
+    let err = Model::new(&three_point_bending(2.0 * MM)).unwrap_err();
+    assert!(matches!(&err, SceneError::Invalid { field, .. } if field == "width"), "{err}");
+}
+
+#[test]
+fn a_long_run_of_the_elastic_beam() {
+    // 50 ms of a small elastic beam (24 x 4 x 4 mm, r = 1 mm, combined DE/FE, supports, a 10 g
+    // block at 1 m/s): 4.6e5 steps through impact, rebound and free vibration
+    let mut s = Scene::three_point_bending();
+    s.de_radius = 1.0 * MM;
+    s.length = 24.0 * MM;
+    s.width = 4.0 * MM;
+    s.plies[0].thickness = 4.0 * MM;
+    s.de_zone = DeZone::Box { min: [8.0 * MM, 0.0, 0.0], max: [16.0 * MM, 4.0 * MM, 4.0 * MM] };
+    for (sup, x) in s.supports.iter_mut().zip([[0.0, 2.0 * MM], [22.0 * MM, 24.0 * MM]]) {
+        sup.x = x;
+        sup.height = 2.0 * MM;
+    }
+    let imp = s.impactor.as_mut().unwrap();
+    imp.center_x = 12.0 * MM;
+    imp.mass = 0.01;
+    imp.shape = ImpactorShape::Block { size: [2.0 * MM, 2.0 * MM, 4.0 * MM] };
+    s.probe = [12.0 * MM, 0.0, 2.0 * MM];
+    s.stress_probe = [12.5 * MM, 0.5 * MM, 2.0 * MM];
+    stable("small elastic beam, 50 ms", &s, 50e-3, 5e-3);
+}
+
+#[test]
+fn fragments_in_free_flight() {
+    // a glass of 1 kPa strength (the bottom of its range) under a 1 kg block at 3 m/s shatters at
+    // once: fragments fly apart, touch again through the fragment contact; finite, balance within
+    // the fracture bound, most bonds broken
+    let mut s = Scene::three_point_bending_fracture();
+    s.de_radius = 1.0 * MM;
+    s.fracture.tensile_strength = laminated_glass::scene::ranges::TENSILE_STRENGTH.0;
+    s.fracture.fracture_energy = laminated_glass::scene::ranges::FRACTURE_ENERGY.0;
+    let o = stable("fragments: sigma_t = 1 kPa, G_f = 1e-3 N/m", &s, 100.0 * US, 2e-2);
+    assert!(o.broken_bonds > 1000, "{} bonds broken", o.broken_bonds);
+}
+
+#[test]
+fn forces_of_1e7_newton() {
+    // 10^7 N over the impactor's footprint (4 x 10 mm: 250 GPa, 2.5x the glass's modulus) tears
+    // the beam apart within microseconds: finite while the elements hold, and a divergence
+    // reported as such if they do not, never a finite-looking state from a non-finite one
+    let mut s = three_point_bending(1.0 * MM);
+    s.impactor.as_mut().unwrap().initial_velocity = 0.0;
+    let mut m = Model::new(&s).unwrap();
+    m.set_drive(Drive::Force).unwrap();
+    let inputs = Inputs { force: -1e7, ..Default::default() };
+    let mut outcome = "finite to 100 us".to_string();
+    for k in 0..1000 {
+        match m.advance(0.1 * US, &inputs) {
+            Ok(()) => assert!(m.state_is_finite() && m.deflection().is_finite()),
+            Err(DriveError::Diverged { time }) => {
+                assert!(!m.state_is_finite(), "diverged at {time:e} s with a finite state");
+                outcome = format!("diverged at {time:.3e} s (step {k}): reported, fmi2Discard through the FMU");
+                break;
+            }
+            Err(e) => panic!("{e}"),
+        }
+    }
+    println!(
+        "| force 1e7 N (force mode) | {:.2e} s | {} | - | {:.3e} | - | {outcome} | - |",
+        m.dt,
+        m.steps,
+        m.deflection()
+    );
+}
