@@ -260,10 +260,12 @@ fn simulate(fmu_path: &Path, stop: f64, h: f64) -> Result<(), String> {
         peak_f = peak_f.max(f);
         writeln!(csv, "{:.9e},{f:.9e},{d:.9e}", t + h).map_err(|e| e.to_string())?;
     }
+    let wall = wall.elapsed().as_secs_f64();
+    let estimated = inst.get_real("estimated_cost");
     check(inst.terminate(), "fmi2Terminate")?;
     println!(
-        "default scene through the FMU: {n} steps of {h:e} s to {stop:e} s in {:.1} s wall; peak deflection {:.4e} m, peak contact force {:.1} N; wrote {}",
-        wall.elapsed().as_secs_f64(),
+        "default scene through the FMU: {n} steps of {h:e} s to {stop:e} s in {wall:.1} s wall ({:.3e} wall s per simulated s; estimated_cost {estimated:.3e}); peak deflection {:.4e} m, peak contact force {:.1} N; wrote {}",
+        wall / stop,
         peak_d,
         peak_f,
         csv_path.display()

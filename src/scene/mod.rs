@@ -488,7 +488,7 @@ impl Scene {
     }
 
     /// Glass cells whose centre lies in the box: of ply `ply`, or of every glass ply.
-    fn cells_in_box(&self, b: &ZoneBox, ply: Option<usize>) -> usize {
+    pub(crate) fn cells_in_box(&self, b: &ZoneBox, ply: Option<usize>) -> usize {
         let h = self.cell_size();
         let tol = 1e-9 * h;
         let ext = [self.length, self.thickness(), self.width];

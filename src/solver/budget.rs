@@ -44,8 +44,11 @@ pub mod item_bytes {
     /// A DE: 6 vectors, quaternion, rotation matrix, 4 scalars, bond list start.
     pub const DE: f64 = 6.0 * 24.0 + 32.0 + 72.0 + 32.0 + 4.0 + 24.0;
     /// A DE bond (kinds 1 and 2, 9 per interior DE): indices, half vector, stiffnesses, two
-    /// bond-list entries, and with fracture its state, history and onset data.
-    pub const BOND: f64 = 8.0 + 24.0 + 16.0 + 8.0 + 64.0;
+    /// bond-list entries.
+    pub const BOND: f64 = 8.0 + 24.0 + 16.0 + 8.0;
+    /// What fracture adds per bond: state, history, onset data, contact rest length and the
+    /// reserved lists (measured: 140 B per bond between the elastic and the fracture preset).
+    pub const FRACTURE_BOND: f64 = 140.0;
     /// A cell of the builder's grid (ply, DE flag, node and DE maps).
     pub const CELL: f64 = 1.0 + 1.0 + 4.0 + 4.0;
     /// Factor for vectors grown by pushing (capacity up to twice the length).
@@ -65,16 +68,19 @@ pub fn item_counts(scene: &Scene) -> (f64, f64, f64) {
         cells += sx * sy * nz;
         nodes += (sx + 1.0) * (sy + 1.0) * (nz + 1.0);
     }
+    // DE cells: those of each box (overlapping boxes counted twice: an upper bound), at most
+    // the glass
     let glass: f64 = scene.plies.iter().filter(|p| p.glass).map(|p| nx * nz * n(p.thickness)).sum();
-    let de = if scene.de_zone == crate::scene::DeZone::None { 0.0 } else { glass };
-    (cells, nodes, de)
+    let de: f64 = scene.de_boxes().iter().map(|b| scene.cells_in_box(b, None) as f64).sum();
+    (cells, nodes, de.min(glass))
 }
 
 /// Memory the model of `scene` needs, bytes: an upper estimate before anything is allocated.
 pub fn memory_estimate(scene: &Scene) -> f64 {
     use item_bytes::*;
     let (cells, nodes, de) = item_counts(scene);
-    GROWTH * (nodes * NODE + cells * HEX + de * (DE + 9.0 * BOND)) + cells * CELL
+    let bond = BOND + if scene.fracture.enabled { FRACTURE_BOND } else { 0.0 };
+    GROWTH * (nodes * NODE + cells * HEX + de * (DE + 9.0 * bond)) + cells * CELL
 }
 
 impl Model {
