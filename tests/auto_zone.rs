@@ -114,15 +114,21 @@ fn auto_zone_reproduces_whole_glass_de_and_costs_less() {
     // contact rings at a period of a few us, sampled here every 1 us, and the ringing's phase
     // differs between discretisations (FE only differs from whole-glass DE by ~2% too). Onset 5%:
     // refining r = 1 -> 0.5 mm moves it by 5% (93.6 -> 89.1 us, tests/fracture.rs), the model's
-    // own resolution of that time. Place 6.5 mm: the crack's place moves by that much under the
-    // same refinement (95 -> 101.5 mm); the beam is symmetric about 100 mm, and the first bond
-    // may go on either side of the impactor's 4 mm footprint.
+    // own resolution of that time. Place: the beam is symmetric about x = 100 mm, so the place is
+    // the first bond's distance from that plane (a bond at 96 or 104 mm is the same result);
+    // refining r = 1 -> 0.5 mm moves it by 3 mm (4 -> 1 mm, tests/fracture.rs) and a place is
+    // quantized in cells of 2 mm here: two cells, 4 mm, for each run and between them.
     assert!(d_auto < 0.01, "deflection RMS {d_auto}");
     assert!((peak(&auto, defl) / peak(&whole, defl) - 1.0).abs() < 0.01);
     assert!(f_auto < 0.05, "contact force RMS {f_auto}");
     assert!((peak(&auto, force) / peak(&whole, force) - 1.0).abs() < 0.02);
     assert!((auto.onset / whole.onset - 1.0).abs() < 0.05, "onset {} vs {}", auto.onset, whole.onset);
-    assert!((auto.onset_x - whole.onset_x).abs() <= 6.5e-3, "onset x {} vs {}", auto.onset_x, whole.onset_x);
+    let from_plane = |x: f64| (x - 0.1).abs();
+    let (da, dw) = (from_plane(auto.onset_x), from_plane(whole.onset_x));
+    println!("onset distance from the symmetry plane: whole {:.1} mm, auto {:.1} mm", dw * 1e3, da * 1e3);
+    let two_cells = 4e-3 * (1.0 + 1e-9);
+    assert!(da <= two_cells && dw <= two_cells, "onset {da} / {dw} m from the plane");
+    assert!((da - dw).abs() <= two_cells, "onset {da} vs {dw} m from the plane");
     // the auto rule: every bond that left the connective state in the whole-glass run (the crack
     // is through the beam by 134 us) lies inside the auto zone
     let zone = {

@@ -7,8 +7,21 @@
 //! penalty scale's unit are not fully specified, README), and the onset falls on one of the
 //! stress peaks of the beam's flexural response, so a small change of the peak stress moves the
 //! onset by a whole peak period (about 40-70 us here: the bottom stress peaks at 86% of sigma_t
-//! at 20 us, then rises again at 90 us). We therefore assert the order and place of the events
-//! and times within a factor 2 of the paper's, and print our times for the README.
+//! at 20 us, then rises again at 90 us). Against the paper we therefore assert the order and
+//! place of the events and times within a factor 2 of its figures.
+//!
+//! Our own results are pinned as committed regression values (`Pinned`): onset time, the onset
+//! bond's distance from the symmetry plane x = 100 mm (the beam, supports and impactor are
+//! symmetric, and a first bond at 96 or 104 mm is the same result), the time the crack runs
+//! through the ply and the main crack's distance from the plane. Each tolerance is the larger of
+//! 1.5 times the shift measured when the step is cut (time_step_safety 0.5 -> 0.4, and 0.3 at
+//! r = 1 mm: `cargo run --release --example fracture -- --scene ... --radius R --safety S`) and
+//! the quantum of the figure (0.5 us, about 6 steps, for a time; one cell 2r for a place).
+//! Measured shifts: 3PB r = 0.5 mm onset 0, place 0, through 1.7 us, main crack 1 mm; r = 1 mm
+//! onset 0.1 us, place 0, through 4.3 us, main crack 2 mm; laminated upper ply onset 0, place
+//! 0, through 0.7 us, main crack 0; lower ply (loaded through the PVB after the upper ply broke,
+//! a broad stress field) onset 2.1 us, place 12 mm, through 2.2 us, main crack 4 mm. Refining r
+//! (1 -> 0.5 mm) moves the onset by 5% and its place by 3 mm: test c holds the two meshes to that.
 
 use laminated_glass::de::BondState;
 use laminated_glass::scene::Scene;
@@ -91,6 +104,31 @@ fn three_point_bending(r: f64) -> &'static Run {
     })
 }
 
+/// A ply's crack history pinned to committed values of this code (module doc): (value,
+/// tolerance) in s and m.
+struct Pinned {
+    onset: (f64, f64),
+    onset_from_plane: (f64, f64),
+    through: (f64, f64),
+    main_from_plane: (f64, f64),
+}
+
+fn check_pinned(what: &str, p: &PlyCracks, pin: &Pinned) {
+    let plane = 100.0 * MM;
+    let got = [
+        ("onset time (s)", p.onset_time.unwrap(), pin.onset),
+        ("onset distance from x = 100 mm (m)", (p.onset_position.unwrap()[0] - plane).abs(), pin.onset_from_plane),
+        ("through time (s)", p.through_time.unwrap(), pin.through),
+        ("main crack distance from x = 100 mm (m)", (p.main_crack_x.unwrap() - plane).abs(), pin.main_from_plane),
+    ];
+    for (name, value, (pinned, tol)) in got {
+        assert!(
+            (value - pinned).abs() <= tol * (1.0 + 1e-9),
+            "{what}: {name} = {value:.4e}, pinned {pinned:.4e} +- {tol:.1e}"
+        );
+    }
+}
+
 /// Checks that a ply's damage starts at its bottom face near mid-span and runs through it at
 /// the middle, within the time bands of the module doc.
 fn check_bending_crack(p: &PlyCracks, bottom: f64, paper_onset: f64, paper_through: f64, cell: f64) {
@@ -126,6 +164,16 @@ fn b_three_point_bending_one_main_crack_from_the_bottom() {
     let run = three_point_bending(0.5 * MM);
     assert_eq!(run.plies.len(), 1);
     check_bending_crack(&run.plies[0], 0.0, 57.0 * US, 120.0 * US, 1.0 * MM);
+    check_pinned(
+        "3PB r = 0.5 mm",
+        &run.plies[0],
+        &Pinned {
+            onset: (89.11 * US, 0.5 * US),
+            onset_from_plane: (1.0 * MM, 1.0 * MM),
+            through: (133.55 * US, 3.0 * US),
+            main_from_plane: (1.5 * MM, 2.0 * MM),
+        },
+    );
     // one main crack: most broken bonds lie within 5 mm of it (the rest is the cohesive /
     // microcrack zone around it, as in Fig. 19)
     assert!(run.near_main[0] >= 0.5, "only {:.0}% of the broken bonds near the main crack", 100.0 * run.near_main[0]);
@@ -137,6 +185,16 @@ fn c_mesh_size_onset_and_crack_position_close() {
     let coarse = three_point_bending(1.0 * MM);
     let (f, c) = (&fine.plies[0], &coarse.plies[0]);
     check_bending_crack(c, 0.0, 57.0 * US, 120.0 * US, 2.0 * MM);
+    check_pinned(
+        "3PB r = 1 mm",
+        c,
+        &Pinned {
+            onset: (93.57 * US, 0.5 * US),
+            onset_from_plane: (4.0 * MM, 2.0 * MM),
+            through: (134.07 * US, 7.0 * US),
+            main_from_plane: (5.0 * MM, 4.0 * MM),
+        },
+    );
     let (tf, tc) = (f.onset_time.unwrap(), c.onset_time.unwrap());
     // the onset is a stress peak reaching sigma_t: the peak's time is a property of the beam's
     // flexural response, which both meshes resolve (deflections agree to 2%, README), so the
@@ -177,6 +235,26 @@ fn d_laminated_upper_ply_first_then_lower_two_main_cracks() {
     let upper = run.plies.iter().find(|p| p.ply == 2).unwrap();
     check_bending_crack(upper, 14.0 * MM, 50.0 * US, 80.0 * US, 1.0 * MM);
     check_bending_crack(lower, 0.0, 205.0 * US, 225.0 * US, 1.0 * MM);
+    check_pinned(
+        "laminated, upper ply",
+        upper,
+        &Pinned {
+            onset: (58.36 * US, 0.5 * US),
+            onset_from_plane: (0.0, 1.0 * MM),
+            through: (96.40 * US, 1.5 * US),
+            main_from_plane: (0.5 * MM, 1.0 * MM),
+        },
+    );
+    check_pinned(
+        "laminated, lower ply",
+        lower,
+        &Pinned {
+            onset: (280.25 * US, 3.5 * US),
+            onset_from_plane: (4.0 * MM, 18.0 * MM),
+            through: (308.50 * US, 3.5 * US),
+            main_from_plane: (4.5 * MM, 6.0 * MM),
+        },
+    );
     // the upper ply cracks through before the lower one starts: the PVB carries the load in
     // between ("after the PVB compressed fully")
     assert!(upper.through_time.unwrap() < lower.onset_time.unwrap());
