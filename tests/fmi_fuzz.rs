@@ -376,6 +376,7 @@ impl Runner<'_> {
 
     /// Runs one call; checks the status and that an error was logged.
     fn run(&mut self, call: &Call) -> Result<(), TestCaseError> {
+        CALLS.fetch_add(1, Ordering::Relaxed);
         let before = self.messages();
         let c = self.c;
         let mut expect_error = false;
@@ -693,6 +694,9 @@ fn run_sequence(seq: &Sequence) -> Result<(), TestCaseError> {
     result
 }
 
+/// Calls made, over all sequences.
+static CALLS: AtomicU64 = AtomicU64::new(0);
+
 fn sequences() -> u32 {
     std::env::var("FUZZ_SEQUENCES").ok().and_then(|v| v.parse().ok()).unwrap_or(10_000)
 }
@@ -728,7 +732,13 @@ fn random_call_sequences_never_crash_hang_or_lie() {
         r
     });
     let (wall, seq) = slowest.into_inner().unwrap();
-    eprintln!("{} sequences; the slowest took {wall:.3} s: {:.2000}", sequences(), seq);
+    eprintln!(
+        "{} sequences, {} calls in {:.1} s; the slowest sequence took {wall:.3} s: {:.2000}",
+        sequences(),
+        CALLS.load(Ordering::Relaxed),
+        epoch.elapsed().as_secs_f64(),
+        seq
+    );
     if let Err(e) = result {
         panic!("{e}");
     }

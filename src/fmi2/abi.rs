@@ -605,13 +605,18 @@ mod tests {
     fn a_panic_inside_becomes_fmi2_fatal_and_the_instance_fatal() {
         let logger = Logger::new(None, std::ptr::null_mut(), "p");
         let c = Box::into_raw(Box::new(Instance::new(logger, None))) as fmi2Component;
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(unsafe { fmi2GetFMUstate(c, &mut state) }, fmi2Status::fmi2OK);
         let status = with_instance(c, "test", ANY, |_| panic!("boom"));
         assert_eq!(status, fmi2Status::fmi2Fatal);
         let inst = unsafe { Box::from_raw(c as *mut Instance) };
         assert_eq!(inst.run.state, FATAL);
-        // and a fatal instance refuses everything but freeing
+        // a fatal instance refuses everything but freeing its states and itself
         let c = Box::into_raw(inst) as fmi2Component;
         assert_eq!(with_instance(c, "test", ANY, |_| Ok(fmi2Status::fmi2OK)), fmi2Status::fmi2Error);
+        assert_eq!(unsafe { fmi2SetFMUstate(c, state) }, fmi2Status::fmi2Error);
+        assert_eq!(unsafe { fmi2FreeFMUstate(c, &mut state) }, fmi2Status::fmi2OK);
+        assert!(state.is_null());
         unsafe { fmi2FreeInstance(c) };
     }
 
