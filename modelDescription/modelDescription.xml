@@ -53,7 +53,7 @@
       <Boolean/>
     </ScalarVariable>
     <!-- 9 -->
-    <ScalarVariable name="crack_time" valueReference="5" causality="output" variability="continuous" initial="calculated" description="time at which crack first became true; -1 before that">
+    <ScalarVariable name="crack_time" valueReference="5" causality="output" variability="continuous" initial="calculated" description="time at which crack first became true, in FMI time (startTime must be &gt;= 0); -1 before that">
       <Real unit="s"/>
     </ScalarVariable>
     <!-- 10 -->

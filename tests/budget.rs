@@ -7,9 +7,10 @@
 //! above 4x it would refuse scenes that fit (the estimate's growth factor 2 for vectors grown
 //! by pushing is the main margin).
 //!
-//! The cost estimate (`Model::estimated_cost`, the `estimated_cost` output) is a product of
-//! counts and kernel costs; here it is checked only to scale with what it counts (twice the DE
-//! zone, more cost), not against wall time: speed is measured by benchmarks, not tests.
+//! The cost estimate (`Model::estimated_cost`, the `estimated_cost` output) is a sum of counts
+//! times kernel costs over the step; here it is checked against its own definition (the sum
+//! recomputed from the counts) and to order the variants as their counts do, not against wall
+//! time: speed is measured by benchmarks, not tests (`fmu-build --simulate` prints both).
 
 use laminated_glass::scene::{DeZone, Scene};
 use laminated_glass::solver::{budget, Model};
@@ -84,22 +85,30 @@ fn the_memory_estimate_bounds_the_heap_of_a_build() {
 }
 
 #[test]
-fn the_cost_estimate_grows_with_what_it_counts() {
+fn the_cost_estimate_is_counts_times_kernel_costs() {
+    use budget::kernel_cost::*;
     let mut s = Scene::three_point_bending();
     s.de_radius = 1e-3;
-    let fe = {
-        let mut f = s.clone();
-        f.de_zone = DeZone::None;
-        Model::new(&f).unwrap()
-    };
-    let combined = Model::new(&s).unwrap();
-    s.de_zone = DeZone::Whole;
-    let whole = Model::new(&s).unwrap();
-    let (a, b, c) = (fe.estimated_cost(), combined.estimated_cost(), whole.estimated_cost());
-    println!("estimated cost, wall s per simulated s: FE only {a:.3e}, combined {b:.3e}, whole DE {c:.3e}");
-    assert!(a > 0.0 && a.is_finite());
-    // the per-step cost adds up what is built: every cost is positive, so the combined model
-    // (FE elements replaced by DEs with 9 bonds each, plus links) costs more per step
-    assert!(b * combined.dt > a * fe.dt, "{b:e} x {:e} vs {a:e} x {:e}", combined.dt, fe.dt);
-    assert!(c.is_finite() && c > 0.0);
+    let mut per_step = vec![];
+    for zone in [DeZone::None, s.de_zone.clone(), DeZone::Whole] {
+        let mut v = s.clone();
+        v.de_zone = zone;
+        let m = Model::new(&v).unwrap();
+        let c = &m.counts;
+        let hexes = (c.glass_fe + c.interlayer_fe + c.support_fe) as f64;
+        let expected = (hexes * FE_ELEMENT
+            + c.bonds as f64 * BOND
+            + c.links as f64 * LINK
+            + c.nodes as f64 * NODE
+            + c.de as f64 * DE)
+            / m.dt;
+        let cost = m.estimated_cost();
+        println!("{:?}: estimated cost {cost:.4e} wall s per simulated s ({c:?}, dt {:.3e} s)", v.de_zone, m.dt);
+        // the same sum in another order: round-off only
+        assert!((cost / expected - 1.0).abs() < 1e-12, "{cost:e} vs {expected:e}");
+        per_step.push(cost * m.dt);
+    }
+    // per step, a DE with its nine bonds costs more than the hexahedron it replaces (9 x 31 + 30
+    // against 124 ns): FE only < combined (12,000 of 40,000 cells DE) < whole-glass DE
+    assert!(per_step[0] < per_step[1] && per_step[1] < per_step[2], "{per_step:?}");
 }

@@ -78,7 +78,8 @@ fn deflection_at(fmu: &Fmu, scene: &str, h: f64, t_end: f64) -> (f64, f64) {
 /// reference is h = 1e-9 s (every internal step 1 ns, below dt = 1.7e-7 s). Shortened steps
 /// change the scheme's error only: 1% of the deflection (the scheme's error at dt is (omega
 /// dt)^2 ~ 1e-3 of the lowest modes that carry it). Steps of 1e-4 to 1e-2 s run 10 ms in one,
-/// ten and a hundred communication steps: finite, balance within 0.5% of the impact energy.
+/// ten and a hundred communication steps: finite, balance within 0.5% of the impact energy (the
+/// elastic bound of tests/stability.rs: the scheme's energy error at dt = 0.5 of the limit).
 #[test]
 fn communication_steps_from_1e_9_to_1e_2_seconds() {
     let fmu = fmu();
@@ -151,10 +152,12 @@ fn jump_run(fmu: &Fmu, jump: f64, at: usize) -> (i32, String, f64, f64, f64) {
 fn position_jumps_are_warned_of_and_their_work_balanced() {
     let fmu = fmu();
     // (jump, step, bound on |balance|, bound on its change after the jump), fractions of the work
+    let mut works = vec![];
     for (jump, at, bound, change_bound) in
         [(1e-5, 3, 5e-3, 5e-3), (1e-3, 3, 2e-2, 2e-2), (1e-5, 0, 6e-2 + 5e-3, 5e-3), (1e-3, 0, 6e-2 + 2e-2, 2e-2)]
     {
         let (first, msg, work, worst, change) = jump_run(&fmu, jump, at);
+        works.push(work);
         println!(
             "jump of {jump:e} m at step {at}: work {work:.4e} J, |balance| <= {worst:.3e} J ({:.2e} of the work), changes after by {:.2e}",
             worst / work,
@@ -168,6 +171,10 @@ fn position_jumps_are_warned_of_and_their_work_balanced() {
         assert!(worst < bound * work, "jump {jump:e} at {at}: balance {worst:e} J of work {work:e} J");
         assert!(change < change_bound * work, "jump {jump:e} at {at}: the balance moved by {change:e} J after it");
     }
+    // the work of a jump is the penalty energy k g^2 / 2 over the points under the flat block,
+    // which all overlap by the jump: 100x the jump, 10^4x the work, to round-off
+    assert!((works[1] / works[0] / 1e4 - 1.0).abs() < 1e-9, "{works:?}");
+    assert_eq!(works[0], works[2]);
 
     // a motion whose positions follow its velocities (decelerating: v = -1 + 2000 t, p = -t +
     // 1000 t^2): no warning
@@ -208,7 +215,11 @@ fn an_impactor_starting_inside_the_glass() {
     let work = i.get_real("external_work");
     let balance = i.get_real("energy_balance");
     println!("starting 0.5 mm inside: work {work:.4e} J, balance {balance:.3e} J");
-    assert!(work > 10.0 && balance.abs() < 6e-2 * work, "{work:e} {balance:e}");
+    // the penalty energy of a 0.5 mm overlap under the flat block: a quarter of the 1 mm jump's
+    // 740.9 J (k g^2 / 2 over the same points); the balance within the start-up bound of a 1 mm
+    // jump at t = 0 (6% + 2%, the test above)
+    assert!((work / 185.225 - 1.0).abs() < 1e-4, "{work:e}");
+    assert!(balance.abs() < (6e-2 + 2e-2) * work, "{work:e} {balance:e}");
 }
 
 /// Forces of 1e7 N in force mode: every step is fmi2OK with finite outputs, or the run ends with
@@ -289,13 +300,17 @@ fn a_host_bounds_a_long_step() {
 }
 
 /// crack_time is in FMI time: with startTime = 1 ms the first onset is reported after 1 ms,
-/// and crack and crack_time agree at every communication point.
+/// and crack and crack_time agree at every communication point; a negative startTime is refused.
 #[test]
 fn crack_time_is_reported_in_fmi_time() {
     let fmu = fmu();
     let scene = small_beam("crack_time", true);
     let i = fmu.instantiate("crack", None).unwrap();
     assert_eq!(i.set_string("scene", &scene), OK);
+    // a negative start time would make a crack time negative, which reads as "no crack" (-1):
+    // refused (the fuzzer found it: startTime -1 s, a crack at -0.9999978 s)
+    assert_eq!(i.setup(-1.0, None), ERROR);
+    assert!(i.messages().last().unwrap().contains("must be finite and >= 0"), "{:?}", i.messages().last());
     let t0 = 1e-3;
     start(&i, t0);
     let h = 1e-6;

@@ -16,12 +16,14 @@
 //! through the ply and the main crack's distance from the plane. Each tolerance is the larger of
 //! 1.5 times the shift measured when the step is cut (time_step_safety 0.5 -> 0.4, and 0.3 at
 //! r = 1 mm: `cargo run --release --example fracture -- --scene ... --radius R --safety S`) and
-//! the quantum of the figure (0.5 us, about 6 steps, for a time; one cell 2r for a place).
+//! the quantum of the figure (0.5 us, about 6 steps, for a time; one cell 2r for a place),
+//! rounded up to a whole quantum.
 //! Measured shifts: 3PB r = 0.5 mm onset 0, place 0, through 1.7 us, main crack 1 mm; r = 1 mm
 //! onset 0.1 us, place 0, through 4.3 us, main crack 2 mm; laminated upper ply onset 0, place
 //! 0, through 0.7 us, main crack 0; lower ply (loaded through the PVB after the upper ply broke,
 //! a broad stress field) onset 2.1 us, place 12 mm, through 2.2 us, main crack 4 mm. Refining r
-//! (1 -> 0.5 mm) moves the onset by 5% and its place by 3 mm: test c holds the two meshes to that.
+//! (1 -> 0.5 mm) moves the onset by 5% and its place by 3 mm: test c holds the two meshes to
+//! twice that (10%, and 8 mm for the main crack's place).
 
 use laminated_glass::de::BondState;
 use laminated_glass::scene::Scene;

@@ -133,10 +133,13 @@ fn near_incompressible_pvb() {
         let mut s = Scene::laminated_beam();
         s.de_radius = 1.0 * MM;
         s.plies[1].material.poissons_ratio = nu;
-        let o = stable(&format!("laminated, PVB nu = {nu}"), &s, 60.0 * US, 2e-2);
+        // fracture is on but no bond breaks in 60 us: the elastic bound
+        let o = stable(&format!("laminated, PVB nu = {nu}"), &s, 60.0 * US, 5e-3);
         dts.push(o.dt);
     }
-    assert!(dts[2] < dts[0], "the step shortens with nu: {dts:?}");
+    // regression: 6.56e-8 -> 1.99e-8 s measured (3.3x); the step must follow the PVB's wave
+    // speed, by more than 3x
+    assert!(dts[0] / dts[2] > 3.0, "the step shortens with nu: {dts:?}");
 }
 
 #[test]
@@ -144,7 +147,7 @@ fn a_headform_at_11_m_s_on_every_preset() {
     // 4.5 kg, R = 82.5 mm, 11.1 m/s (277 J) on beams made for 0.125-1 kg at 1-3 m/s: the glass
     // takes up far more than it can carry; elastic presets deform hugely, the fracture presets
     // break. 200 us: the headform travels 2.2 mm. Finite throughout, balance within the
-    // fracture bound.
+    // elastic bound (0.5%) on the elastic presets and the fracture bound (2%) on the others.
     for name in Scene::PRESETS {
         let mut s = Scene::preset(name).unwrap();
         s.de_radius = 1.0 * MM;
@@ -156,7 +159,8 @@ fn a_headform_at_11_m_s_on_every_preset() {
         s.impactor = Some(imp);
         s.force_patch = None;
         s.input_mode = laminated_glass::scene::InputMode::Free;
-        stable(&format!("headform 4.5 kg 11.1 m/s on {name}"), &s, 200.0 * US, 2e-2);
+        let bound = if s.fracture.enabled { 2e-2 } else { 5e-3 };
+        stable(&format!("headform 4.5 kg 11.1 m/s on {name}"), &s, 200.0 * US, bound);
     }
 }
 
@@ -205,13 +209,14 @@ fn a_long_run_of_the_elastic_beam() {
 fn fragments_in_free_flight() {
     // a glass of 1 kPa strength (the bottom of its range) under a 1 kg block at 3 m/s shatters at
     // once: fragments fly apart, touch again through the fragment contact; finite, balance within
-    // the fracture bound, most bonds broken
+    // the fracture bound, most (over half) of the bonds broken
     let mut s = Scene::three_point_bending_fracture();
     s.de_radius = 1.0 * MM;
     s.fracture.tensile_strength = laminated_glass::scene::ranges::TENSILE_STRENGTH.0;
     s.fracture.fracture_energy = laminated_glass::scene::ranges::FRACTURE_ENERGY.0;
+    let bonds = Model::new(&s).unwrap().counts.bonds;
     let o = stable("fragments: sigma_t = 1 kPa, G_f = 1e-3 N/m", &s, 100.0 * US, 2e-2);
-    assert!(o.broken_bonds > 1000, "{} bonds broken", o.broken_bonds);
+    assert!(2 * o.broken_bonds > bonds, "{} of {bonds} bonds broken", o.broken_bonds);
 }
 
 #[test]

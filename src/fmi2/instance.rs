@@ -309,8 +309,11 @@ impl Instance {
 
     /// fmi2SetupExperiment.
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Res {
-        if !start.is_finite() {
-            return Err(format!("startTime = {start} is not finite"));
+        if !(start.is_finite() && start >= 0.0) {
+            // crack_time reports -1 for "no crack yet": FMI times must not be negative
+            return Err(format!(
+                "startTime = {start:.16e} s must be finite and >= 0 (crack_time is -1 before a crack)"
+            ));
         }
         if let Some(s) = stop {
             if !(s.is_finite() && s >= start) {

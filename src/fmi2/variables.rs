@@ -101,7 +101,7 @@ pub const VARIABLES: &[Variable] = &[
     var!("contact_force", vr::CONTACT_FORCE, Real, Output, Some("N"), None, "y-force the glass exerts on the impactor (positive pushes it up)"),
     var!("deflection", vr::DEFLECTION, Real, Output, Some("m"), None, "y-displacement of the scene's probe point (negative = downward)"),
     var!("crack", vr::CRACK, Boolean, Output, None, None, "true once any glass bond has left the intact (connective) state"),
-    var!("crack_time", vr::CRACK_TIME, Real, Output, Some("s"), None, "time at which crack first became true; -1 before that"),
+    var!("crack_time", vr::CRACK_TIME, Real, Output, Some("s"), None, "time at which crack first became true, in FMI time (startTime must be >= 0); -1 before that"),
     var!("cracked_plies", vr::CRACKED_PLIES, Integer, Output, None, None, "number of glass plies with at least one fully broken bond"),
     var!("broken_bonds", vr::BROKEN_BONDS, Integer, Output, None, None, "number of fully broken DE bonds"),
     var!("de_radius", vr::DE_RADIUS, Real, Parameter, Some("m"), Some("0.0005"), "DE sphere radius r (cell and FE size 2r); overrides the scene's"),
