@@ -18,38 +18,26 @@
 //! 10^4 sequences in the default suite; `FUZZ_SEQUENCES=1000000 cargo test --release --test
 //! fmi_fuzz` is the longer run (README).
 
+mod common;
+
 use laminated_glass::fmi2::abi::*;
 use laminated_glass::fmi2::types::*;
 use laminated_glass::fmi2::variables::{VarType, GUID, VARIABLES};
-use laminated_glass::scene::{DeZone, Scene};
 use proptest::prelude::*;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Mutex, OnceLock};
 
-const MM: f64 = 1e-3;
-
-/// A 24 x 4 x 4 mm beam at r = 1 mm (384 cells, a DE zone of 128, fracture on): every effect a
-/// preset has, built in well under a millisecond.
+/// The small beam (tests/common: 24 x 4 x 4 mm at r = 1 mm, 384 cells, a DE zone of 128) with
+/// fracture on: every effect a preset has, built in well under a millisecond.
 fn tiny_scene_path() -> &'static str {
     static PATH: OnceLock<String> = OnceLock::new();
     PATH.get_or_init(|| {
-        let mut s = Scene::three_point_bending_fracture();
+        // the small beam with fracture on
+        let mut s = common::small_beam();
         s.name = "fuzz_tiny".into();
-        s.de_radius = 1.0 * MM;
-        s.length = 24.0 * MM;
-        s.width = 4.0 * MM;
-        s.plies[0].thickness = 4.0 * MM;
-        s.de_zone = DeZone::Box { min: [8.0 * MM, 0.0, 0.0], max: [16.0 * MM, 4.0 * MM, 4.0 * MM] };
-        for (sup, x) in s.supports.iter_mut().zip([[0.0, 2.0 * MM], [22.0 * MM, 24.0 * MM]]) {
-            sup.x = x;
-            sup.height = 2.0 * MM;
-        }
-        let imp = s.impactor.as_mut().unwrap();
-        imp.center_x = 12.0 * MM;
-        imp.shape = laminated_glass::scene::ImpactorShape::Block { size: [2.0 * MM, 2.0 * MM, 4.0 * MM] };
-        s.probe = [12.0 * MM, 0.0, 2.0 * MM];
-        s.stress_probe = [12.5 * MM, 0.5 * MM, 2.0 * MM];
+        s.penalty_scale = 1.0;
+        s.fracture.enabled = true;
         s.validate().unwrap();
         let dir = std::env::temp_dir().join(format!("lg_fuzz_{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -362,16 +350,6 @@ impl Runner<'_> {
             StateRef::Pool(i) if !self.pool.is_empty() => self.pool[i % self.pool.len()],
             _ => std::ptr::null_mut(),
         }
-    }
-
-    fn serialize(&self, s: fmi2FMUstate) -> Option<Vec<u8>> {
-        let mut n = 0usize;
-        if unsafe { fmi2SerializedFMUstateSize(self.c, s, &mut n) } != fmi2Status::fmi2OK {
-            return None;
-        }
-        let mut buf = vec![0u8; n];
-        let st = unsafe { fmi2SerializeFMUstate(self.c, s, buf.as_mut_ptr() as *mut c_char, n) };
-        (st == fmi2Status::fmi2OK).then_some(buf)
     }
 
     /// Runs one call; checks the status and that an error was logged.
@@ -703,6 +681,12 @@ fn sequences() -> u32 {
 
 #[test]
 fn random_call_sequences_never_crash_hang_or_lie() {
+    // a random string may become field_output_directory, which the FMU resolves against the
+    // host's working directory: the fuzzer's host works in a directory of its own (this test is
+    // the only one in its binary, so changing the process's directory disturbs no other)
+    let work = std::env::temp_dir().join(format!("lg_fuzz_cwd_{}", std::process::id()));
+    std::fs::create_dir_all(&work).unwrap();
+    std::env::set_current_dir(&work).unwrap();
     // watchdog: a sequence that runs for more than 60 s is a hang
     static STARTED: AtomicU64 = AtomicU64::new(0);
     static CURRENT: Mutex<String> = Mutex::new(String::new());
@@ -739,6 +723,7 @@ fn random_call_sequences_never_crash_hang_or_lie() {
         epoch.elapsed().as_secs_f64(),
         seq
     );
+    let _ = std::fs::remove_dir_all(&work);
     if let Err(e) = result {
         panic!("{e}");
     }

@@ -4,14 +4,13 @@
 //! fmi2DoStep (max_internal_steps, do_step_time_limit, progress in the log), crack_time in FMI
 //! time, fmuTypes and corrupt serialized states refused. Run with `--nocapture` for the figures.
 
+mod common;
 #[path = "../fmu-build/src/importer.rs"]
 mod importer;
 
 use importer::{Fmu, DISCARD, ERROR, OK, WARNING};
-use laminated_glass::scene::{DeZone, ImpactorShape, Scene};
+use laminated_glass::scene::Scene;
 use std::path::PathBuf;
-
-const MM: f64 = 1e-3;
 
 fn fmu() -> Fmu {
     let target = std::env::var_os("CARGO_TARGET_DIR")
@@ -25,23 +24,8 @@ fn fmu() -> Fmu {
 /// A 24 x 4 x 4 mm beam at r = 1 mm with a DE zone, supports and a 10 g block, written as a
 /// scene file; `fracture` with Table 1's glass.
 fn small_beam(name: &str, fracture: bool) -> String {
-    let mut s = Scene::three_point_bending();
+    let mut s = common::small_beam();
     s.name = name.into();
-    s.de_radius = 1.0 * MM;
-    s.length = 24.0 * MM;
-    s.width = 4.0 * MM;
-    s.plies[0].thickness = 4.0 * MM;
-    s.de_zone = DeZone::Box { min: [8.0 * MM, 0.0, 0.0], max: [16.0 * MM, 4.0 * MM, 4.0 * MM] };
-    for (sup, x) in s.supports.iter_mut().zip([[0.0, 2.0 * MM], [22.0 * MM, 24.0 * MM]]) {
-        sup.x = x;
-        sup.height = 2.0 * MM;
-    }
-    let imp = s.impactor.as_mut().unwrap();
-    imp.center_x = 12.0 * MM;
-    imp.mass = 0.01;
-    imp.shape = ImpactorShape::Block { size: [2.0 * MM, 2.0 * MM, 4.0 * MM] };
-    s.probe = [12.0 * MM, 0.0, 2.0 * MM];
-    s.stress_probe = [12.5 * MM, 0.5 * MM, 2.0 * MM];
     s.penalty_scale = 1.0;
     if fracture {
         s.fracture.enabled = true;

@@ -185,23 +185,8 @@ fn thin_plies_and_the_coarsest_mesh() {
 #[test]
 fn a_long_run_of_the_elastic_beam() {
     // 50 ms of a small elastic beam (24 x 4 x 4 mm, r = 1 mm, combined DE/FE, supports, a 10 g
-    // block at 1 m/s): 4.6e5 steps through impact, rebound and free vibration
-    let mut s = Scene::three_point_bending();
-    s.de_radius = 1.0 * MM;
-    s.length = 24.0 * MM;
-    s.width = 4.0 * MM;
-    s.plies[0].thickness = 4.0 * MM;
-    s.de_zone = DeZone::Box { min: [8.0 * MM, 0.0, 0.0], max: [16.0 * MM, 4.0 * MM, 4.0 * MM] };
-    for (sup, x) in s.supports.iter_mut().zip([[0.0, 2.0 * MM], [22.0 * MM, 24.0 * MM]]) {
-        sup.x = x;
-        sup.height = 2.0 * MM;
-    }
-    let imp = s.impactor.as_mut().unwrap();
-    imp.center_x = 12.0 * MM;
-    imp.mass = 0.01;
-    imp.shape = ImpactorShape::Block { size: [2.0 * MM, 2.0 * MM, 4.0 * MM] };
-    s.probe = [12.0 * MM, 0.0, 2.0 * MM];
-    s.stress_probe = [12.5 * MM, 0.5 * MM, 2.0 * MM];
+    // block at 1 m/s): 2.9e5 steps through impact, rebound and free vibration
+    let s = common::small_beam();
     stable("small elastic beam, 50 ms", &s, 50e-3, 5e-3);
 }
 

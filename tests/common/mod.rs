@@ -24,3 +24,29 @@ pub fn run_until(model: &mut Model, t_end: f64, mut sample: impl FnMut(&Model)) 
         sample(model);
     }
 }
+
+/// A small beam for hard cases and fuzzing: the three-point bending preset shrunk to 24 x 4 x 4
+/// mm at r = 1 mm (384 cells), a DE zone over 8-16 mm, 2 mm supports at the ends and a 10 g,
+/// 2 x 2 x 4 mm block at mid-span at the preset's 1 m/s.
+pub fn small_beam() -> laminated_glass::scene::Scene {
+    use laminated_glass::scene::{DeZone, ImpactorShape, Scene};
+    const MM: f64 = 1e-3;
+    let mut s = Scene::three_point_bending();
+    s.name = "small_beam".into();
+    s.de_radius = 1.0 * MM;
+    s.length = 24.0 * MM;
+    s.width = 4.0 * MM;
+    s.plies[0].thickness = 4.0 * MM;
+    s.de_zone = DeZone::Box { min: [8.0 * MM, 0.0, 0.0], max: [16.0 * MM, 4.0 * MM, 4.0 * MM] };
+    for (sup, x) in s.supports.iter_mut().zip([[0.0, 2.0 * MM], [22.0 * MM, 24.0 * MM]]) {
+        sup.x = x;
+        sup.height = 2.0 * MM;
+    }
+    let imp = s.impactor.as_mut().unwrap();
+    imp.center_x = 12.0 * MM;
+    imp.mass = 0.01;
+    imp.shape = ImpactorShape::Block { size: [2.0 * MM, 2.0 * MM, 4.0 * MM] };
+    s.probe = [12.0 * MM, 0.0, 2.0 * MM];
+    s.stress_probe = [12.5 * MM, 0.5 * MM, 2.0 * MM];
+    s
+}
