@@ -1,7 +1,32 @@
-//! (e) Consistency: every force equals minus the finite-difference derivative of its energy
-//! (relative 1e-6: central differences with steps 1e-4..1e-3 of the deformation have
-//! truncation error ~1e-8 and round-off ~1e-10 relative to these forces); a free-floating body
-//! conserves linear and angular momentum to round-off.
+//! (e) Consistency: every force equals minus the finite-difference derivative of its energy,
+//! and a free-floating body conserves linear and angular momentum to round-off.
+//!
+//! # The tolerance of the derivatives: REL = 1e-6 of the force scale
+//! A central difference (E(x + h) - E(x - h)) / 2h with step h differs from E'(x) by the
+//! truncation h^2 E''' / 6 and by the round-off dE / h, where dE, the rounding of the energy, is
+//! the force times the rounding of the coordinates the energy is computed from: dE ~ F eps |x|
+//! (eps = 2.2e-16, |x| the size of the coordinates, not of the deformation: a gap is a
+//! difference of positions, each rounded to its own ulp). The relative round-off of a force is
+//! therefore eps |x| / h, and of a moment (scale F r, rotation step theta) eps |x| / (r theta).
+//! The energies are smooth on the scale of the body (springs and penalties quadratic in the
+//! gaps, the quartic Saint Venant-Kirchhoff energy, bond directions that turn on the scale of the
+//! bond length L), so the truncation is tiny. Per check (worst relative error measured, printed
+//! with `--nocapture`):
+//!
+//! | check | step | abs x | round-off | truncation | measured |
+//! |---|---|---|---|---|---|
+//! | hexahedron forces | 1e-9 m | 5e-4 m | 1.1e-10 | h^2 / (6 strain l^2) = 1.7e-13 | 5.6e-10 |
+//! | bond forces | 1e-9 m | 1e-3 m | 2.2e-10 | h^2 / (6 L^2) = 1.7e-13 | 3.2e-10 |
+//! | bond and link moments | 1e-7 rad | 1e-3 m, r = 5e-4 m | 4.4e-9 | theta^2 / 6 = 1.7e-15 | 1.3e-9 |
+//! | link forces | 1e-9 m | 1e-3 m | 2.2e-10 | 0 (quadratic) | 1.7e-11 |
+//! | flat impactor | 1e-10 m | 1e-2 m | 2.2e-8 | 0 (quadratic) | 4.0e-9 |
+//! | supports | 1e-10 m | 1e-3 m | 2.2e-9 | 0 (quadratic) | 3.4e-10 |
+//! | sphere impactor | 1e-10 m | 0.1 m | 2.2e-7 | h^2 / (6 R overlap) = 1e-14 | 1.9e-8 |
+//!
+//! (several roundings add up, so the measured errors reach a few times the one-rounding
+//! estimate). REL = 1e-6 lies above the largest estimate (the sphere's, 2.2e-7: its points are
+//! 0.1 m from the origin) and far below the error of a wrong force (a missing term, a factor or
+//! a sign is an error of order 1 of the scale).
 
 mod common;
 
@@ -26,6 +51,7 @@ fn rotated(r: &Mat3, axis: usize, angle: f64) -> Mat3 {
 
 fn check(name: &str, analytic: Vec3, fd: Vec3, scale: f64) {
     let err = (analytic - fd).norm();
+    println!("{name}: error {:.2e} of the scale", err / scale);
     assert!(err <= REL * scale, "{name}: analytic {analytic:?} vs FD {fd:?} (error {err:e}, scale {scale:e})");
 }
 
@@ -42,7 +68,8 @@ fn hexahedron_forces_are_the_gradient_of_its_energy() {
         let l = 1e-3;
         let ty = ElementType::new([l, l, l], mat);
         let signs = laminated_glass::fe::incompatible_modes::NODE_SIGNS;
-        // a large rigid rotation plus a 1e-3 random deformation
+        // a large rigid rotation plus a 1e-3 random deformation; the step h below is 1e-3 of the
+        // deformation (round-off eps |x| / h = 1.1e-10, module doc)
         let rot = random_rotation(&mut rng, 1.0);
         let x: [Vec3; 8] = std::array::from_fn(|a| {
             rot * (Vec3::new(signs[a][0], signs[a][1], signs[a][2]) * (0.5 * l)
@@ -62,11 +89,18 @@ fn hexahedron_forces_are_the_gradient_of_its_energy() {
             }
             check(&format!("hex node {a}"), f[a], fd, scale);
         }
-        // objectivity: a rigid rotation of the deformed element leaves the energy unchanged
+        // Objectivity: a rigid rotation of the deformed element leaves the energy unchanged, to
+        // round-off. The rotated positions are rounded by eps |x| (|x| = 5e-4 m) against a
+        // deformation of 1e-6 m, and the Green strain 1/2 (F^T F - I) is formed with an
+        // absolute error ~eps against strains of 1e-3: either way a relative error of the energy
+        // ~2 eps / 1e-3 = 4.4e-13 (measured 2.0e-13 to 4.6e-13). Tolerance 1e-11, 20x that; a
+        // non-objective energy (a small-strain one, say) would change by a factor of order
+        // (rotation / strain)^2 = 1e6 under this 2 rad rotation.
         let q = random_rotation(&mut rng, 2.0);
         let xr: [Vec3; 8] = std::array::from_fn(|a| q * x[a]);
         let (e0, e1) = (ty.energy(&x), ty.energy(&xr));
-        assert!((e0 - e1).abs() <= 1e-9 * e0, "energy not invariant: {e0} vs {e1}");
+        println!("objectivity: relative energy change {:.2e}", (e0 - e1).abs() / e0);
+        assert!((e0 - e1).abs() <= 1e-11 * e0, "energy not invariant: {e0} vs {e1}");
     }
 }
 
@@ -83,6 +117,9 @@ fn bond_forces_and_moments_are_the_gradient_of_its_energy() {
         let b = bond_forces(&xi, &xj, &ri, &rj, &half, kn, ks);
         let energy = |xi: &Vec3, xj: &Vec3, ri: &Mat3, rj: &Mat3| bond_forces(xi, xj, ri, rj, &half, kn, ks).energy;
         let scale = b.attached.norm();
+        // Steps: 1e-9 m, 1e-4 of the 1e-5 m gaps (round-off eps |x| / h = 2.2e-10 with
+        // |x| = 1e-3 m), and 1e-7 rad, 5e-6 of the 0.02 rad rotations: the moment's round-off is
+        // eps |x| / (r theta) = 4.4e-9 and its truncation theta^2 / 6 = 1.7e-15 (module doc).
         let h = 1e-9;
         let (mut fi, mut fj) = (Vec3::zeros(), Vec3::zeros());
         let (mut mi, mut mj) = (Vec3::zeros(), Vec3::zeros());
@@ -115,6 +152,10 @@ fn link_forces_and_moments_are_the_gradient_of_their_energy() {
     let xn = xd + offset + Vec3::new(rng.next(), rng.next(), rng.next()) * 1e-5;
     let (f, arm, _) = link_force(&xd, &rd, &offset, &xn, k);
     let e = |xd: &Vec3, rd: &Mat3, xn: &Vec3| link_force(xd, rd, &offset, xn, k).2;
+    // As for the bond: 1e-9 m against gaps of 1e-5 m (round-off 2.2e-10; the link energy is
+    // quadratic in the positions, no truncation) and 1e-7 rad for the moment (round-off
+    // eps |x| / (r theta) = 4.4e-9; truncation theta^2 / 6, as the third derivative in theta of
+    // 1/2 k |x_n - x_d - R(theta) a|^2 is of the size of the moment).
     let h = 1e-9;
     let (mut fd_d, mut fd_n, mut md) = (Vec3::zeros(), Vec3::zeros(), Vec3::zeros());
     for d in 0..3 {
@@ -181,6 +222,10 @@ fn contact_forces_are_the_gradient_of_their_energy() {
         (e, nf[0], df[0], imp.force)
     };
     let (_, nf, df, force) = eval(&mut imp, &nodes, &des);
+    // Step 1e-10 m, 1/20 to 1/30 of the 2-3 um overlaps, so both points stay in contact on both
+    // sides of the difference (the penalty's kink at zero overlap is 2e4 steps away). The
+    // penalty is quadratic in the overlap: no truncation; the round-off is eps |x| / h with the
+    // points at y ~ 1e-2 m: 2.2e-8 (module doc). The same for the supports, at |x| <= 1e-3 m.
     let h = 1e-10;
     let fd = |imp: &mut RigidImpactor, which: usize| {
         let (mut np, mut nm, mut dp, mut dm) = (nodes.clone(), nodes.clone(), des.clone(), des.clone());
@@ -256,6 +301,10 @@ fn sphere_impactor_forces_are_the_gradient_of_their_energy() {
     };
     let (_, nf, df, force) = eval(&mut imp, &nodes, &des);
     assert!(nf.norm() > 0.0 && df.norm() > 0.0 && nf.x > 0.0 && df.x < 0.0, "both touch, pushed outward");
+    // Step 1e-10 m, within the 2-3 um overlaps as for the flat impactor. The points are 0.1 m
+    // from the origin, so the round-off eps |x| / h = 2.2e-7 is the largest of this file (still
+    // 4.5x under REL); the truncation comes from the curvature of the sphere, h^2 / (6 R
+    // overlap) = 1e-14 with R = 82.5 mm.
     let h = 1e-10;
     for which in 0..2 {
         let mut fd = Vec3::zeros();
@@ -310,15 +359,33 @@ fn free_body_conserves_linear_and_angular_momentum() {
         m.de_omega[d] = spin + Vec3::new(rng.next(), rng.next(), rng.next()) * 100.0;
     }
     let (p0, l0) = (m.linear_momentum(), m.angular_momentum());
-    let p_scale: f64 = m.node_mass.iter().sum::<f64>() + m.de_mass.iter().sum::<f64>();
-    let l_scale = p_scale * 1e-2 * 10.0;
+    // The scales the round-off is relative to: the sums of the magnitudes of the terms of the
+    // momenta, sum m |v| (kg m/s) and sum m |x x v| + I |omega| (kg m^2/s).
+    let p_scale: f64 = (0..m.node_v.len()).map(|n| m.node_mass[n] * m.node_v[n].norm()).sum::<f64>()
+        + (0..m.de_v.len()).map(|d| m.de_mass[d] * m.de_v[d].norm()).sum::<f64>();
+    let l_scale: f64 =
+        (0..m.node_v.len()).map(|n| m.node_mass[n] * m.node_x[n].cross(&m.node_v[n]).norm()).sum::<f64>()
+            + (0..m.de_v.len())
+                .map(|d| m.de_mass[d] * m.de_x[d].cross(&m.de_v[d]).norm() + m.de_inertia[d] * m.de_omega[d].norm())
+                .sum::<f64>();
     for _ in 0..2000 {
         m.step();
     }
     let (p1, l1) = (m.linear_momentum(), m.angular_momentum());
-    // round-off: 2000 steps x ~1e4 terms x 1e-16 relative
-    assert!((p1 - p0).norm() < 1e-11 * p_scale, "linear momentum drifted: {p0:?} -> {p1:?}");
-    assert!((l1 - l0).norm() < 1e-11 * l_scale, "angular momentum drifted: {l0:?} -> {l1:?}");
+    let (dp, dl) = ((p1 - p0).norm() / p_scale, (l1 - l0).norm() / l_scale);
+    println!("momentum drift over 2000 steps: linear {dp:.2e}, angular {dl:.2e} of the scale");
+    // Round-off only. Every internal force is applied as an exact pair +g on one body, -g on the
+    // other (through the centres, or with the moments of its work), so in exact arithmetic the
+    // momenta do not change at all; what remains is the rounding of the force sums and of the
+    // velocity updates, eps / 2 of each term with a sign that varies from term to term and step
+    // to step. Adding up in the same direction over all 2000 steps and ~30 roundings a term and
+    // step would give 2000 x 30 x eps = 1.3e-11 of the scale; as a random walk, sqrt(2000 x 30) x
+    // eps = 5e-14; measured: 3.9e-16 (linear) and 5.0e-16 (angular), as the signs cancel between
+    // the ~550 terms (182 bodies x 3) too. Tolerance 1e-12: 20x the random walk and 2000x the
+    // measurement, and far under the drift of forces that are not exact action-reaction pairs
+    // (their unbalanced impulse adds up at every step).
+    assert!(dp < 1e-12, "linear momentum drifted: {p0:?} -> {p1:?} ({dp:e} of {p_scale:e} kg m/s)");
+    assert!(dl < 1e-12, "angular momentum drifted: {l0:?} -> {l1:?} ({dl:e} of {l_scale:e} kg m^2/s)");
     // the body did turn: the check is not vacuous
     let turned = m.de_q[0].angle();
     assert!(turned > 0.1, "the block turned only {turned} rad");

@@ -204,19 +204,38 @@ fn wrong_calls_give_errors_with_messages_and_leave_the_instance_usable() {
     assert_eq!(i.terminated_status(), (OK, false));
 }
 
+/// The motion (2) and free (3) input modes act on an impactor: on the cantilever, which has
+/// none, they are refused at `fmi2ExitInitializationMode` (when the model is built) with a
+/// message naming the mode's need and the scene, and after `fmi2Reset` the same instance
+/// initialises in force mode (1), the cantilever's own.
 #[test]
-fn missing_impactor_and_unavailable_fracture_are_refused_at_initialization() {
+fn modes_that_need_an_impactor_are_refused_at_initialization() {
     let fmu = fmu();
-    let i = fmu.instantiate("c", None).unwrap();
-    assert_eq!(i.set_string("scene", "cantilever"), OK);
-    assert_eq!(i.set_integer("input_mode", 2), OK);
-    assert_eq!(i.enter_initialization(), OK);
-    assert_eq!(i.exit_initialization(), ERROR);
-    assert!(i.messages().last().unwrap().contains("needs an impactor"), "{:?}", i.messages());
+    for mode in [2, 3] {
+        let i = fmu.instantiate("c", None).unwrap();
+        assert_eq!(i.set_string("scene", "cantilever"), OK);
+        assert_eq!(i.set_integer("input_mode", mode), OK);
+        assert_eq!(i.set_real("de_radius", 1e-3), OK);
+        assert_eq!(i.enter_initialization(), OK);
+        assert_eq!(i.exit_initialization(), ERROR, "input_mode = {mode}");
+        let msg = i.messages().last().unwrap().clone();
+        assert!(msg.contains("needs an impactor") && msg.contains("'cantilever'"), "input_mode = {mode}: {msg}");
+        assert_eq!(i.reset(), OK);
+        assert_eq!(i.set_string("scene", "cantilever"), OK);
+        assert_eq!(i.set_integer("input_mode", 1), OK);
+        assert_eq!(i.set_real("de_radius", 1e-3), OK);
+        assert_eq!(i.enter_initialization(), OK);
+        assert_eq!(i.exit_initialization(), OK, "{:?}", i.messages());
+    }
 }
 
+/// Loading the shared library, instantiating, initialising, one communication step, freeing
+/// the instance and unloading the library, twenty times in a row (as a host that reloads the
+/// FMU for every run does): no load or unload crashes, and as the library keeps no global state
+/// every load gives bit-identical outputs, with the impactor already pushing on the glass.
 #[test]
 fn load_run_unload_twenty_times() {
+    let mut first = None;
     for k in 0..20 {
         let fmu = fmu();
         let i = fmu.instantiate(&format!("l{k}"), None).unwrap();
@@ -224,6 +243,10 @@ fn load_run_unload_twenty_times() {
         assert_eq!(i.enter_initialization(), OK);
         assert_eq!(i.exit_initialization(), OK);
         assert_eq!(i.do_step(0.0, H), OK);
+        let out = ["deflection", "contact_force", "energy_balance"].map(|v| i.get_real(v));
+        assert!(out.iter().all(|v| v.is_finite()) && out[1] > 0.0, "load {k}: {out:?}");
+        let first = first.get_or_insert(out.map(f64::to_bits));
+        assert_eq!(out.map(f64::to_bits), *first, "load {k}: {out:?}");
         drop(i);
         drop(fmu);
     }

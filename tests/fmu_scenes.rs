@@ -185,32 +185,51 @@ fn validation_errors_reach_the_logger_as_fmi2_error() {
 }
 
 /// Deflection, contact force and energy balance bits over `n` steps at r = 1 mm, reading the
-/// stress outputs after every step or never.
-fn trajectory(fmu: &Fmu, scene: &str, read_stress: bool, n: usize) -> Vec<[u64; 3]> {
+/// stress outputs (von Mises, max principal) after every step or never; returns them too.
+fn trajectory(fmu: &Fmu, scene: &str, read_stress: bool, n: usize) -> (Vec<[u64; 3]>, Vec<(f64, f64)>) {
     let i = fmu.instantiate("s", None).unwrap();
     assert_eq!(i.set_string("scene", scene), OK);
     assert_eq!(i.set_real("de_radius", 1e-3), OK);
     assert_eq!(i.enter_initialization(), OK);
     assert_eq!(i.exit_initialization(), OK, "{:?}", i.messages());
-    let mut out = vec![];
+    let (mut out, mut stress) = (vec![], vec![]);
     for k in 0..n {
         assert_eq!(i.do_step(k as f64 * 1e-5, 1e-5), OK);
         if read_stress {
-            assert!(i.get_real("von_mises_stress") > 0.0);
-            assert!(i.get_real("max_principal_stress").is_finite());
+            let (vm, mp) = (i.get_real("von_mises_stress"), i.get_real("max_principal_stress"));
+            assert!(vm > 0.0 && mp.is_finite(), "{scene} step {k}: von Mises {vm:e}, max principal {mp:e}");
+            stress.push((vm, mp));
         }
         out.push(["deflection", "contact_force", "energy_balance"].map(|v| i.get_real(v).to_bits()));
     }
-    out
+    (out, stress)
 }
 
+/// The DE stress of Eq. (9) is evaluated only when asked for and reads the state only: reading
+/// the stress outputs after every step leaves deflection, contact force and energy balance bit
+/// for bit as they are without, elastic and with fracture on past the onset (~94 us at r = 1 mm)
+/// too; and what is read is the stress of the impact at the probe.
 #[test]
 fn stress_output_on_or_off_gives_bit_identical_trajectories() {
-    // the DE stress of Eq. (9) is evaluated only when asked for, and reads the state only; with
-    // fracture on and past the onset (~94 us at r = 1 mm) too
     let fmu = fmu();
     for (scene, n) in [("three_point_bending", 10), ("three_point_bending_fracture", 12)] {
-        assert_eq!(trajectory(&fmu, scene, true, n), trajectory(&fmu, scene, false, n), "{scene}");
+        let (with, stress) = trajectory(&fmu, scene, true, n);
+        assert_eq!(with, trajectory(&fmu, scene, false, n).0, "{scene}");
+        // What was read is the stress of the impact: the stress probe is the DE at the bottom
+        // centre, under the impactor, where the impact bends the beam. There the stress is
+        // uniaxial tension along the beam (the bottom face is traction-free, and the DE centre
+        // r = 1 mm inside a 20 mm beam sees a transverse stress of a few per cent of the bending
+        // stress), so at the step of the largest von Mises stress the largest principal stress
+        // is positive and equal to it within 10% (measured +0.3% elastic, +2.3% fracture; a
+        // compressive uniaxial state would give about 0, a sign error -1). And it is tens of
+        // MPa (measured 22 and 87 MPa within 100 us; the README's elastic peak at the probe over
+        // 5 ms is 47 MPa, and the fracture preset reaches the 100 MPa strength at the onset):
+        // above 1e7 Pa, which a stress in MPa or that of a beam the impact has not loaded would
+        // not reach.
+        let &(vm, mp) = stress.iter().max_by(|a, b| a.0.total_cmp(&b.0)).unwrap();
+        println!("{scene}: largest von Mises stress {vm:.4e} Pa, max principal there {mp:.4e} Pa");
+        assert!(vm > 1e7, "{scene}: von Mises stress peaks at {vm:e} Pa only");
+        assert!((mp / vm - 1.0).abs() < 0.1, "{scene}: max principal {mp:e} Pa vs von Mises {vm:e} Pa");
     }
 }
 

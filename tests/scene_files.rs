@@ -1,7 +1,10 @@
 //! Scene files: the presets round-trip through TOML exactly, unknown fields are rejected with
-//! their name, and the FMU's resources/ holds the presets as files.
+//! their name, the example scene files build, every zone and impactor-shape variant reads from
+//! TOML, and the FMU's resources/ holds the presets as files (checked in the FMU as
+//! `fmu-build --simulate` unpacked it, which `tests/run.sh` runs first).
 
 use laminated_glass::scene::{Scene, SceneError};
+use std::path::PathBuf;
 
 #[test]
 fn presets_round_trip_through_toml() {
@@ -32,6 +35,8 @@ fn unknown_fields_and_bad_files_are_refused_with_a_message() {
     assert!(Scene::from_file(&path).unwrap_err().to_string().contains("plies[0].thickness"));
 }
 
+/// Every `.toml` in `examples/scenes/` (at least one) reads with `Scene::from_file` (parsed and
+/// validated) and builds a model at r = 1 mm: the shipped examples cannot rot.
 #[test]
 fn example_scene_files_parse_validate_and_build() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenes");
@@ -48,6 +53,11 @@ fn example_scene_files_parse_validate_and_build() {
     assert!(n > 0);
 }
 
+/// The TOML spellings of the DE zone (`"auto"`, `"whole"`, `"none"`, a `[de_zone.box]` table, a
+/// `boxes` list) and of the impactor shape (`[impactor.shape.block]`, `[impactor.shape.sphere]`)
+/// read into the matching `DeZone` and `ImpactorShape` variants, the two-box zone validates, and
+/// the result round-trips. The base text is the preset's own, so the spelling the test edits is
+/// the one the writer produces (asserted first).
 #[test]
 fn every_zone_and_shape_variant_reads_from_toml() {
     use laminated_glass::scene::{DeZone, ImpactorShape, ZoneBox};
@@ -77,4 +87,33 @@ fn every_zone_and_shape_variant_reads_from_toml() {
     assert_eq!(sphere.impactor.unwrap().shape, ImpactorShape::Sphere { radius: 0.0825 });
     // and they round-trip
     assert_eq!(toml::from_str::<Scene>(&two.to_toml()).unwrap(), two);
+}
+
+/// The packaged FMU's resources/ holds exactly the presets, one `<name>.toml` each, and each
+/// file reads (parsed and validated by `Scene::from_file`) as the built-in preset, field for
+/// field: what an importer finds there is what `scene = "<name>"` runs. The directory is the
+/// FMU archive unpacked by `fmu-build --simulate` (as for `tests/fmu_import.rs`).
+#[test]
+fn fmu_resources_hold_the_presets() {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
+    let dir = target.join("fmu/unpacked/resources");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| {
+            panic!(
+                "{}: {e}: build and unpack the FMU first (cargo run --release -p fmu-build -- --simulate)",
+                dir.display()
+            )
+        })
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    let mut expected: Vec<String> = Scene::PRESETS.iter().map(|n| format!("{n}.toml")).collect();
+    expected.sort();
+    assert_eq!(names, expected, "the files of {}", dir.display());
+    for name in Scene::PRESETS {
+        let file = Scene::from_file(&dir.join(format!("{name}.toml"))).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(file, Scene::preset(name).unwrap(), "resources/{name}.toml");
+    }
 }

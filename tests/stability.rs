@@ -4,7 +4,19 @@
 //! omega_max from below; 400 iterations bring it within a few per cent on these models (the
 //! estimate changes by less than 1% between 200 and 400 iterations, checked below), which the
 //! 10% margin covers. An undamped run of 20,000 steps through impact, rebound and free
-//! vibration keeps its energy balance within 0.5%.
+//! vibration keeps its energy balance within 0.5%, and the work of a ramped load is accounted
+//! for to 1e-6 of it.
+//!
+//! # The energy error of the central-difference scheme
+//! For a linear mode x'' = -w^2 x the scheme conserves v_{n-1/2} v_{n+1/2} + w^2 x_n^2 exactly
+//! at any stable step; the balance E_kin + E_pot - W_ext recorded by `step_with_energy` takes
+//! the mean of the two half-step kinetic energies instead, which differs from that invariant by
+//! a fraction (w dt)^2 / 8 of the energy in the mode (`Model::kinetic_energy_synchronized`).
+//! The error is therefore O((w dt)^2), bounded and oscillating, not a drift: it does not grow
+//! with the number of steps, whereas an instability grows without bound. How large it is
+//! depends on how much energy the run puts into stiff modes: at most (2 x 0.55)^2 / 8 = 15% of
+//! the energy in the stiffest mode (dt = 0.55 of 2 / w_max), next to nothing for the slow
+//! modes.
 
 use laminated_glass::scene::{Coupling, DeZone, ImpactorShape, Scene};
 use laminated_glass::solver::{time_step::max_frequency, Model};
@@ -62,6 +74,14 @@ fn automatic_step_is_below_the_stability_limit() {
     check(&s);
 }
 
+/// Energy conservation: the three-point bending preset (r = 1 mm, no damping), 20,000 steps
+/// (3.5 ms) through impact, rebound and free vibration, keeps E_kin + E_pot - W_ext within 0.5%
+/// of its initial value, the impactor's kinetic energy. The impact puts a small part of the
+/// energy into modes with w dt of order 1, where the balance is off by (w dt)^2 / 8 of their
+/// energy (module doc): measured 4.3e-4 of the total, over 20,000 steps (printed). 0.5% is the
+/// bound of every elastic run of the suite (README, hard cases): 12x the measurement, bounded by
+/// the O((w dt)^2) argument independently of the run's length, while an instability or a
+/// missing work term exceeds it.
 #[test]
 fn undamped_run_keeps_its_energy_balance() {
     let mut s = Scene::three_point_bending();
@@ -87,10 +107,15 @@ fn undamped_run_keeps_its_energy_balance() {
     assert!(worst < 5e-3, "energy balance drifted by {worst:e}");
 }
 
+/// Energy conservation with external work: the cantilever under its ramped load starts at
+/// rest, so E_kin + E_pot - W_ext stays at 0 up to the scheme's O((w dt)^2) energy error
+/// (module doc). The 2 ms ramp is slow against the first period (1.4 ms) and excites almost
+/// only the first mode, w_1 dt = 4.6e3 rad/s x 1.74e-7 s = 8e-4, so the error is about
+/// (w_1 dt)^2 / 8 = 8e-8 of the work (measured 2.7e-8, printed). Tolerance 1e-6 of the work:
+/// 12x the estimate and 37x the measurement, and 80x under the smallest accounting error, the
+/// work of one internal step missed or counted twice (on average W / 12,000 = 8e-5 of W).
 #[test]
 fn work_of_the_force_patch_is_accounted_for() {
-    // Cantilever under the ramped load: it starts at rest, so E_kin + E_pot - W_ext stays at 0
-    // up to the scheme's O(dt^2) energy error.
     let mut s = Scene::cantilever(2e-3);
     s.de_radius = 1e-3;
     let mut m = Model::new(&s).unwrap();
@@ -106,5 +131,5 @@ fn work_of_the_force_patch_is_accounted_for() {
     }
     println!("force patch: |E_kin + E_pot - W_ext| <= {worst:.3e} J, W_ext up to {work:.3e} J");
     assert!(work > 1e-3, "the load did work: {work}");
-    assert!(worst < 5e-3 * work, "balance off by {worst:e} J of {work:e} J");
+    assert!(worst < 1e-6 * work, "balance off by {worst:e} J of {work:e} J");
 }

@@ -6,6 +6,7 @@ import os
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
@@ -55,6 +56,9 @@ def run(s, v, n, force=0.0):
 
 
 def test_validate_fmu_finds_no_problems():
+    """fmpy's own validator (modelDescription.xml against the FMI 2.0 schema and rules: unique
+    value references, causality/variability/initial combinations, units, start values) finds
+    nothing to report."""
     assert validate_fmu(FMU) == []
 
 
@@ -64,22 +68,47 @@ def test_validate_fmu_finds_no_problems():
      ("laminated_beam", 1), ("laminated_beam", 2), ("laminated_beam", 3), ("cantilever", 1)],
 )
 def test_simulate_fmu_each_preset_and_input_mode(scene, mode):
+    """fmpy's simulate_fmu runs every preset in every input mode it supports, with -100 N of
+    impactor_force (force mode, and on the impactor in free mode) and a motion at -0.5 m/s, from
+    0 to 100 us with outputs every 10 us: exactly the 11 samples at k H, finite, the glass moved,
+    and the energy balance (kinetic + elastic - external work, at communication points) kept
+    within 0.5% of the run's energy scale, the impactor's initial kinetic energy plus the largest
+    |external_work|. 0.5% is the elastic bound of the Rust suite (tests/stability.rs,
+    tests/drive.rs, README hard cases); measured at most 0.24% (three_point_bending in motion
+    mode), 0.16% with the step load of force mode, 0.01% in free mode: the energy error of the
+    central-difference scheme at contact events (supports and impactor), bounded and far below
+    what an instability or a work term left out gives (100% or more)."""
     inputs = np.array([(0.0, -100.0, -0.5e-3 * 0.0, -0.5), (1e-4, -100.0, -0.5e-4, -0.5)],
                       dtype=[("time", np.float64), ("impactor_force", np.float64), ("impactor_position", np.float64), ("impactor_velocity", np.float64)])
     r = simulate_fmu(FMU, start_values={"scene": scene, "input_mode": mode, "de_radius": 1e-3}, stop_time=1e-4,
-                     output_interval=H, input=inputs, output=["deflection", "contact_force", "energy_balance"])
-    assert len(r) > 5
-    assert np.all(np.isfinite(r["deflection"]))
+                     output_interval=H, input=inputs,
+                     output=["deflection", "contact_force", "energy_balance", "kinetic_energy", "external_work"])
+    assert len(r) == 11
+    # sample times k H, to the rounding of k H (1e-20 s)
+    assert np.all(np.abs(r["time"] - np.arange(11) * H) <= 1e-15), r["time"]
+    assert all(np.all(np.isfinite(r[k])) for k in ["deflection", "contact_force", "energy_balance"])
     assert np.any(r["deflection"] != 0.0)
+    scale = r["kinetic_energy"][0] + np.max(np.abs(r["external_work"]))
+    drift = np.max(np.abs(r["energy_balance"] - r["energy_balance"][0]))
+    assert scale > 0 and drift < 5e-3 * scale, f"{scene} mode {mode}: balance drift {drift:e} J of {scale:e} J"
 
 
 @pytest.mark.parametrize("mode", [2, 3])
-def test_modes_that_need_an_impactor_are_refused_for_the_cantilever(mode):
-    with pytest.raises(Exception):
+def test_modes_that_need_an_impactor_are_refused_for_the_cantilever(mode, capsys):
+    """Motion (2) and free (3) act on an impactor, which the cantilever does not have: the FMU
+    returns fmi2Error from fmi2ExitInitializationMode (where the model is built), which fmpy
+    raises as FMICallException, and logs why (fmpy prints the log message)."""
+    with pytest.raises(FMICallException) as e:
         simulate_fmu(FMU, start_values={"scene": "cantilever", "input_mode": mode, "de_radius": 1e-3}, stop_time=1e-5, output_interval=1e-5)
+    assert (e.value.function, e.value.status) == ("fmi2ExitInitializationMode", 3)
+    log = capsys.readouterr().out
+    assert "needs an impactor, which scene 'cantilever' does not have" in log, log
 
 
 def test_two_interleaved_instances_give_the_same_results_as_one(md, unzipdir):
+    """Instances share nothing: two instances of the default scene stepped alternately in one
+    process give, bit for bit, the deflection and contact force of a single instance run alone
+    (exact equality: the same arithmetic on the same inputs)."""
     v = vrs(md)
     one = slave(md, unzipdir, "one")
     start(one, v)
@@ -102,6 +131,9 @@ def test_two_interleaved_instances_give_the_same_results_as_one(md, unzipdir):
 
 
 def test_reset_and_rerun_and_state_round_trip_are_bit_identical(md, unzipdir):
+    """fmi2Reset returns the instance to its instantiated state: re-initialised, it reproduces
+    the first run bit for bit; and fmi2GetFMUstate / fmi2SetFMUstate restore the whole state, so
+    the three steps after a restore repeat the three steps after the save exactly."""
     v = vrs(md)
     s = slave(md, unzipdir)
     start(s, v)
@@ -126,18 +158,30 @@ def test_reset_and_rerun_and_state_round_trip_are_bit_identical(md, unzipdir):
     s.freeInstance()
 
 
-def test_wrong_calls_are_errors_not_crashes(md, unzipdir):
+def expect_error(capsys, function, message, call):
+    """`call` fails with fmi2Error (status 3) in `function` (fmpy's FMICallException) and the
+    FMU logs `message` for it."""
+    with pytest.raises(FMICallException) as e:
+        call()
+    assert (e.value.function, e.value.status) == (function, 3)
+    log = capsys.readouterr().out
+    assert message in log, log
+
+
+def test_wrong_calls_are_errors_not_crashes(md, unzipdir, capsys):
+    """Calls the FMU must refuse return fmi2Error with a logged reason, not a crash and not a
+    different failure: a step before initialisation, an unknown value reference, a NaN input
+    and a negative step; afterwards the instance still steps and its outputs are finite."""
     v = vrs(md)
     s = slave(md, unzipdir)
-    with pytest.raises(Exception):
-        s.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
-    with pytest.raises(Exception):
-        s.setReal([9999], [1.0])
+    expect_error(capsys, "fmi2DoStep", "not allowed in state Instantiated",
+                 lambda: s.doStep(currentCommunicationPoint=0.0, communicationStepSize=H))
+    expect_error(capsys, "fmi2SetReal", "unknown value reference 9999", lambda: s.setReal([9999], [1.0]))
     start(s, v)
-    with pytest.raises(Exception):
-        s.setReal([v["impactor_force"]], [math.nan])
-    with pytest.raises(Exception):
-        s.doStep(currentCommunicationPoint=0.0, communicationStepSize=-H)
+    expect_error(capsys, "fmi2SetReal", "impactor_force = NaN is not finite",
+                 lambda: s.setReal([v["impactor_force"]], [math.nan]))
+    expect_error(capsys, "fmi2DoStep", "communicationStepSize = -1.0000000000000001e-5 s must be finite and > 0",
+                 lambda: s.doStep(currentCommunicationPoint=0.0, communicationStepSize=-H))
     # still usable
     s.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
     assert math.isfinite(s.getReal([v["deflection"]])[0])
@@ -146,16 +190,29 @@ def test_wrong_calls_are_errors_not_crashes(md, unzipdir):
 
 
 def test_load_run_unload_twenty_times(md):
+    """Extracting the FMU, loading its library, one step of the default scene, freeing the
+    instance and unloading the library, twenty times: nothing crashes or leaks from one load to
+    the next, and every run gives finite outputs, bit-identical to the first (the library keeps
+    no global state), with the impactor pushing on the glass."""
+    v = vrs(md)
+    runs = []
     for k in range(20):
         d = extract(FMU)
         s = slave(md, d, f"l{k}")
-        start(s, vrs(md), radius=1e-3)
+        start(s, v, radius=1e-3)
         s.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
+        runs.append(tuple(s.getReal([v["deflection"], v["contact_force"], v["energy_balance"]])))
         s.terminate()
         s.freeInstance()
+    assert all(math.isfinite(x) for x in runs[0]) and runs[0][1] > 0, runs[0]
+    assert all(r == runs[0] for r in runs), runs
 
 
 def test_serialized_state_continues_bit_for_bit_in_a_fresh_process(md, unzipdir, tmp_path):
+    """A state serialized with fmi2SerializeFMUstate after three steps, deserialized in a new
+    Python process (restore_state.py, a fresh load of the library), continues with the same
+    deflection and contact force bits for the next three steps as the original instance: the
+    serialized form holds values only, no pointers or process state."""
     import json
     import subprocess
     import sys
@@ -182,8 +239,23 @@ def test_serialized_state_continues_bit_for_bit_in_a_fresh_process(md, unzipdir,
 
 def test_fracture_outputs_through_fmpy():
     """The fracture preset at r = 1 mm (1 kg at 3.13 m/s): the crack outputs switch once, at the
-    library's onset time (tests/fracture.rs: 93.6 us), the balance includes the fracture energy,
-    and fracture = false gives the elastic run with no crack."""
+    library's onset time, the balance includes the fracture energy, and fracture = false gives
+    the elastic run with no crack.
+
+    Onset: the library's value for this scene and r is the committed regression value of
+    tests/fracture.rs, 93.57 us (plain steps of dt = 82.15 ns, onset in step 1139). The FMU
+    takes each 10 us communication step in 122 equal internal steps of 81.97 ns instead, 0.22%
+    shorter: a step cut by 20% moves this onset by 0.1 us (tests/fracture.rs), so this one by
+    ~0.001 us, and each run records the onset at the first of its step times at or after the
+    bond's stress reached the strength, up to one step (0.08 us) late, so the two differ by less
+    than one step. Measured: 93.607 us (step 1142), 0.037 us after the library's. Tolerance
+    0.2 us, about two steps (the pin is that of tests/fracture.rs: when the library's onset
+    moves, both are updated together).
+
+    Balance: within 2% of the impact energy (4.9 J), the bound of tests/fracture.rs through
+    fracture (the bond state switches make the scheme's energy error first order in dt);
+    measured 0.065% (3.2e-3 J), and the fracture energy (0.10 J) exceeds the drift, so the
+    balance does account for it."""
     out = ["crack", "crack_time", "broken_bonds", "cracked_plies", "fracture_energy", "energy_balance", "kinetic_energy"]
     r = simulate_fmu(FMU, start_values={"scene": "three_point_bending_fracture", "de_radius": 1e-3},
                      stop_time=1.2e-4, output_interval=H, output=out)
@@ -195,11 +267,12 @@ def test_fracture_outputs_through_fmpy():
     # the output flips at the first communication point after the onset
     assert r["time"][first - 1] < t_onset <= r["time"][first] + 1e-12
     assert np.all(r["crack_time"][:first] == -1.0)
-    assert 45e-6 < t_onset < 115e-6
+    assert abs(t_onset - 93.57e-6) <= 0.2e-6, t_onset
     assert r["broken_bonds"][-1] > 0 and r["cracked_plies"][-1] == 1
-    assert r["fracture_energy"][-1] > 0
     e0 = r["energy_balance"][0]
-    assert np.max(np.abs(r["energy_balance"] - e0)) < 0.02 * e0
+    drift = np.max(np.abs(r["energy_balance"] - e0))
+    assert drift < 0.02 * e0, drift
+    assert r["fracture_energy"][-1] > drift, (r["fracture_energy"][-1], drift)
     elastic = simulate_fmu(FMU, start_values={"scene": "three_point_bending_fracture", "de_radius": 1e-3, "fracture": False},
                            stop_time=1.2e-4, output_interval=H, output=out)
     assert not np.any(elastic["crack"]) and np.all(elastic["crack_time"] == -1.0)
