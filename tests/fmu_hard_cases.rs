@@ -356,3 +356,20 @@ fn refused_types_corrupt_states_and_foreign_pointers() {
     assert_eq!(a.set_state(s), ERROR, "a freed state is refused");
     println!("{} single-bit flips of a {}-byte state: all refused", flips.len(), bytes.len());
 }
+
+/// Fracture on with no DE cells (the fracture preset with `de_zone = none`) cannot crack: said
+/// at initialisation (fmi2Warning with the reason); the run goes on, FE only.
+#[test]
+fn fracture_without_de_cells_is_warned_of() {
+    let fmu = fmu();
+    let i = fmu.instantiate("no_de", None).unwrap();
+    assert_eq!(i.set_string("scene", "three_point_bending_fracture"), OK);
+    assert_eq!(i.set_string("de_zone", "none"), OK);
+    assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.setup(0.0, None), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), WARNING);
+    assert!(i.messages().last().unwrap().contains("fracture on but no DE cells"), "{:?}", i.messages().last());
+    assert_eq!(i.do_step(0.0, 1e-5), OK);
+    assert!(!i.get_boolean("crack"));
+}

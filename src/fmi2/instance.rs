@@ -484,11 +484,18 @@ impl Instance {
     }
 
     /// fmi2ExitInitializationMode: the model is built here at the latest; fmi2Warning for a
-    /// scene whose estimated cost is above [`budget::COST_WARNING`].
+    /// scene with fracture on and no DE cells (nothing can crack) or one whose estimated cost is
+    /// above [`budget::COST_WARNING`].
     pub fn exit_initialization(&mut self) -> Res<fmi2Status> {
         let m = self.model()?;
         let (cost, dt, name) = (m.estimated_cost(), m.dt, m.scene.name.clone());
+        let fracture_without_de = m.scene.fracture.enabled && m.fracture.is_none();
         self.field_output()?;
+        if fracture_without_de {
+            return Ok(self.warn(&format!(
+                "scene '{name}' has fracture on but no DE cells (de_zone = none, or a zone holding no glass): the glass is FE only and cannot crack"
+            )));
+        }
         self.logger.log(
             fmi2Status::fmi2OK,
             "logEvents",
