@@ -10,15 +10,11 @@ mod importer;
 
 use importer::{Fmu, DISCARD, ERROR, OK, WARNING};
 use laminated_glass::scene::Scene;
-use std::path::PathBuf;
 
 fn fmu() -> Fmu {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
-    let dir = target.join("fmu/unpacked");
+    let dir = common::unpacked_fmu();
     Fmu::load(&dir.join("binaries/linux64/LaminatedGlass.so"), &dir.join("modelDescription.xml"))
-        .unwrap_or_else(|e| panic!("{e}: run `cargo run --release -p fmu-build -- --simulate` first"))
+        .unwrap_or_else(|e| panic!("{e}: {}", common::BUILD_FMU_FIRST))
 }
 
 /// A 24 x 4 x 4 mm beam at r = 1 mm with a DE zone, supports and a 10 g block, written as a

@@ -4,26 +4,18 @@
 //! round trips are bit-identical, and wrong calls return errors with messages instead of
 //! crashing.
 
+mod common;
 #[path = "../fmu-build/src/importer.rs"]
 mod importer;
 
 use importer::{Fmu, DISCARD, ERROR, OK};
 use laminated_glass::scene::Scene;
 use laminated_glass::solver::{Drive, Inputs, Model};
-use std::path::PathBuf;
-
-/// The packaged FMU, unpacked by `fmu-build --simulate` (which `tests/run.sh` runs first).
-fn unpacked() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
-    target.join("fmu/unpacked")
-}
 
 fn fmu() -> Fmu {
-    let dir = unpacked();
+    let dir = common::unpacked_fmu();
     Fmu::load(&dir.join("binaries/linux64/LaminatedGlass.so"), &dir.join("modelDescription.xml"))
-        .unwrap_or_else(|e| panic!("{e}: build and unpack the FMU first (bash tests/run.sh does: cargo run --release -p fmu-build -- --simulate)"))
+        .unwrap_or_else(|e| panic!("{e}: {}", common::BUILD_FMU_FIRST))
 }
 
 const H: f64 = 1e-5;

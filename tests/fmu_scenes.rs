@@ -14,12 +14,9 @@ use laminated_glass::scene::{DeZone, Material, Scene};
 use std::path::PathBuf;
 
 fn fmu() -> Fmu {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
-    let dir = target.join("fmu/unpacked");
+    let dir = common::unpacked_fmu();
     Fmu::load(&dir.join("binaries/linux64/LaminatedGlass.so"), &dir.join("modelDescription.xml"))
-        .unwrap_or_else(|e| panic!("{e}: build and unpack the FMU first (bash tests/run.sh does)"))
+        .unwrap_or_else(|e| panic!("{e}: {}", common::BUILD_FMU_FIRST))
 }
 
 fn temp(name: &str) -> PathBuf {

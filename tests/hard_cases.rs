@@ -41,7 +41,7 @@ fn run(mut m: Model, duration: f64) -> Result<Outcome, String> {
     let (mut peak_force, mut peak_deflection): (f64, f64) = (0.0, 0.0);
     let mut k = 0u64;
     while m.time < duration - 0.5 * m.dt {
-        if k % 20 == 0 {
+        if k.is_multiple_of(20) {
             m.step_with_energy();
             let e = &m.energy;
             let b = e.balance();
@@ -54,7 +54,7 @@ fn run(mut m: Model, duration: f64) -> Result<Outcome, String> {
         peak_force = peak_force.max(m.contact_force().abs());
         peak_deflection = peak_deflection.max(m.deflection().abs());
         k += 1;
-        if k % 100 == 0 && !m.state_is_finite() {
+        if k.is_multiple_of(100) && !m.state_is_finite() {
             return Err(format!("non-finite state at {:e} s", m.time));
         }
     }

@@ -3,8 +3,9 @@
 //! TOML, and the FMU's resources/ holds the presets as files (checked in the FMU as
 //! `fmu-build --simulate` unpacked it, which `tests/run.sh` runs first).
 
+mod common;
+
 use laminated_glass::scene::{Scene, SceneError};
-use std::path::PathBuf;
 
 #[test]
 fn presets_round_trip_through_toml() {
@@ -95,17 +96,9 @@ fn every_zone_and_shape_variant_reads_from_toml() {
 /// FMU archive unpacked by `fmu-build --simulate` (as for `tests/fmu_import.rs`).
 #[test]
 fn fmu_resources_hold_the_presets() {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
-    let dir = target.join("fmu/unpacked/resources");
+    let dir = common::unpacked_fmu().join("resources");
     let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| {
-            panic!(
-                "{}: {e}: build and unpack the FMU first (cargo run --release -p fmu-build -- --simulate)",
-                dir.display()
-            )
-        })
+        .unwrap_or_else(|e| panic!("{}: {e}: {}", dir.display(), common::BUILD_FMU_FIRST))
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
     names.sort();

@@ -10,6 +10,8 @@ use super::types::fmi2FMUstate;
 /// The live FMU states of one instance.
 #[derive(Default)]
 pub struct FmuStates {
+    /// Boxed: a state's address is its handle and must not move when the list grows.
+    #[allow(clippy::vec_box)]
     states: Vec<Box<Snapshot>>,
 }
 

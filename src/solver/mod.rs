@@ -733,7 +733,7 @@ impl Model {
     fn advance_to_guarded(&mut self, t_end: f64, guard: &mut StepGuard) -> Result<(), DriveError> {
         let stable = self.dt;
         let span = t_end - self.time;
-        if !(span > 1e-9 * stable) {
+        if span.is_nan() || span <= 1e-9 * stable {
             return Ok(());
         }
         let n = self.steps_for(span) as u64;

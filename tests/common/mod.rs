@@ -50,3 +50,17 @@ pub fn small_beam() -> laminated_glass::scene::Scene {
     s.stress_probe = [12.5 * MM, 0.5 * MM, 2.0 * MM];
     s
 }
+
+/// The FMU archive as `fmu-build --simulate` unpacked it (`tests/run.sh` runs that first):
+/// `target/fmu/unpacked`, with `binaries/linux64/LaminatedGlass.so`, `modelDescription.xml` and
+/// `resources/`.
+pub fn unpacked_fmu() -> std::path::PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
+    target.join("fmu/unpacked")
+}
+
+/// What to do when the unpacked FMU is missing.
+pub const BUILD_FMU_FIRST: &str =
+    "build and unpack the FMU first (bash tests/run.sh does: cargo run --release -p fmu-build -- --simulate)";
