@@ -306,9 +306,11 @@ impl Model {
         Ok(())
     }
 
-    /// Advances by one communication step h with `inputs` held, landing exactly on t + h (the
-    /// last internal step shortened). On an invalid h or input nothing changes; a non-finite
-    /// state afterwards is reported as [`DriveError::Diverged`].
+    /// Advances by one communication step h with `inputs` held, landing exactly on t + h in
+    /// ceil(h / dt) equal internal steps. On an invalid h or input nothing changes; a non-finite
+    /// state afterwards is reported as [`DriveError::Diverged`]. In motion mode the position
+    /// input moves the impactor first; its work enters the energy and a move its velocities do
+    /// not explain is reported in [`Model::position_jump`].
     pub fn advance(&mut self, h: f64, inputs: &Inputs) -> Result<(), DriveError> {
         self.advance_guarded(h, inputs, &mut StepGuard::default())
     }
