@@ -57,14 +57,4 @@ impl FmuStates {
         self.states.swap_remove(i);
         Ok(())
     }
-
-    /// Number of live states.
-    pub fn len(&self) -> usize {
-        self.states.len()
-    }
-
-    /// Whether no state is live.
-    pub fn is_empty(&self) -> bool {
-        self.states.is_empty()
-    }
 }

@@ -535,8 +535,9 @@ impl Instance {
         }
         let inputs = self.run.inputs;
         let (limit, max_steps) = (self.run.params.do_step_time_limit, self.run.params.max_internal_steps);
-        let logger = self.logger.clone();
-        let model = self.model()?;
+        self.model()?;
+        // disjoint borrows: the logger reports progress while the model steps
+        let (logger, model) = (&self.logger, self.run.model.as_mut().expect("built above"));
         let steps = model.steps_for(h);
         if let Some(n) = max_steps {
             if steps > n as f64 {
@@ -562,7 +563,7 @@ impl Instance {
         let every = if logger.progress { PROGRESS_EVERY } else { f64::INFINITY };
         let mut guard = StepGuard::new(limit.unwrap_or(f64::INFINITY), every, Some(&mut report));
         let result = model.advance_guarded(h, &inputs, &mut guard);
-        let (model_time, jump) = (model.time, model.position_jump);
+        let jump = model.position_jump;
         match result {
             Ok(()) => {
                 self.run.time = t + h;
@@ -605,7 +606,7 @@ impl Instance {
                 // the state is not finite: the last successful time stays the step's start
                 Ok(self.discard(&format!(
                     "fmi2DoStep: the solution diverged (non-finite state) at {:.16e} s",
-                    t + (model_time.min(time) - t0)
+                    t + (time - t0)
                 )))
             }
             Err(e) => Err(e.to_string()),
