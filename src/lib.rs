@@ -19,6 +19,7 @@ pub mod fe;
 pub mod fmi2;
 pub mod mesh;
 pub mod scene;
+pub mod simd;
 pub mod solver;
 
 /// 3-vector of `f64`, the one vector type of the crate.

@@ -13,6 +13,8 @@
 //! moment a_i x g (the r_in x f_in of Eq. 1); the direction change of n adds a small force pair
 //! at the centres.
 
+use super::bond_kernel::{self, Schedule};
+use crate::simd::Isa;
 use crate::{Mat3, Vec3};
 
 /// All bonds of a lattice, struct-of-arrays.
@@ -28,6 +30,12 @@ pub struct Bonds {
     pub normal: Vec<f64>,
     /// Tangential stiffness k_s, N/m.
     pub shear: Vec<f64>,
+    /// Length and colour of each chunk of the kernel's order ([`bond_kernel::order`]).
+    pub chunks: Vec<(u32, u32)>,
+    /// The bonds in blocks, chunks and colours for the vectorised kernel (built by
+    /// [`Bonds::schedule`]; not part of a saved state).
+    #[serde(skip)]
+    pub schedule: Schedule,
 }
 
 /// Result of one bond evaluation.
@@ -100,8 +108,46 @@ impl Bonds {
         self.i.is_empty()
     }
 
-    /// Adds all bond forces and moments; returns the energy if `ENERGY`.
+    /// Puts the bonds in the vectorised kernel's order ([`bond_kernel::order`]) and lays them out
+    /// for `isa`. Call before anything refers to bonds by index.
+    pub fn schedule(&mut self, isa: Isa) {
+        let (perm, chunks) = bond_kernel::order(self);
+        self.chunks = chunks;
+        let take = |v: &[u32]| perm.iter().map(|&b| v[b as usize]).collect::<Vec<u32>>();
+        let (i, j) = (take(&self.i), take(&self.j));
+        self.i = i;
+        self.j = j;
+        self.half = perm.iter().map(|&b| self.half[b as usize]).collect();
+        self.normal = perm.iter().map(|&b| self.normal[b as usize]).collect();
+        self.shear = perm.iter().map(|&b| self.shear[b as usize]).collect();
+        self.lay_out(isa);
+    }
+
+    /// Lays out bonds already in the kernel's order for `isa` (after a saved state is read).
+    pub fn lay_out(&mut self, isa: Isa) {
+        self.schedule = Schedule::new(self, &self.chunks, isa);
+    }
+
+    /// Adds all bond forces and moments (the vectorised kernel, chunk by chunk); returns the
+    /// energy if `ENERGY`.
     pub fn accumulate<const ENERGY: bool>(&self, x: &[Vec3], rot: &[Mat3], f: &mut [Vec3], m: &mut [Vec3]) -> f64 {
+        debug_assert!(self.schedule.isa.is_some() || self.is_empty(), "Bonds::schedule not called");
+        let mut energy = 0.0;
+        for k in 0..self.schedule.chunks() {
+            energy += bond_kernel::chunk_forces::<ENERGY>(&self.schedule, self, k, x, rot, f, m);
+        }
+        energy
+    }
+
+    /// [`Bonds::accumulate`] bond by bond with [`bond_forces`]: the reference the vectorised
+    /// kernel is tested against.
+    pub fn accumulate_reference<const ENERGY: bool>(
+        &self,
+        x: &[Vec3],
+        rot: &[Mat3],
+        f: &mut [Vec3],
+        m: &mut [Vec3],
+    ) -> f64 {
         let mut energy = 0.0;
         for b in 0..self.i.len() {
             let (i, j) = (self.i[b] as usize, self.j[b] as usize);

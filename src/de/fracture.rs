@@ -85,6 +85,8 @@ pub struct Fracture {
     area: Vec<f64>,
     /// Slot of each bond in the cohesive list (NONE if not cohesive).
     slot: Vec<u32>,
+    /// Bonds that reached their onset in the current evaluation (all false between evaluations).
+    pending: Vec<bool>,
     // cohesive bonds (SoA)
     coh_bond: Vec<u32>,
     /// Gap at onset in DE i's body frame, m.
@@ -129,6 +131,7 @@ impl Fracture {
             critical_stretch: length.iter().zip(&modulus).map(|(l, e)| law.strength * l / e).collect(),
             area: (0..n).map(|b| bonds.normal[b] * length[b] / modulus[b]).collect(),
             slot: vec![NONE; n],
+            pending: vec![false; n],
             coh_bond: Vec::with_capacity(n),
             coh_onset_gap: Vec::with_capacity(n),
             coh_max: Vec::with_capacity(n),
@@ -239,22 +242,34 @@ impl Fracture {
         time: f64,
     ) -> FractureEnergy {
         let mut e = FractureEnergy::default();
-        // connective bonds: the elastic loop of `Bonds::accumulate`, in the same order and with
-        // the same arithmetic, plus the onset check
-        for b in 0..bonds.len() {
-            if self.state[b] != BondState::Connective {
-                continue;
-            }
-            let (i, j) = (bonds.i[b] as usize, bonds.j[b] as usize);
-            let r = bond_forces(&x[i], &x[j], &rot[i], &rot[j], &bonds.half[b], bonds.normal[b], bonds.shear[b]);
-            if r.stretch >= self.critical_stretch[b] {
-                let gap = (x[j] + r.arm_j) - (x[i] + r.arm_i);
-                self.begin_cohesive(b, rot[i].transpose() * gap, (x[j] - x[i]).norm(), r.energy, time);
-                continue;
-            }
-            r.apply(i, j, f, m);
-            if ENERGY {
-                e.connective += r.energy;
+        // connective bonds: the vectorised elastic kernel of `Bonds::accumulate`, chunk by chunk,
+        // flagging the bonds that reach their onset stretch; those start their cohesive state
+        // afterwards, in bond order (no force this evaluation, as before the change of state)
+        let sched = &bonds.schedule;
+        for k in 0..sched.chunks() {
+            let range = sched.bond_start[k] as usize..sched.bond_start[k + 1] as usize;
+            let (energy, flagged) = super::bond_kernel::chunk_connective::<ENERGY>(
+                sched,
+                bonds,
+                k,
+                &self.state,
+                &self.critical_stretch,
+                x,
+                rot,
+                f,
+                m,
+                &mut self.pending[range.clone()],
+            );
+            e.connective += energy;
+            if flagged > 0 {
+                for b in range.clone() {
+                    if std::mem::take(&mut self.pending[b]) {
+                        let (i, j) = (bonds.i[b] as usize, bonds.j[b] as usize);
+                        let r = bond_forces(&x[i], &x[j], &rot[i], &rot[j], &bonds.half[b], bonds.normal[b], bonds.shear[b]);
+                        let gap = (x[j] + r.arm_j) - (x[i] + r.arm_i);
+                        self.begin_cohesive(b, rot[i].transpose() * gap, (x[j] - x[i]).norm(), r.energy, time);
+                    }
+                }
             }
         }
         // cohesive bonds

@@ -3,6 +3,7 @@
 //!
 //! * [`lattice`]: the spring constants of Eq. (2);
 //! * [`bond`]: one bond's energy, forces and moments (Eq. 1);
+//! * [`bond_kernel`]: the same, vectorised across bonds of one lattice direction;
 //! * [`cohesive`]: the extrinsic cohesive law, Eq. (3)-(7);
 //! * [`fracture`]: each bond's state (connective, cohesive, broken), onset, energy;
 //! * [`fragment_contact`]: contact of DEs whose bond has broken;
@@ -10,6 +11,7 @@
 //! * [`stress`]: the averaged stress tensor of Eq. (9).
 
 pub mod bond;
+pub mod bond_kernel;
 pub mod cohesive;
 pub mod fracture;
 pub mod fragment_contact;

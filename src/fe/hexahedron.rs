@@ -23,7 +23,9 @@
 //!
 //! with P = F S and s_alpha = sum_beta H_alpha,beta p_beta.
 
+use super::box_kernel::{Schedule, HOURGLASS_PATTERN};
 use super::incompatible_modes::{hourglass_stiffness, hourglass_vectors, NODE_SIGNS};
+use crate::simd::Isa;
 use super::material::svk_energy_and_stress;
 use crate::scene::Material;
 use crate::{Mat3, Vec3};
@@ -49,6 +51,8 @@ pub struct ElementType {
     pub hourglass: SMatrix<f64, 12, 12>,
     /// gamma_alpha,a = h_alpha,a / 8.
     pub gamma: [[f64; 8]; 4],
+    /// The non-zeros of `hourglass`, in [`HOURGLASS_PATTERN`] order, N/m.
+    pub hourglass_values: [f64; 24],
 }
 
 impl ElementType {
@@ -67,6 +71,22 @@ impl ElementType {
                 gamma[alpha][a] = 0.125 * h[alpha][a];
             }
         }
+        // a box's hourglass stiffness has 24 non-zeros; the rest is round-off, set to zero so
+        // that the scalar and the vectorised kernels compute the same element
+        let mut hourglass = hourglass_stiffness(size, lambda, mu);
+        let scale = hourglass.amax();
+        let mut hourglass_values = [0.0; 24];
+        for r in 0..12 {
+            for c in 0..12 {
+                match HOURGLASS_PATTERN.iter().position(|&(pr, pc)| (pr as usize, pc as usize) == (r, c)) {
+                    Some(k) => hourglass_values[k] = hourglass[(r, c)],
+                    None => {
+                        debug_assert!(hourglass[(r, c)].abs() <= 1e-9 * scale, "H[{r}][{c}] off the box pattern");
+                        hourglass[(r, c)] = 0.0;
+                    }
+                }
+            }
+        }
         ElementType {
             size,
             volume: size[0] * size[1] * size[2],
@@ -74,8 +94,9 @@ impl ElementType {
             lambda,
             mu,
             grad,
-            hourglass: hourglass_stiffness(size, lambda, mu),
+            hourglass,
             gamma,
+            hourglass_values,
         }
     }
 
@@ -153,6 +174,10 @@ pub struct HexForces {
     pub nodes: Vec<[u32; 8]>,
     /// Kind of each element (index into `types`).
     pub kind: Vec<u16>,
+    /// The elements in blocks, chunks and colours for the vectorised kernel (built by
+    /// [`HexForces::schedule`]; not part of a saved state).
+    #[serde(skip)]
+    pub schedule: Schedule,
 }
 
 impl HexForces {
@@ -166,9 +191,25 @@ impl HexForces {
         self.nodes.is_empty()
     }
 
-    /// Adds the internal forces of all elements to `f`; returns the total strain energy if
-    /// `ENERGY`.
+    /// Lays the elements out for the vectorised kernel with instruction set `isa`.
+    pub fn schedule(&mut self, isa: Isa) {
+        self.schedule = Schedule::new(&self.nodes, &self.kind, isa);
+    }
+
+    /// Adds the internal forces of all elements to `f` (the vectorised kernel, chunk by chunk in
+    /// the schedule's order); returns the total strain energy if `ENERGY`.
     pub fn accumulate<const ENERGY: bool>(&self, x: &[Vec3], f: &mut [Vec3]) -> f64 {
+        debug_assert!(self.schedule.isa.is_some() || self.is_empty(), "HexForces::schedule not called");
+        let mut energy = 0.0;
+        for k in 0..self.schedule.chunks() {
+            energy += self.schedule.chunk_forces::<ENERGY>(&self.types, k, x, f);
+        }
+        energy
+    }
+
+    /// [`HexForces::accumulate`] element by element with [`ElementType::forces`]: the reference
+    /// the vectorised kernel is tested against.
+    pub fn accumulate_reference<const ENERGY: bool>(&self, x: &[Vec3], f: &mut [Vec3]) -> f64 {
         let mut energy = 0.0;
         let mut xe = [Vec3::zeros(); 8];
         let mut fe = [Vec3::zeros(); 8];

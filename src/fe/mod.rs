@@ -7,6 +7,7 @@
 //!   volumetrically;
 //! * [`material`]: the St. Venant-Kirchhoff law (linear elasticity made objective).
 
+pub mod box_kernel;
 pub mod hexahedron;
 pub mod incompatible_modes;
 pub mod material;

@@ -222,8 +222,13 @@ impl Snapshot {
     /// Re-reserves what the model's step relies on not to allocate (a clone or a deserialised
     /// copy holds its lists at their length only).
     pub fn restore_capacity(&mut self) {
-        if let Some(fr) = self.model.as_mut().and_then(|m| m.fracture.as_mut()) {
-            fr.reserve();
+        if let Some(m) = self.model.as_mut() {
+            if let Some(fr) = m.fracture.as_mut() {
+                fr.reserve();
+            }
+            if m.hexes.schedule.isa.is_none() {
+                m.lay_out_kernels();
+            }
         }
     }
 

@@ -181,6 +181,7 @@ pub fn build(scene: &Scene) -> Result<Mesh, SceneError> {
     build_links(&grid, &de_id, &node_id, scene, &mut mesh);
     build_supports(&grid, &de_id, &node_id, scene, &mut mesh, &mut types)?;
     mesh.hexes.types = types;
+    mesh.hexes.schedule(crate::simd::Isa::detect());
     build_impactor(&grid, &de_id, &node_id, scene, &mut mesh);
     build_patch(&grid, &de_id, &node_id, scene, &mut mesh);
     mesh.probe = point_probe(&grid, &de_id, &node_id, &mesh, Vec3::from(scene.probe));
@@ -253,6 +254,7 @@ fn build_bonds(grid: &Grid, de_id: &[u32], scene: &Scene, mesh: &mut Mesh) {
             mesh.bonds.shear.push(ks);
         }
     }
+    mesh.bonds.schedule(crate::simd::Isa::detect());
     // CSR adjacency DE -> bonds
     let n = mesh.de_x.len();
     let mut count = vec![0u32; n + 1];

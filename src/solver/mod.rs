@@ -11,6 +11,7 @@
 //! momentum exactly (up to round-off).
 
 pub mod budget;
+pub mod colouring;
 pub mod crack_report;
 pub mod drive;
 pub mod energy;
@@ -256,6 +257,14 @@ impl Model {
         model.stable = time_step::stable_step(&model);
         model.dt = model.scene.time_step_safety * model.stable.min();
         model
+    }
+
+    /// Lays the elements and bonds out for this host's vectorised kernels (after a saved state is
+    /// read: the layout is not saved).
+    pub fn lay_out_kernels(&mut self) {
+        let isa = crate::simd::Isa::detect();
+        self.hexes.schedule(isa);
+        self.bonds.lay_out(isa);
     }
 
     /// Total force of the force patch at time t, N.

@@ -1,0 +1,170 @@
+//! Lanes of `f64` for the vectorised kernels, and the instruction set chosen at run time.
+//!
+//! The kernels ([`crate::fe::box_kernel`], [`crate::de::bond_kernel`]) are written once over
+//! [`Lanes<L>`], fixed-size arrays whose arithmetic is a loop over the lanes; each kernel is
+//! compiled several times inside functions with `#[target_feature]` (AVX-512, AVX2 + FMA, and
+//! the x86-64 baseline SSE2), where the compiler turns the lane loops into vector instructions.
+//! [`Isa::detect`] picks the widest the host runs. The shipped library therefore runs on any
+//! x86-64 host (no `target-cpu=native`), at full width where the host has it.
+//!
+//! Every lane of a block runs the same instruction sequence, so an item's result does not
+//! depend on the lane or block it is in; results differ between instruction sets (a fused
+//! multiply-add rounds once) but not between runs, thread counts or partitions on one host.
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// The vector instruction set the kernels run with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Isa {
+    /// AVX-512F (8 lanes of f64, fused multiply-add).
+    Avx512,
+    /// AVX2 with FMA (4 lanes).
+    Avx2,
+    /// What every x86-64 (or any other) host has: SSE2 on x86-64, 2 lanes, no fused multiply-add.
+    Baseline,
+}
+
+impl Isa {
+    /// The widest instruction set this host supports; `LAMINATED_GLASS_ISA` (`avx512`, `avx2`,
+    /// `baseline`) can ask for a narrower one (to compare them), never for one the host lacks.
+    pub fn detect() -> Isa {
+        let best = Isa::host_best();
+        let asked = std::env::var("LAMINATED_GLASS_ISA").ok().and_then(|v| match v.to_ascii_lowercase().as_str() {
+            "avx512" => Some(Isa::Avx512),
+            "avx2" => Some(Isa::Avx2),
+            "baseline" => Some(Isa::Baseline),
+            _ => None,
+        });
+        match asked {
+            Some(a) if a.lanes() <= best.lanes() => a,
+            _ => best,
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    fn host_best() -> Isa {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            Isa::Avx512
+        } else if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+            Isa::Avx2
+        } else {
+            Isa::Baseline
+        }
+    }
+
+    #[cfg(not(target_arch = "x86_64"))]
+    fn host_best() -> Isa {
+        Isa::Baseline
+    }
+
+    /// Lanes per block: items processed side by side.
+    pub fn lanes(self) -> usize {
+        match self {
+            Isa::Avx512 => 8,
+            Isa::Avx2 => 4,
+            Isa::Baseline => 2,
+        }
+    }
+}
+
+/// L values processed side by side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(transparent)]
+pub struct Lanes<const L: usize>(pub [f64; L]);
+
+impl<const L: usize> Lanes<L> {
+    /// All lanes zero.
+    pub const ZERO: Self = Lanes([0.0; L]);
+
+    /// All lanes `v`.
+    #[inline(always)]
+    pub fn splat(v: f64) -> Self {
+        Lanes([v; L])
+    }
+
+    /// self * b + c, fused (one rounding) if `FMA`: only inside functions compiled with the FMA
+    /// feature, where it is one instruction (elsewhere it would be a library call).
+    #[inline(always)]
+    pub fn mul_add<const FMA: bool>(self, b: Self, c: Self) -> Self {
+        let mut out = [0.0; L];
+        for l in 0..L {
+            out[l] = if FMA { self.0[l].mul_add(b.0[l], c.0[l]) } else { self.0[l] * b.0[l] + c.0[l] };
+        }
+        Lanes(out)
+    }
+
+    /// Lane l = f(l): a short loop the compiler unrolls, so the lanes are built in registers.
+    #[inline(always)]
+    pub fn gather(f: impl Fn(usize) -> f64) -> Self {
+        let mut out = [0.0; L];
+        for l in 0..L {
+            out[l] = f(l);
+        }
+        Lanes(out)
+    }
+
+    /// Square root of each lane.
+    #[inline(always)]
+    pub fn sqrt(self) -> Self {
+        Lanes(self.0.map(f64::sqrt))
+    }
+
+    /// Sum of the first `used` lanes, in lane order.
+    #[inline(always)]
+    pub fn sum(self, used: usize) -> f64 {
+        self.0[..used].iter().sum()
+    }
+}
+
+macro_rules! lane_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<const L: usize> $tr for Lanes<L> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, b: Self) -> Self {
+                let mut out = [0.0; L];
+                for l in 0..L {
+                    out[l] = self.0[l] $op b.0[l];
+                }
+                Lanes(out)
+            }
+        }
+        impl<const L: usize> $tr<f64> for Lanes<L> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, b: f64) -> Self {
+                let mut out = [0.0; L];
+                for l in 0..L {
+                    out[l] = self.0[l] $op b;
+                }
+                Lanes(out)
+            }
+        }
+    };
+}
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
+
+impl<const L: usize> Neg for Lanes<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        Lanes(self.0.map(|v| -v))
+    }
+}
+
+/// `v[i]` read as one plain scalar load. The lane-by-lane loads of the kernels' gathers go
+/// through this so that the compiler builds vectors from scalar loads instead of emitting
+/// hardware gather instructions, which are slower on current x86 cores (and several times slower
+/// on those with the Gather Data Sampling mitigation).
+#[inline(always)]
+pub fn load<T: Copy>(v: &[T], i: usize) -> T {
+    let r = &v[i];
+    // SAFETY: `r` is a valid, aligned reference into `v`.
+    unsafe { std::ptr::read_volatile(r) }
+}
+
+/// Three components of L vectors.
+pub type V3<const L: usize> = [Lanes<L>; 3];
