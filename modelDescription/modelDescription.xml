@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="LaminatedGlass" guid="{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d04}" description="Laminated glass under impact: four-point combined DE/FE model of Xu &amp; Zang (2014)" generationTool="laminated-glass 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="LaminatedGlass" guid="{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d05}" description="Laminated glass under impact: four-point combined DE/FE model of Xu &amp; Zang (2014)" generationTool="laminated-glass 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="LaminatedGlass" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="N"><BaseUnit kg="1" m="1" s="-2"/></Unit>
@@ -113,46 +113,50 @@
       <Integer start="0"/>
     </ScalarVariable>
     <!-- 24 -->
+    <ScalarVariable name="threads" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available; 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- 25 -->
     <ScalarVariable name="memory_limit" valueReference="22" causality="parameter" variability="fixed" initial="exact" description="a scene whose model would need more memory is refused at initialisation with the estimate; 0: half the machine's physical memory">
       <Real unit="byte" start="0"/>
     </ScalarVariable>
-    <!-- 25 -->
+    <!-- 26 -->
     <ScalarVariable name="estimated_cost" valueReference="23" causality="output" variability="continuous" initial="calculated" description="wall seconds per simulated second on one core, estimated at initialisation from the element counts, the step and measured kernel costs (a scene above 1e5 is warned of)">
       <Real/>
     </ScalarVariable>
-    <!-- 26 -->
+    <!-- 27 -->
     <ScalarVariable name="von_mises_stress" valueReference="10" causality="output" variability="continuous" initial="calculated" description="von Mises stress of the scene's stress-probe cell (Eq. 9 for a DE)">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- 27 -->
+    <!-- 28 -->
     <ScalarVariable name="max_principal_stress" valueReference="11" causality="output" variability="continuous" initial="calculated" description="largest principal stress of the stress-probe cell">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- 28 -->
+    <!-- 29 -->
     <ScalarVariable name="kinetic_energy" valueReference="12" causality="output" variability="continuous" initial="calculated" description="kinetic energy (translation and DE rotation; the impactor unless prescribed)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 29 -->
+    <!-- 30 -->
     <ScalarVariable name="elastic_energy" valueReference="13" causality="output" variability="continuous" initial="calculated" description="elastic energy of hexahedra, bonds (incl. the recoverable cohesive part), links and contacts">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 30 -->
+    <!-- 31 -->
     <ScalarVariable name="external_work" valueReference="14" causality="output" variability="continuous" initial="calculated" description="work done by the inputs on the model">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 31 -->
+    <!-- 32 -->
     <ScalarVariable name="energy_balance" valueReference="15" causality="output" variability="continuous" initial="calculated" description="kinetic + elastic - external work + damping + fracture_energy: constant in a correct run">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 32 -->
+    <!-- 33 -->
     <ScalarVariable name="stable_time_step" valueReference="16" causality="output" variability="continuous" initial="calculated" description="internal step: time_step_safety x min(Eq. 22-25)">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- 33 -->
+    <!-- 34 -->
     <ScalarVariable name="fracture_energy" valueReference="19" causality="output" variability="continuous" initial="calculated" description="energy dissipated by fracture: connective bond energy at onset and irrecoverable cohesive work (Eq. 3-7)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 34 -->
+    <!-- 35 -->
     <ScalarVariable name="impactor_displacement" valueReference="17" causality="output" variability="continuous" initial="calculated" description="y-displacement of the impactor from its start position">
       <Real unit="m"/>
     </ScalarVariable>
@@ -165,7 +169,6 @@
       <Unknown index="9"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
-      <Unknown index="25"/>
       <Unknown index="26"/>
       <Unknown index="27"/>
       <Unknown index="28"/>
@@ -175,6 +178,7 @@
       <Unknown index="32"/>
       <Unknown index="33"/>
       <Unknown index="34"/>
+      <Unknown index="35"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="6"/>
@@ -183,7 +187,6 @@
       <Unknown index="9"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
-      <Unknown index="25"/>
       <Unknown index="26"/>
       <Unknown index="27"/>
       <Unknown index="28"/>
@@ -193,6 +196,7 @@
       <Unknown index="32"/>
       <Unknown index="33"/>
       <Unknown index="34"/>
+      <Unknown index="35"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

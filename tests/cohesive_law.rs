@@ -45,13 +45,15 @@ struct Pair {
 impl Pair {
     fn new(shear_factor: f64) -> Pair {
         let k = lattice::kind1(&Material::GLASS, R);
-        let bonds = Bonds {
+        let mut bonds = Bonds {
             i: vec![0],
             j: vec![1],
             half: vec![Vec3::new(R, 0.0, 0.0)],
             normal: vec![k.normal],
             shear: vec![k.shear],
+            ..Default::default()
         };
+        bonds.schedule(laminated_glass::simd::Isa::detect());
         let law = CohesiveLaw { strength: 100e6, fracture_energy: 10.0, shear_factor };
         let fracture = Fracture::new(law, &bonds, vec![0, 0], &[Material::GLASS.youngs_modulus]);
         Pair {

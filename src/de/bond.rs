@@ -15,6 +15,7 @@
 
 use super::bond_kernel::{self, Schedule};
 use crate::simd::Isa;
+use crate::solver::parallel::{colour_sum, Scatter, SyncPtr, Team};
 use crate::{Mat3, Vec3};
 
 /// All bonds of a lattice, struct-of-arrays.
@@ -131,12 +132,27 @@ impl Bonds {
     /// Adds all bond forces and moments (the vectorised kernel, chunk by chunk); returns the
     /// energy if `ENERGY`.
     pub fn accumulate<const ENERGY: bool>(&self, x: &[Vec3], rot: &[Mat3], f: &mut [Vec3], m: &mut [Vec3]) -> f64 {
-        debug_assert!(self.schedule.isa.is_some() || self.is_empty(), "Bonds::schedule not called");
-        let mut energy = 0.0;
-        for k in 0..self.schedule.chunks() {
-            energy += bond_kernel::chunk_forces::<ENERGY>(&self.schedule, self, k, x, rot, f, m);
-        }
-        energy
+        self.accumulate_on::<ENERGY>(None, x, rot, f, m, &mut [])
+    }
+
+    /// [`Bonds::accumulate`] on a team (the chunks of each colour concurrently), `partial`
+    /// holding at least one value per chunk. The same result for every team.
+    pub fn accumulate_on<const ENERGY: bool>(
+        &self,
+        team: Option<&Team>,
+        x: &[Vec3],
+        rot: &[Mat3],
+        f: &mut [Vec3],
+        m: &mut [Vec3],
+        partial: &mut [f64],
+    ) -> f64 {
+        assert!(self.schedule.isa.is_some() || self.is_empty(), "Bonds::schedule not called");
+        let (fp, mp) = (SyncPtr::new(f), SyncPtr::new(m));
+        colour_sum(team, &self.schedule.colour_start, partial, &|k| {
+            // SAFETY: chunks of one colour write disjoint DEs; colours run one after another
+            let (f, m) = unsafe { (Scatter::from_raw(fp), Scatter::from_raw(mp)) };
+            bond_kernel::chunk_forces::<ENERGY>(&self.schedule, self, k, x, rot, &f, &m)
+        })
     }
 
     /// [`Bonds::accumulate`] bond by bond with [`bond_forces`]: the reference the vectorised

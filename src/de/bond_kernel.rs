@@ -16,6 +16,7 @@
 use super::bond::Bonds;
 use super::fracture::BondState;
 use crate::simd::{load, Isa, Lanes};
+use crate::solver::parallel::Scatter;
 use crate::{Mat3, Vec3};
 
 /// Target number of bonds per chunk.
@@ -252,12 +253,12 @@ fn cross<const L: usize, const FMA: bool>(a: &[Lanes<L>; 3], b: &[Lanes<L>; 3]) 
 
 /// Adds lane `l` of a block's result to DEs i and j.
 #[inline(always)]
-pub fn scatter<const L: usize>(r: &BlockForces<L>, l: usize, i: usize, j: usize, f: &mut [Vec3], m: &mut [Vec3]) {
+pub fn scatter<const L: usize>(r: &BlockForces<L>, l: usize, i: usize, j: usize, f: &Scatter<Vec3>, m: &Scatter<Vec3>) {
     let total = Vec3::new(r.force[0].0[l], r.force[1].0[l], r.force[2].0[l]);
-    f[i] += total;
-    f[j] -= total;
-    m[i] += Vec3::new(r.moment_i[0].0[l], r.moment_i[1].0[l], r.moment_i[2].0[l]);
-    m[j] += Vec3::new(r.moment_j[0].0[l], r.moment_j[1].0[l], r.moment_j[2].0[l]);
+    f.add(i, total);
+    f.sub(j, total);
+    m.add(i, Vec3::new(r.moment_i[0].0[l], r.moment_i[1].0[l], r.moment_i[2].0[l]));
+    m.add(j, Vec3::new(r.moment_j[0].0[l], r.moment_j[1].0[l], r.moment_j[2].0[l]));
 }
 
 /// Elastic bonds of chunk `k`: adds forces and moments; returns the energy if `ENERGY`.
@@ -267,8 +268,8 @@ pub fn chunk_forces<const ENERGY: bool>(
     k: usize,
     x: &[Vec3],
     rot: &[Mat3],
-    f: &mut [Vec3],
-    m: &mut [Vec3],
+    f: &Scatter<Vec3>,
+    m: &Scatter<Vec3>,
 ) -> f64 {
     let blocks = &s.blocks[s.chunk_start[k] as usize..s.chunk_start[k + 1] as usize];
     match s.isa {
@@ -287,8 +288,8 @@ unsafe fn elastic_avx512<const ENERGY: bool>(
     bonds: &Bonds,
     x: &[Vec3],
     rot: &[Mat3],
-    f: &mut [Vec3],
-    m: &mut [Vec3],
+    f: &Scatter<Vec3>,
+    m: &Scatter<Vec3>,
 ) -> f64 {
     elastic::<8, true, ENERGY>(blocks, bonds, x, rot, f, m)
 }
@@ -300,8 +301,8 @@ unsafe fn elastic_avx2<const ENERGY: bool>(
     bonds: &Bonds,
     x: &[Vec3],
     rot: &[Mat3],
-    f: &mut [Vec3],
-    m: &mut [Vec3],
+    f: &Scatter<Vec3>,
+    m: &Scatter<Vec3>,
 ) -> f64 {
     elastic::<4, true, ENERGY>(blocks, bonds, x, rot, f, m)
 }
@@ -312,8 +313,8 @@ fn elastic<const L: usize, const FMA: bool, const ENERGY: bool>(
     bonds: &Bonds,
     x: &[Vec3],
     rot: &[Mat3],
-    f: &mut [Vec3],
-    m: &mut [Vec3],
+    f: &Scatter<Vec3>,
+    m: &Scatter<Vec3>,
 ) -> f64 {
     let mut energy = 0.0;
     for blk in blocks {
@@ -332,7 +333,7 @@ fn elastic<const L: usize, const FMA: bool, const ENERGY: bool>(
 
 /// The connective bonds of chunk `k` under fracture: like [`chunk_forces`] for the bonds in the
 /// connective state, except that a bond whose stretch reaches its `critical` stretch applies no
-/// force and is flagged in `pending` (the chunk's bonds, from `bond_start[k]`); returns the
+/// force and is flagged in `pending` (indexed by bond); returns the
 /// energy of the bonds applied (if `ENERGY`) and the number flagged.
 #[allow(clippy::too_many_arguments)]
 pub fn chunk_connective<const ENERGY: bool>(
@@ -343,12 +344,12 @@ pub fn chunk_connective<const ENERGY: bool>(
     critical: &[f64],
     x: &[Vec3],
     rot: &[Mat3],
-    f: &mut [Vec3],
-    m: &mut [Vec3],
-    pending: &mut [bool],
+    f: &Scatter<Vec3>,
+    m: &Scatter<Vec3>,
+    pending: &Scatter<bool>,
 ) -> (f64, usize) {
     let blocks = &s.blocks[s.chunk_start[k] as usize..s.chunk_start[k + 1] as usize];
-    let args = Connective { state, critical, pending, first: s.bond_start[k] as usize };
+    let args = Connective { state, critical, pending };
     match s.isa {
         #[cfg(target_arch = "x86_64")]
         Some(Isa::Avx512) => unsafe { connective_avx512::<ENERGY>(blocks, bonds, x, rot, f, m, args) },
@@ -362,8 +363,7 @@ pub fn chunk_connective<const ENERGY: bool>(
 struct Connective<'a> {
     state: &'a [BondState],
     critical: &'a [f64],
-    pending: &'a mut [bool],
-    first: usize,
+    pending: &'a Scatter<'a, bool>,
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -373,8 +373,8 @@ unsafe fn connective_avx512<const ENERGY: bool>(
     bonds: &Bonds,
     x: &[Vec3],
     rot: &[Mat3],
-    f: &mut [Vec3],
-    m: &mut [Vec3],
+    f: &Scatter<Vec3>,
+    m: &Scatter<Vec3>,
     args: Connective,
 ) -> (f64, usize) {
     connective_blocks::<8, true, ENERGY>(blocks, bonds, x, rot, f, m, args)
@@ -387,8 +387,8 @@ unsafe fn connective_avx2<const ENERGY: bool>(
     bonds: &Bonds,
     x: &[Vec3],
     rot: &[Mat3],
-    f: &mut [Vec3],
-    m: &mut [Vec3],
+    f: &Scatter<Vec3>,
+    m: &Scatter<Vec3>,
     args: Connective,
 ) -> (f64, usize) {
     connective_blocks::<4, true, ENERGY>(blocks, bonds, x, rot, f, m, args)
@@ -400,8 +400,8 @@ fn connective_blocks<const L: usize, const FMA: bool, const ENERGY: bool>(
     bonds: &Bonds,
     x: &[Vec3],
     rot: &[Mat3],
-    f: &mut [Vec3],
-    m: &mut [Vec3],
+    f: &Scatter<Vec3>,
+    m: &Scatter<Vec3>,
     args: Connective,
 ) -> (f64, usize) {
     let mut energy = 0.0;
@@ -420,7 +420,7 @@ fn connective_blocks<const L: usize, const FMA: bool, const ENERGY: bool>(
                 continue;
             }
             if r.stretch.0[l] >= args.critical[b] {
-                args.pending[b - args.first] = true;
+                args.pending.set(b, true);
                 flagged += 1;
                 continue;
             }

@@ -39,6 +39,7 @@ use super::bond::bond_forces;
 use super::cohesive::CohesiveLaw;
 use super::fragment_contact::contact_force;
 use super::Bonds;
+use crate::solver::parallel::{colour_sum, Scatter, SyncPtr, Team};
 use crate::{Mat3, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -87,6 +88,8 @@ pub struct Fracture {
     slot: Vec<u32>,
     /// Bonds that reached their onset in the current evaluation (all false between evaluations).
     pending: Vec<bool>,
+    /// How many per chunk of the bond schedule (all 0 between evaluations).
+    flagged: Vec<u32>,
     // cohesive bonds (SoA)
     coh_bond: Vec<u32>,
     /// Gap at onset in DE i's body frame, m.
@@ -132,6 +135,7 @@ impl Fracture {
             area: (0..n).map(|b| bonds.normal[b] * length[b] / modulus[b]).collect(),
             slot: vec![NONE; n],
             pending: vec![false; n],
+            flagged: vec![0; bonds.schedule.chunks()],
             coh_bond: Vec::with_capacity(n),
             coh_onset_gap: Vec::with_capacity(n),
             coh_max: Vec::with_capacity(n),
@@ -241,34 +245,57 @@ impl Fracture {
         m: &mut [Vec3],
         time: f64,
     ) -> FractureEnergy {
+        self.accumulate_on::<ENERGY>(None, bonds, x, rot, f, m, time, &mut [])
+    }
+
+    /// [`Fracture::accumulate`] with the connective bonds on a team (the chunks of each colour
+    /// concurrently), `partial` holding at least one value per chunk; the state changes and the
+    /// cohesive and contact bonds follow on the caller, in bond order. The same result for every
+    /// team.
+    #[allow(clippy::too_many_arguments)]
+    pub fn accumulate_on<const ENERGY: bool>(
+        &mut self,
+        team: Option<&Team>,
+        bonds: &Bonds,
+        x: &[Vec3],
+        rot: &[Mat3],
+        f: &mut [Vec3],
+        m: &mut [Vec3],
+        time: f64,
+        partial: &mut [f64],
+    ) -> FractureEnergy {
         let mut e = FractureEnergy::default();
-        // connective bonds: the vectorised elastic kernel of `Bonds::accumulate`, chunk by chunk,
-        // flagging the bonds that reach their onset stretch; those start their cohesive state
-        // afterwards, in bond order (no force this evaluation, as before the change of state)
         let sched = &bonds.schedule;
+        assert!(sched.isa.is_some() || bonds.is_empty(), "Bonds::schedule not called");
+        // connective bonds: the vectorised elastic kernel of `Bonds::accumulate`, flagging the
+        // bonds that reach their onset stretch (and counting them per chunk); those start their
+        // cohesive state afterwards, in bond order, with no force this evaluation
+        {
+            let (fp, mp) = (SyncPtr::new(f), SyncPtr::new(m));
+            let (pp, cp) = (SyncPtr::new(&mut self.pending), SyncPtr::new(&mut self.flagged));
+            let (state, critical) = (&self.state, &self.critical_stretch);
+            e.connective = colour_sum(team, &sched.colour_start, partial, &|k| {
+                // SAFETY: chunks of one colour write disjoint DEs, their own bonds' flags and their
+                // own count; colours run one after another
+                let (f, m, pending, flagged) =
+                    unsafe { (Scatter::from_raw(fp), Scatter::from_raw(mp), Scatter::from_raw(pp), Scatter::from_raw(cp)) };
+                let (energy, n) = super::bond_kernel::chunk_connective::<ENERGY>(
+                    sched, bonds, k, state, critical, x, rot, &f, &m, &pending,
+                );
+                flagged.set(k, n as u32);
+                energy
+            });
+        }
         for k in 0..sched.chunks() {
-            let range = sched.bond_start[k] as usize..sched.bond_start[k + 1] as usize;
-            let (energy, flagged) = super::bond_kernel::chunk_connective::<ENERGY>(
-                sched,
-                bonds,
-                k,
-                &self.state,
-                &self.critical_stretch,
-                x,
-                rot,
-                f,
-                m,
-                &mut self.pending[range.clone()],
-            );
-            e.connective += energy;
-            if flagged > 0 {
-                for b in range.clone() {
-                    if std::mem::take(&mut self.pending[b]) {
-                        let (i, j) = (bonds.i[b] as usize, bonds.j[b] as usize);
-                        let r = bond_forces(&x[i], &x[j], &rot[i], &rot[j], &bonds.half[b], bonds.normal[b], bonds.shear[b]);
-                        let gap = (x[j] + r.arm_j) - (x[i] + r.arm_i);
-                        self.begin_cohesive(b, rot[i].transpose() * gap, (x[j] - x[i]).norm(), r.energy, time);
-                    }
+            if std::mem::take(&mut self.flagged[k]) == 0 {
+                continue;
+            }
+            for b in sched.bond_start[k] as usize..sched.bond_start[k + 1] as usize {
+                if std::mem::take(&mut self.pending[b]) {
+                    let (i, j) = (bonds.i[b] as usize, bonds.j[b] as usize);
+                    let r = bond_forces(&x[i], &x[j], &rot[i], &rot[j], &bonds.half[b], bonds.normal[b], bonds.shear[b]);
+                    let gap = (x[j] + r.arm_j) - (x[i] + r.arm_i);
+                    self.begin_cohesive(b, rot[i].transpose() * gap, (x[j] - x[i]).norm(), r.energy, time);
                 }
             }
         }

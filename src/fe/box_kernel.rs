@@ -25,6 +25,7 @@
 
 use super::hexahedron::ElementType;
 use crate::simd::{load, Isa, Lanes};
+use crate::solver::parallel::Scatter;
 use crate::Vec3;
 
 /// Non-zeros (row, column) of a box's 12 x 12 hourglass stiffness, indexed 3 alpha + i for mode
@@ -132,7 +133,13 @@ impl Schedule {
     /// Adds the forces of the elements of chunk `k` to `f`; returns their strain energy if
     /// `ENERGY`. `f` is written only at the chunk's nodes.
     #[inline]
-    pub fn chunk_forces<const ENERGY: bool>(&self, types: &[ElementType], k: usize, x: &[Vec3], f: &mut [Vec3]) -> f64 {
+    pub fn chunk_forces<const ENERGY: bool>(
+        &self,
+        types: &[ElementType],
+        k: usize,
+        x: &[Vec3],
+        f: &Scatter<Vec3>,
+    ) -> f64 {
         let blocks = self.chunk_start[k] as usize..self.chunk_start[k + 1] as usize;
         match self.isa {
             #[cfg(target_arch = "x86_64")]
@@ -151,7 +158,7 @@ unsafe fn blocks_avx512<const ENERGY: bool>(
     types: &[ElementType],
     blocks: std::ops::Range<usize>,
     x: &[Vec3],
-    f: &mut [Vec3],
+    f: &Scatter<Vec3>,
 ) -> f64 {
     blocks_of::<8, true, ENERGY>(s, types, blocks, x, f)
 }
@@ -163,7 +170,7 @@ unsafe fn blocks_avx2<const ENERGY: bool>(
     types: &[ElementType],
     blocks: std::ops::Range<usize>,
     x: &[Vec3],
-    f: &mut [Vec3],
+    f: &Scatter<Vec3>,
 ) -> f64 {
     blocks_of::<4, true, ENERGY>(s, types, blocks, x, f)
 }
@@ -173,7 +180,7 @@ fn blocks_baseline<const ENERGY: bool>(
     types: &[ElementType],
     blocks: std::ops::Range<usize>,
     x: &[Vec3],
-    f: &mut [Vec3],
+    f: &Scatter<Vec3>,
 ) -> f64 {
     blocks_of::<2, false, ENERGY>(s, types, blocks, x, f)
 }
@@ -184,7 +191,7 @@ fn blocks_of<const L: usize, const FMA: bool, const ENERGY: bool>(
     types: &[ElementType],
     blocks: std::ops::Range<usize>,
     x: &[Vec3],
-    f: &mut [Vec3],
+    f: &Scatter<Vec3>,
 ) -> f64 {
     let mut energy = 0.0;
     for b in blocks {
@@ -194,7 +201,7 @@ fn blocks_of<const L: usize, const FMA: bool, const ENERGY: bool>(
         for l in 0..used {
             for c in 0..8 {
                 let n = conn[c][l] as usize;
-                f[n] += Vec3::new(e.forces[c][0].0[l], e.forces[c][1].0[l], e.forces[c][2].0[l]);
+                f.add(n, Vec3::new(e.forces[c][0].0[l], e.forces[c][1].0[l], e.forces[c][2].0[l]));
             }
         }
         if ENERGY {

@@ -26,6 +26,7 @@
 use super::box_kernel::{Schedule, HOURGLASS_PATTERN};
 use super::incompatible_modes::{hourglass_stiffness, hourglass_vectors, NODE_SIGNS};
 use crate::simd::Isa;
+use crate::solver::parallel::{colour_sum, Scatter, SyncPtr, Team};
 use super::material::svk_energy_and_stress;
 use crate::scene::Material;
 use crate::{Mat3, Vec3};
@@ -199,12 +200,25 @@ impl HexForces {
     /// Adds the internal forces of all elements to `f` (the vectorised kernel, chunk by chunk in
     /// the schedule's order); returns the total strain energy if `ENERGY`.
     pub fn accumulate<const ENERGY: bool>(&self, x: &[Vec3], f: &mut [Vec3]) -> f64 {
-        debug_assert!(self.schedule.isa.is_some() || self.is_empty(), "HexForces::schedule not called");
-        let mut energy = 0.0;
-        for k in 0..self.schedule.chunks() {
-            energy += self.schedule.chunk_forces::<ENERGY>(&self.types, k, x, f);
-        }
-        energy
+        self.accumulate_on::<ENERGY>(None, x, f, &mut [])
+    }
+
+    /// [`HexForces::accumulate`] on a team: the chunks of each colour concurrently (they share no
+    /// node), `partial` holding at least one value per chunk. The same result for every team.
+    pub fn accumulate_on<const ENERGY: bool>(
+        &self,
+        team: Option<&Team>,
+        x: &[Vec3],
+        f: &mut [Vec3],
+        partial: &mut [f64],
+    ) -> f64 {
+        assert!(self.schedule.isa.is_some() || self.is_empty(), "HexForces::schedule not called");
+        let fp = SyncPtr::new(f);
+        colour_sum(team, &self.schedule.colour_start, partial, &|k| {
+            // SAFETY: chunks of one colour write disjoint nodes; colours run one after another
+            let f = unsafe { Scatter::from_raw(fp) };
+            self.schedule.chunk_forces::<ENERGY>(&self.types, k, x, &f)
+        })
     }
 
     /// [`HexForces::accumulate`] element by element with [`ElementType::forces`]: the reference

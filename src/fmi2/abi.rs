@@ -406,6 +406,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> f
     with_instance(c, "fmi2SetFMUstate", FMU_STATE, |inst| {
         inst.run = inst.states.get(s)?.clone();
         inst.run.restore_capacity();
+        inst.restore_threads()?;
         Ok(fmi2Status::fmi2OK)
     })
 }

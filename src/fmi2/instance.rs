@@ -64,6 +64,8 @@ pub struct Parameters {
     pub max_internal_steps: Option<i32>,
     /// The most memory the model may need, bytes (None: half the machine's memory).
     pub memory_limit: Option<f64>,
+    /// Threads of the model (0: the cores available).
+    pub threads: i32,
 }
 
 impl Default for Parameters {
@@ -84,6 +86,7 @@ impl Default for Parameters {
             do_step_time_limit: None,
             max_internal_steps: None,
             memory_limit: None,
+            threads: 0,
         }
     }
 }
@@ -393,6 +396,7 @@ impl Instance {
             self.reserve_memory(&scene)?;
             let mut m = Model::new(&scene).map_err(|e| e.to_string())?;
             m.set_drive(self.drive(&scene)?).map_err(|e| e.to_string())?;
+            Self::start_threads(&mut m, self.run.params.threads)?;
             self.logger.log(
                 fmi2Status::fmi2OK,
                 "logEvents",
@@ -403,6 +407,24 @@ impl Instance {
             self.refresh_outputs();
         }
         Ok(self.run.model.as_mut().unwrap())
+    }
+
+    /// Starts the model's threads (0: the cores available) unless it has them already.
+    fn start_threads(m: &mut Model, threads: i32) -> Res {
+        let want = if threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads as usize };
+        if m.threads() != want {
+            m.set_threads(want).map_err(|e| format!("could not start {want} threads (threads = {threads}): {e}"))?;
+        }
+        Ok(())
+    }
+
+    /// After fmi2SetFMUstate: a state read from bytes has no threads; give it this instance's.
+    pub fn restore_threads(&mut self) -> Res {
+        let threads = self.run.params.threads;
+        match self.run.model.as_mut() {
+            Some(m) => Self::start_threads(m, threads),
+            None => Ok(()),
+        }
     }
 
     /// Refuses a scene whose model would need more than `memory_limit`, and reserves its
@@ -780,6 +802,9 @@ impl Instance {
             if r == vr::MAX_INTERNAL_STEPS && v < 0 {
                 return Err(format!("max_internal_steps = {v} must be >= 0 (0: no limit)"));
             }
+            if r == vr::THREADS && !(0..=256).contains(&v) {
+                return Err(format!("threads = {v} must be in 0..=256 (0: the cores available)"));
+            }
         }
         for (&r, &v) in vrs.iter().zip(values) {
             match r {
@@ -788,6 +813,12 @@ impl Instance {
                     self.run.model = None;
                 }
                 vr::MAX_INTERNAL_STEPS => self.run.params.max_internal_steps = (v != 0).then_some(v),
+                vr::THREADS => {
+                    self.run.params.threads = v;
+                    if let Some(m) = self.run.model.as_mut() {
+                        Self::start_threads(m, v)?;
+                    }
+                }
                 _ => unreachable!("checked above: the settable Integers"),
             }
         }
@@ -805,6 +836,7 @@ impl Instance {
                 vr::CRACKED_PLIES => self.run.outputs.cracked_plies,
                 vr::BROKEN_BONDS => self.run.outputs.broken_bonds,
                 vr::MAX_INTERNAL_STEPS => self.run.params.max_internal_steps.unwrap_or(0),
+                vr::THREADS => self.run.params.threads,
                 _ => unreachable!("checked above"),
             };
         }

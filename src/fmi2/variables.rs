@@ -81,6 +81,7 @@ pub mod vr {
     pub const CRACKED_PLIES: u32 = 1;
     pub const BROKEN_BONDS: u32 = 2;
     pub const MAX_INTERNAL_STEPS: u32 = 3;
+    pub const THREADS: u32 = 4;
     // Boolean
     pub const CRACK: u32 = 0;
     pub const FRACTURE: u32 = 1;
@@ -116,6 +117,7 @@ pub const VARIABLES: &[Variable] = &[
     var!("time_step_safety", vr::TIME_STEP_SAFETY, Real, Parameter, None, Some("0.5"), "factor on the stable step of Eq. (22)-(25), in (0, 1]"),
     var!("do_step_time_limit", vr::DO_STEP_TIME_LIMIT, Real, Parameter, Some("s"), Some("0"), "wall-clock limit of one fmi2DoStep: reached, the step stops at the last internal step (fmi2Discard, fmi2LastSuccessfulTime); 0: no limit (progress is logged every 2 s in category logProgress)"),
     var!("max_internal_steps", vr::MAX_INTERNAL_STEPS, Integer, Parameter, None, Some("0"), "the most internal steps one fmi2DoStep may take: a longer communication step is refused before it starts (fmi2Error, nothing computed); 0: no limit"),
+    var!("threads", vr::THREADS, Integer, Parameter, None, Some("0"), "worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available; 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)"),
     var!("memory_limit", vr::MEMORY_LIMIT, Real, Parameter, Some("byte"), Some("0"), "a scene whose model would need more memory is refused at initialisation with the estimate; 0: half the machine's physical memory"),
     var!("estimated_cost", vr::ESTIMATED_COST, Real, Output, None, None, "wall seconds per simulated second on one core, estimated at initialisation from the element counts, the step and measured kernel costs (a scene above 1e5 is warned of)"),
     var!("von_mises_stress", vr::VON_MISES_STRESS, Real, Output, Some("Pa"), None, "von Mises stress of the scene's stress-probe cell (Eq. 9 for a DE)"),
@@ -143,7 +145,7 @@ const UNITS: &[(&str, [i32; 3], f64)] = &[
 ];
 
 /// The model's GUID; change it with the interface.
-pub const GUID: &str = "{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d04}";
+pub const GUID: &str = "{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d05}";
 
 /// Looks up a variable by type and value reference.
 pub fn find(ty: VarType, vr: u32) -> Option<&'static Variable> {

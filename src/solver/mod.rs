@@ -16,6 +16,7 @@ pub mod crack_report;
 pub mod drive;
 pub mod energy;
 pub mod field_output;
+pub mod parallel;
 pub mod time_step;
 
 use crate::contact::{RigidImpactor, SupportContacts};
@@ -125,6 +126,12 @@ pub struct Model {
     /// Length of the previous step, s (0 before the first: the first kick is a half step
     /// from the initial velocities at t = 0).
     prev_dt: f64,
+    /// The threads that step this model (none: the caller's thread alone).
+    #[serde(skip)]
+    team: parallel::Threads,
+    /// Per-chunk partial sums of the parallel kernels (scratch).
+    #[serde(skip)]
+    partial: Vec<f64>,
     /// Motion mode: how far the impactor's position input moved it at the start of the last
     /// communication step beyond where the previous inputs had it (m; 0 for a motion whose
     /// positions follow its velocities), and the work of that jump on the glass, J (in
@@ -252,8 +259,11 @@ impl Model {
             input_time: 0.0,
             prev_dt: 0.0,
             position_jump: (0.0, 0.0),
+            team: parallel::Threads::default(),
+            partial: vec![],
             scene,
         };
+        model.size_scratch();
         model.stable = time_step::stable_step(&model);
         model.dt = model.scene.time_step_safety * model.stable.min();
         model
@@ -265,6 +275,27 @@ impl Model {
         let isa = crate::simd::Isa::detect();
         self.hexes.schedule(isa);
         self.bonds.lay_out(isa);
+        self.size_scratch();
+    }
+
+    /// Sizes the per-chunk scratch for the kernels' chunk counts.
+    fn size_scratch(&mut self) {
+        let n = self.hexes.schedule.chunks().max(self.bonds.schedule.chunks()).max(self.integration_chunks());
+        self.partial = vec![0.0; n];
+    }
+
+    /// Steps this model on `threads` threads (0: as many as the host has cores; 1: the caller's
+    /// thread alone). Results are bit-identical for every thread count. The threads are joined
+    /// when the model (and every clone of it) is dropped.
+    pub fn set_threads(&mut self, threads: usize) -> std::io::Result<()> {
+        let n = if threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads };
+        self.team = parallel::Threads::new(n)?;
+        Ok(())
+    }
+
+    /// Threads this model steps on.
+    pub fn threads(&self) -> usize {
+        self.team.get().map_or(1, |t| t.threads())
     }
 
     /// Total force of the force patch at time t, N.
@@ -387,19 +418,33 @@ impl Model {
         self.node_f.fill(Vec3::zeros());
         self.de_f.fill(Vec3::zeros());
         self.de_m.fill(Vec3::zeros());
-        let mut e =
-            Potential { fe: self.hexes.accumulate::<ENERGY>(&self.node_x, &mut self.node_f), ..Default::default() };
+        let team = self.team.get();
+        let mut e = Potential {
+            fe: self.hexes.accumulate_on::<ENERGY>(team, &self.node_x, &mut self.node_f, &mut self.partial),
+            ..Default::default()
+        };
         let t_fe = clock.elapsed().as_secs_f64();
         match &mut self.fracture {
-            None => e.bonds = self.bonds.accumulate::<ENERGY>(&self.de_x, &self.de_rot, &mut self.de_f, &mut self.de_m),
+            None => {
+                e.bonds = self.bonds.accumulate_on::<ENERGY>(
+                    team,
+                    &self.de_x,
+                    &self.de_rot,
+                    &mut self.de_f,
+                    &mut self.de_m,
+                    &mut self.partial,
+                )
+            }
             Some(fr) => {
-                let fe = fr.accumulate::<ENERGY>(
+                let fe = fr.accumulate_on::<ENERGY>(
+                    team,
                     &self.bonds,
                     &self.de_x,
                     &self.de_rot,
                     &mut self.de_f,
                     &mut self.de_m,
                     self.time,
+                    &mut self.partial,
                 );
                 e.bonds = fe.connective;
                 e.cohesive = fe.cohesive;
@@ -478,9 +523,9 @@ impl Model {
         let mut work = 0.5 * dt_prev * self.patch_power(patch);
         let kinetic_before = if ENERGY { self.kinetic_energy_half_step() } else { (0.0, 0.0) };
         let dissipated = if self.scene.mass_damping > 0.0 {
-            self.update_velocities::<true>(kick)
+            self.kick_and_drift::<true>(kick, dt)
         } else {
-            self.update_velocities::<false>(kick)
+            self.kick_and_drift::<false>(kick, dt)
         };
         if let Some(imp) = &mut self.impactor {
             match self.drive {
@@ -506,13 +551,6 @@ impl Model {
         }
         self.energy.external_work += work;
         self.energy.damping += dissipated;
-        for n in 0..self.node_x.len() {
-            self.node_x[n] += self.node_v[n] * dt;
-        }
-        for d in 0..self.de_x.len() {
-            self.de_x[d] += self.de_v[d] * dt;
-            self.de_rot[d] = rotation::advance(&mut self.de_q[d], &self.de_omega[d], dt);
-        }
         if let Some(imp) = &mut self.impactor {
             if self.drive == Drive::Motion {
                 imp.velocity = self.inputs.velocity;
@@ -529,33 +567,77 @@ impl Model {
         self.timings.integrate += clock.elapsed().as_secs_f64();
     }
 
-    /// The kick over `dt`: v_{n+1/2} = ((1 - c dt/2) v_{n-1/2} + dt f / m) / (1 + c dt/2) and
-    /// omega_{n+1/2} = omega_{n-1/2} + dt M / I; returns the energy dissipated by the mass
-    /// damping c if `DAMPED` (the undamped loop has no damping terms at all).
-    fn update_velocities<const DAMPED: bool>(&mut self, dt: f64) -> f64 {
+    /// Nodes (or DEs) per chunk of the integration.
+    const INTEGRATION_CHUNK: usize = 4096;
+
+    /// Chunks of the integration: the nodes', then the DEs'.
+    fn integration_chunks(&self) -> usize {
+        self.node_x.len().div_ceil(Self::INTEGRATION_CHUNK) + self.de_x.len().div_ceil(Self::INTEGRATION_CHUNK)
+    }
+
+    /// The kick over `kick` and the drift over `dt`, chunk by chunk on the team:
+    /// v_{n+1/2} = ((1 - c k/2) v_{n-1/2} + k f / m) / (1 + c k/2), x_{n+1} = x_n + dt v_{n+1/2},
+    /// omega_{n+1/2} = omega_{n-1/2} + k M / I, R_{n+1} = exp(dt omega_{n+1/2}) R_n; returns the
+    /// energy dissipated by the mass damping c if `DAMPED` (the undamped loop has no damping
+    /// terms at all).
+    fn kick_and_drift<const DAMPED: bool>(&mut self, kick: f64, dt: f64) -> f64 {
         let c = self.scene.mass_damping;
-        let (a, b) = if DAMPED { (1.0 - 0.5 * c * dt, 1.0 / (1.0 + 0.5 * c * dt)) } else { (1.0, 1.0) };
-        let mut dissipated = 0.0;
-        for n in 0..self.node_v.len() {
-            let v_old = self.node_v[n];
-            let accel = self.node_f[n].component_mul(&self.node_inv_mass[n]);
-            let v_new = if DAMPED { (v_old * a + accel * dt) * b } else { v_old + accel * dt };
-            self.node_v[n] = v_new;
-            if DAMPED {
-                dissipated += c * self.node_mass[n] * ((v_old + v_new) * 0.5).norm_squared() * dt;
+        let (a, b) = if DAMPED { (1.0 - 0.5 * c * kick, 1.0 / (1.0 + 0.5 * c * kick)) } else { (1.0, 1.0) };
+        const CHUNK: usize = Model::INTEGRATION_CHUNK;
+        let node_chunks = self.node_x.len().div_ceil(CHUNK);
+        let chunks = self.integration_chunks() as u32;
+        let (nx, nv) = (parallel::SyncPtr::new(&mut self.node_x), parallel::SyncPtr::new(&mut self.node_v));
+        let (dx, dv) = (parallel::SyncPtr::new(&mut self.de_x), parallel::SyncPtr::new(&mut self.de_v));
+        let (dw, dq) = (parallel::SyncPtr::new(&mut self.de_omega), parallel::SyncPtr::new(&mut self.de_q));
+        let dr = parallel::SyncPtr::new(&mut self.de_rot);
+        let (node_f, node_inv_mass, node_mass) = (&self.node_f, &self.node_inv_mass, &self.node_mass);
+        let (de_f, de_m, de_inv_mass, de_inv_inertia, de_mass) =
+            (&self.de_f, &self.de_m, &self.de_inv_mass, &self.de_inv_inertia, &self.de_mass);
+        let (n_nodes, n_des) = (self.node_x.len(), self.de_x.len());
+        parallel::colour_sum(self.team.get(), &[0, chunks], &mut self.partial, &|k| {
+            // SAFETY: each chunk updates its own nodes or DEs
+            let mut dissipated = 0.0;
+            if k < node_chunks {
+                let (x, v) = unsafe { (parallel::Scatter::from_raw(nx), parallel::Scatter::from_raw(nv)) };
+                for n in k * CHUNK..((k + 1) * CHUNK).min(n_nodes) {
+                    let v_old = v.get(n);
+                    let accel = node_f[n].component_mul(&node_inv_mass[n]);
+                    let v_new = if DAMPED { (v_old * a + accel * kick) * b } else { v_old + accel * kick };
+                    v.set(n, v_new);
+                    x.add(n, v_new * dt);
+                    if DAMPED {
+                        dissipated += c * node_mass[n] * ((v_old + v_new) * 0.5).norm_squared() * kick;
+                    }
+                }
+            } else {
+                let k = k - node_chunks;
+                let (x, v, w, q, r) = unsafe {
+                    (
+                        parallel::Scatter::from_raw(dx),
+                        parallel::Scatter::from_raw(dv),
+                        parallel::Scatter::from_raw(dw),
+                        parallel::Scatter::from_raw(dq),
+                        parallel::Scatter::from_raw(dr),
+                    )
+                };
+                for d in k * CHUNK..((k + 1) * CHUNK).min(n_des) {
+                    let v_old = v.get(d);
+                    let accel = de_f[d] * de_inv_mass[d];
+                    let v_new = if DAMPED { (v_old * a + accel * kick) * b } else { v_old + accel * kick };
+                    v.set(d, v_new);
+                    x.add(d, v_new * dt);
+                    let omega = w.get(d) + de_m[d] * (de_inv_inertia[d] * kick);
+                    w.set(d, omega);
+                    let mut quat = q.get(d);
+                    r.set(d, rotation::advance(&mut quat, &omega, dt));
+                    q.set(d, quat);
+                    if DAMPED {
+                        dissipated += c * de_mass[d] * ((v_old + v_new) * 0.5).norm_squared() * kick;
+                    }
+                }
             }
-        }
-        for d in 0..self.de_v.len() {
-            let v_old = self.de_v[d];
-            let accel = self.de_f[d] * self.de_inv_mass[d];
-            let v_new = if DAMPED { (v_old * a + accel * dt) * b } else { v_old + accel * dt };
-            self.de_v[d] = v_new;
-            self.de_omega[d] += self.de_m[d] * (self.de_inv_inertia[d] * dt);
-            if DAMPED {
-                dissipated += c * self.de_mass[d] * ((v_old + v_new) * 0.5).norm_squared() * dt;
-            }
-        }
-        dissipated
+            dissipated
+        })
     }
 
     /// Kinetic energy with the stored (half-step) velocities: (total, of which DE rotation), J.

@@ -1,0 +1,391 @@
+//! The threads of one model: a fork-join team owned by the instance, and the scatter targets
+//! that let the chunks of one colour accumulate into shared arrays.
+//!
+//! # Why a team of our own
+//! The FMU lives in a host process that may `dlclose` it: no thread of ours may outlive
+//! `fmi2FreeInstance`, so the team joins its threads when it is dropped (a global pool, or one
+//! whose threads end "eventually", can still be running code of the library when it is
+//! unmapped). A step forks and joins a few times (the hexahedra, colour by colour, the bonds, the
+//! integration), each a few hundred microseconds of work at most, so a fork must cost well under
+//! a microsecond and allocate nothing: the team publishes a borrowed job with one atomic store,
+//! its workers spin briefly on it and then sleep on a condition variable between runs. The
+//! calling thread runs a share of every job itself, so host callbacks (logging) stay on the
+//! host's thread.
+//!
+//! # Determinism
+//! [`Team::for_each`] hands out work items in any order to any thread; callers make the result
+//! independent of that by writing each item's output to its own place (per-chunk partial sums,
+//! summed afterwards in item order; chunks of one colour touch disjoint entities), so results
+//! are bit-identical for every thread count.
+
+use std::marker::PhantomData;
+use std::ops::{AddAssign, SubAssign};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Arc, Condvar, Mutex};
+use std::thread::JoinHandle;
+
+/// A job as the workers see it: a borrowed closure with its lifetime erased (valid while
+/// [`Team::run`] waits for every worker to finish it).
+#[derive(Clone, Copy)]
+struct JobRef(*const (dyn Fn(usize) + Sync));
+
+/// What the calling thread and the workers share.
+struct Shared {
+    /// Incremented when a job is published (and at shutdown).
+    epoch: AtomicU64,
+    /// The current job (written only while no worker runs one).
+    job: Mutex<Option<JobRef>>,
+    /// Workers that have not finished the current job.
+    remaining: AtomicUsize,
+    /// Set when a worker's share of a job panicked.
+    panicked: AtomicBool,
+    shutdown: AtomicBool,
+    /// Sleeping workers wait here for the next epoch.
+    sleep: Mutex<()>,
+    wake: Condvar,
+}
+
+// SAFETY: the job pointer is only dereferenced while `Team::run` keeps the closure alive and
+// waits; the closure is `Sync`.
+unsafe impl Send for JobRef {}
+unsafe impl Sync for JobRef {}
+
+/// A fork-join team of `threads` threads: the caller plus `threads - 1` workers.
+pub struct Team {
+    shared: Arc<Shared>,
+    workers: Vec<JoinHandle<()>>,
+    /// Held while a job runs: a second caller (a clone of the model on another thread) runs
+    /// its job alone instead of sharing the job slot.
+    busy: Mutex<()>,
+}
+
+/// The team of a model, shared by its clones (FMU states), or none.
+#[derive(Clone, Default)]
+pub struct Threads(Option<Arc<Team>>);
+
+impl Threads {
+    /// A team of `threads` threads (none for 1).
+    pub fn new(threads: usize) -> std::io::Result<Threads> {
+        Ok(Threads(if threads > 1 { Some(Arc::new(Team::new(threads)?)) } else { None }))
+    }
+
+    /// The team, if any.
+    pub fn get(&self) -> Option<&Team> {
+        self.0.as_deref()
+    }
+}
+
+impl std::fmt::Debug for Threads {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Threads({})", self.get().map_or(1, |t| t.threads()))
+    }
+}
+
+/// How long a worker spins for the next job before it sleeps (a step's forks follow each other
+/// within microseconds; between communication steps the host may do anything). Not at all in a
+/// team larger than the host's cores.
+const SPIN: std::time::Duration = std::time::Duration::from_micros(200);
+
+impl Team {
+    /// A team of `threads` threads (at least 1; 1 = no worker, everything on the caller).
+    /// Fails if the system refuses a thread.
+    pub fn new(threads: usize) -> std::io::Result<Team> {
+        let shared = Arc::new(Shared {
+            epoch: AtomicU64::new(0),
+            job: Mutex::new(None),
+            remaining: AtomicUsize::new(0),
+            panicked: AtomicBool::new(false),
+            shutdown: AtomicBool::new(false),
+            sleep: Mutex::new(()),
+            wake: Condvar::new(),
+        });
+        let mut team = Team { shared, workers: Vec::new(), busy: Mutex::new(()) };
+        // more threads than cores: a spinning worker would take a core from one with work
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let spin = if threads <= cores { SPIN } else { std::time::Duration::ZERO };
+        for id in 1..threads.max(1) {
+            let shared = Arc::clone(&team.shared);
+            let handle = std::thread::Builder::new()
+                .name(format!("laminated-glass-{id}"))
+                .spawn(move || worker(&shared, id, spin))?;
+            team.workers.push(handle);
+        }
+        Ok(team)
+    }
+
+    /// Threads of the team (the caller included).
+    pub fn threads(&self) -> usize {
+        self.workers.len() + 1
+    }
+
+    /// Runs `f(thread)` on every thread of the team (thread 0 is the caller) and returns when
+    /// all have finished. A panic in any share is re-raised here.
+    pub fn run(&self, f: &(dyn Fn(usize) + Sync)) {
+        let Some(_busy) = self.busy.try_lock().ok().filter(|_| !self.workers.is_empty()) else {
+            // no workers, or the team is running another caller's job: every share here
+            for t in 0..self.threads() {
+                f(t);
+            }
+            return;
+        };
+        let s = &*self.shared;
+        // SAFETY (lifetime erasure): the workers dereference the job only between the epoch
+        // increment below and their decrement of `remaining`; we wait for `remaining == 0`
+        // before returning, so `f` outlives every use.
+        let job: JobRef = JobRef(unsafe {
+            std::mem::transmute::<*const (dyn Fn(usize) + Sync + '_), *const (dyn Fn(usize) + Sync + 'static)>(f)
+        });
+        *s.job.lock().unwrap_or_else(|e| e.into_inner()) = Some(job);
+        s.remaining.store(self.workers.len(), Ordering::Release);
+        s.epoch.fetch_add(1, Ordering::AcqRel);
+        {
+            let _guard = s.sleep.lock().unwrap_or_else(|e| e.into_inner());
+            s.wake.notify_all();
+        }
+        let mine = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(0)));
+        while s.remaining.load(Ordering::Acquire) != 0 {
+            std::hint::spin_loop();
+        }
+        if let Err(p) = mine {
+            std::panic::resume_unwind(p);
+        }
+        if s.panicked.swap(false, Ordering::AcqRel) {
+            panic!("a worker thread of the model panicked");
+        }
+    }
+
+    /// Calls `f(item)` for every item in `0..n`, spread over the team's threads (each item once,
+    /// in no particular order or thread).
+    pub fn for_each(&self, n: usize, f: &(dyn Fn(usize) + Sync)) {
+        if self.workers.is_empty() || n <= 1 {
+            (0..n).for_each(f);
+            return;
+        }
+        let next = AtomicUsize::new(0);
+        self.run(&|_| loop {
+            let k = next.fetch_add(1, Ordering::Relaxed);
+            if k >= n {
+                break;
+            }
+            f(k);
+        });
+    }
+}
+
+impl Drop for Team {
+    /// Stops and joins every worker: no thread of the team outlives it.
+    fn drop(&mut self) {
+        let s = &*self.shared;
+        s.shutdown.store(true, Ordering::Release);
+        s.epoch.fetch_add(1, Ordering::AcqRel);
+        {
+            let _guard = s.sleep.lock().unwrap_or_else(|e| e.into_inner());
+            s.wake.notify_all();
+        }
+        for w in self.workers.drain(..) {
+            let _ = w.join();
+        }
+    }
+}
+
+impl std::fmt::Debug for Team {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Team({} threads)", self.threads())
+    }
+}
+
+fn worker(s: &Shared, id: usize, spin: std::time::Duration) {
+    let mut seen = 0u64;
+    loop {
+        // wait for the next epoch: spin, then sleep
+        let spin_start = std::time::Instant::now();
+        let mut spins = 0u32;
+        loop {
+            let e = s.epoch.load(Ordering::Acquire);
+            if e != seen {
+                seen = e;
+                break;
+            }
+            spins += 1;
+            if spins % 1024 == 0 && spin_start.elapsed() >= spin {
+                let guard = s.sleep.lock().unwrap_or_else(|e| e.into_inner());
+                if s.epoch.load(Ordering::Acquire) == seen {
+                    let _unused = s.wake.wait_timeout(guard, std::time::Duration::from_millis(100));
+                }
+            } else {
+                std::hint::spin_loop();
+            }
+        }
+        if s.shutdown.load(Ordering::Acquire) {
+            return;
+        }
+        let job = *s.job.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(JobRef(f)) = job {
+            // SAFETY: see `Team::run`: the closure lives until `remaining` reaches zero.
+            let f = unsafe { &*f };
+            if std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(id))).is_err() {
+                s.panicked.store(true, Ordering::Release);
+            }
+        }
+        s.remaining.fetch_sub(1, Ordering::AcqRel);
+    }
+}
+
+/// Runs `f(k)` for every chunk k of `colour_start`'s colours (chunks of colour c:
+/// `colour_start[c]..colour_start[c + 1]`), colour after colour, on `team` or on the caller, and
+/// returns the sum of the results taken in chunk order (so the same for every team). `partial`
+/// holds at least as many values as there are chunks.
+pub fn colour_sum(
+    team: Option<&Team>,
+    colour_start: &[u32],
+    partial: &mut [f64],
+    f: &(dyn Fn(usize) -> f64 + Sync),
+) -> f64 {
+    let chunks = colour_start.last().map_or(0, |&c| c as usize);
+    match team.filter(|t| t.threads() > 1) {
+        None => {
+            let mut sum = 0.0;
+            for k in 0..chunks {
+                sum += f(k);
+            }
+            sum
+        }
+        Some(team) => {
+            let p = SyncPtr::new(&mut partial[..chunks]);
+            for c in colour_start.windows(2) {
+                let first = c[0] as usize;
+                team.for_each(c[1] as usize - first, &|i| {
+                    // SAFETY: each chunk writes its own partial
+                    unsafe { Scatter::from_raw(p) }.set(first + i, f(first + i));
+                });
+            }
+            let mut sum = 0.0;
+            for v in &partial[..chunks] {
+                sum += v;
+            }
+            sum
+        }
+    }
+}
+
+/// A raw pointer to an array that may cross threads; it can only be turned back into access
+/// through the `unsafe` [`Scatter::from_raw`].
+#[derive(Clone, Copy, Debug)]
+pub struct SyncPtr<T> {
+    ptr: *mut T,
+    len: usize,
+}
+
+// SAFETY: a plain address; dereferencing it is `unsafe` and argued at each use.
+unsafe impl<T> Send for SyncPtr<T> {}
+unsafe impl<T> Sync for SyncPtr<T> {}
+
+impl<T> SyncPtr<T> {
+    /// The address of `s`, valid while `s` is borrowed by the caller.
+    pub fn new(s: &mut [T]) -> SyncPtr<T> {
+        SyncPtr { ptr: s.as_mut_ptr(), len: s.len() }
+    }
+}
+
+/// Write access to elements of an array by index through a shared reference: the kernels'
+/// accumulation target. Made from a `&mut` slice (one thread) or, for concurrent chunks that
+/// write disjoint elements, from a [`SyncPtr`].
+pub struct Scatter<'a, T> {
+    ptr: *mut T,
+    len: usize,
+    _borrow: PhantomData<&'a mut [T]>,
+}
+
+impl<'a, T: Copy> Scatter<'a, T> {
+    /// Exclusive access to `s`.
+    pub fn new(s: &'a mut [T]) -> Scatter<'a, T> {
+        Scatter { ptr: s.as_mut_ptr(), len: s.len(), _borrow: PhantomData }
+    }
+
+    /// Access to the array behind `p`.
+    ///
+    /// # Safety
+    /// The array must outlive the result, and no two threads may access the same element
+    /// through it (or otherwise) at the same time.
+    pub unsafe fn from_raw(p: SyncPtr<T>) -> Scatter<'a, T> {
+        Scatter { ptr: p.ptr, len: p.len, _borrow: PhantomData }
+    }
+
+    /// a[i] += v.
+    #[inline(always)]
+    pub fn add(&self, i: usize, v: T)
+    where
+        T: AddAssign,
+    {
+        assert!(i < self.len, "scatter index {i} out of {}", self.len);
+        // SAFETY: in bounds; exclusive per element by the constructors' contracts.
+        unsafe { *self.ptr.add(i) += v }
+    }
+
+    /// a[i] -= v.
+    #[inline(always)]
+    pub fn sub(&self, i: usize, v: T)
+    where
+        T: SubAssign,
+    {
+        assert!(i < self.len, "scatter index {i} out of {}", self.len);
+        // SAFETY: as for `add`.
+        unsafe { *self.ptr.add(i) -= v }
+    }
+
+    /// a[i].
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> T {
+        assert!(i < self.len, "scatter index {i} out of {}", self.len);
+        // SAFETY: as for `add`.
+        unsafe { *self.ptr.add(i) }
+    }
+
+    /// a[i] = v.
+    #[inline(always)]
+    pub fn set(&self, i: usize, v: T) {
+        assert!(i < self.len, "scatter index {i} out of {}", self.len);
+        // SAFETY: as for `add`.
+        unsafe { *self.ptr.add(i) = v }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_item_runs_once_on_any_team_and_the_team_joins() {
+        for threads in [1, 2, 3] {
+            let team = Team::new(threads).unwrap();
+            let mut hits = vec![0u32; 1000];
+            for _ in 0..50 {
+                let p = SyncPtr::new(&mut hits);
+                team.for_each(1000, &|k| {
+                    // SAFETY: each item writes its own element
+                    let s = unsafe { Scatter::from_raw(p) };
+                    s.add(k, 1);
+                });
+            }
+            assert!(hits.iter().all(|&h| h == 50), "{threads} threads");
+        }
+    }
+
+    #[test]
+    fn a_panic_in_a_worker_reaches_the_caller_and_the_team_still_works() {
+        let team = Team::new(2).unwrap();
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            team.run(&|t| {
+                if t == 1 {
+                    panic!("boom");
+                }
+            })
+        }));
+        assert!(r.is_err());
+        let n = AtomicUsize::new(0);
+        team.for_each(10, &|_| {
+            n.fetch_add(1, Ordering::Relaxed);
+        });
+        assert_eq!(n.into_inner(), 10);
+    }
+}
