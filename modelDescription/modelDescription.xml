@@ -69,8 +69,8 @@
       <Real unit="m" start="0.0005"/>
     </ScalarVariable>
     <!-- 13 -->
-    <ScalarVariable name="penalty_scale" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="gamma of Eq. (17) per mm: alpha = gamma K / 1 mm; overrides the scene's">
-      <Real unit="1/mm" start="0.013"/>
+    <ScalarVariable name="penalty_scale" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="gamma of Eq. (17) per mm: alpha = gamma K / 1 mm; overrides the scene's (presets: 0.1, converged and nearly step-neutral; the paper's 0.015 and 0.013 reproduce its runs)">
+      <Real unit="1/mm" start="0.1"/>
     </ScalarVariable>
     <!-- 14 -->
     <ScalarVariable name="coupling" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="DE/FE coupling: four_point or surface_center; when not set, the scene's (four_point for every preset)">
@@ -101,8 +101,8 @@
       <Real unit="m/s" start="-1"/>
     </ScalarVariable>
     <!-- 21 -->
-    <ScalarVariable name="time_step_safety" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="factor on the stable step of Eq. (22)-(25), in (0, 1]">
-      <Real start="0.5"/>
+    <ScalarVariable name="time_step_safety" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="the internal step as a fraction of the stability limit 2 / omega_max measured at initialisation (Lanczos, capped by a Gershgorin bound), in (0, 1]">
+      <Real start="0.9"/>
     </ScalarVariable>
     <!-- 22 -->
     <ScalarVariable name="do_step_time_limit" valueReference="21" causality="parameter" variability="fixed" initial="exact" description="wall-clock limit of one fmi2DoStep: reached, the step stops at the last internal step (fmi2Discard, fmi2LastSuccessfulTime); 0: no limit (progress is logged every 2 s in category logProgress)">
@@ -149,7 +149,7 @@
       <Real unit="J"/>
     </ScalarVariable>
     <!-- 33 -->
-    <ScalarVariable name="stable_time_step" valueReference="16" causality="output" variability="continuous" initial="calculated" description="internal step: time_step_safety x min(Eq. 22-25)">
+    <ScalarVariable name="stable_time_step" valueReference="16" causality="output" variability="continuous" initial="calculated" description="internal step: time_step_safety x the measured stability limit 2 / omega_max">
       <Real unit="s"/>
     </ScalarVariable>
     <!-- 34 -->

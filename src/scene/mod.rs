@@ -254,7 +254,8 @@ pub struct Scene {
     pub coupling: Coupling,
     /// gamma of Eq. (17), read in the paper's millimetre units: the interface penalty is
     /// alpha = gamma K / (1 mm), K = min(K_d, K_f), and each link gets K_c = alpha r^2 (see
-    /// [`crate::coupling`]). Default 0.015 (the paper's value for the cantilever).
+    /// [`crate::coupling`]). Default [`Scene::DEFAULT_PENALTY_SCALE`] = 0.1 (converged and nearly
+    /// step-neutral; the paper's values are 0.015 and 0.013).
     pub penalty_scale: f64,
     /// Clamp the beam's x = 0 end face (cantilever).
     pub clamp_left_end: bool,
@@ -278,7 +279,7 @@ pub struct Scene {
     pub stress_probe: [f64; 3],
     /// Simulated duration of a stand-alone run, s.
     pub duration: f64,
-    /// Factor applied to min(Eq. 23, 24, 25, contact) to get the step; default 0.5 (see
+    /// The fraction of the measured stability limit 2 / omega_max the step is; default 0.9 (see
     /// [`crate::solver::time_step`]).
     pub time_step_safety: f64,
     /// Contact penalty per unit area = scale * E / (2r) of the softer body; default 1.
@@ -346,7 +347,7 @@ pub enum SceneError {
     #[error("unknown scene preset '{0}' (known: three_point_bending, three_point_bending_fracture, laminated_beam, cantilever)")]
     UnknownPreset(String),
     /// The stable step is below [`crate::solver::budget::MIN_STEP`].
-    #[error("scene '{scene}': the internal step {dt:e} s = time_step_safety {safety:e} x {term_value:e} s of {term} is below the floor of {floor:e} s: {advice}")]
+    #[error("scene '{scene}': the internal step {dt:e} s = time_step_safety {safety:e} x the stability limit {term_value:e} s, set by {term}, is below the floor of {floor:e} s: {advice}")]
     StepTooSmall {
         scene: String,
         dt: f64,

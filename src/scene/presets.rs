@@ -11,6 +11,18 @@ use super::{
 const MM: f64 = 1e-3;
 
 impl Scene {
+    /// The presets' penalty scale gamma, 1/mm: converged (the cantilever's peak deflection is
+    /// within 0.5% of the FE-only model's at 0.1/mm, against +5% at 0.01/mm and -4% at 1/mm: the
+    /// README's gamma sweep) and nearly step-neutral (the links lower the measured stability
+    /// limit of the presets by 4% at 0.1/mm, by 37% at 1/mm). The paper's values are 0.015/mm
+    /// (cantilever, section 4.1) and 0.013/mm (three-point bending, section 4.2): set
+    /// `penalty_scale` to them to reproduce its runs.
+    pub const DEFAULT_PENALTY_SCALE: f64 = 0.1;
+
+    /// The fraction of the measured stability limit 2 / omega_max a run steps at
+    /// ([`crate::solver::time_step`]).
+    pub const DEFAULT_TIME_STEP_SAFETY: f64 = 0.9;
+
     /// Names of the built-in presets (shipped as files in the FMU's resources/ too).
     pub const PRESETS: [&'static str; 4] =
         ["three_point_bending", "three_point_bending_fracture", "laminated_beam", "cantilever"];
@@ -36,7 +48,7 @@ impl Scene {
             de_radius: 0.5 * MM,
             de_zone: DeZone::None,
             coupling: Coupling::FourPoint,
-            penalty_scale: 0.015,
+            penalty_scale: Scene::DEFAULT_PENALTY_SCALE,
             clamp_left_end: false,
             supports: vec![],
             support_mode: SupportMode::Contact,
@@ -47,7 +59,7 @@ impl Scene {
             probe: [0.0; 3],
             stress_probe: [0.0; 3],
             duration: 1e-3,
-            time_step_safety: 0.5,
+            time_step_safety: Scene::DEFAULT_TIME_STEP_SAFETY,
             contact_stiffness_scale: 1.0,
             mass_damping: 0.0,
             fracture: FractureSettings::default(),
@@ -119,7 +131,6 @@ impl Scene {
         let (l, h, b) = (200.0 * MM, 20.0 * MM, 10.0 * MM);
         let mut s = Scene::glass_block("three_point_bending", [l, h, b], Material::GLASS);
         s.de_zone = DeZone::Box { min: [70.0 * MM, 0.0, 0.0], max: [130.0 * MM, h, b] };
-        s.penalty_scale = 0.013;
         s.supports = Scene::beam_supports(4.0 * MM, &[Side::Below]);
         s.impactor = Some(Scene::impactor_block(0.125, -1.0));
         s.probe = [0.5 * l, 0.0, 0.5 * b];
@@ -130,12 +141,12 @@ impl Scene {
 
     /// Section 4.2, the fracture case (Figs. 18-19): the same beam hit by 1 kg at 3.13 m/s,
     /// cohesive fracture on with Table 1's strength and fracture energy, 300 us. The penalty
-    /// scale is 1/mm, where the coupling is converged (at the paper's 0.013/mm our interface is
-    /// too soft, see the README), so that the stresses that start the cracks are the converged ones.
+    /// scale is the presets' converged, step-neutral [`Scene::DEFAULT_PENALTY_SCALE`] (at the
+    /// paper's 0.013/mm our interface is too soft, see the README), so that the stresses that
+    /// start the cracks are the converged ones.
     pub fn three_point_bending_fracture() -> Scene {
         let mut s = Scene::three_point_bending();
         s.name = "three_point_bending_fracture".into();
-        s.penalty_scale = 1.0;
         s.impactor = Some(Scene::impactor_block(1.0, -3.13));
         s.fracture.enabled = true;
         s.duration = 300e-6;
@@ -146,7 +157,7 @@ impl Scene {
     /// rho = 100 kg/m^3 as printed), 200 x 24 x 10 mm, between four supports (two below, two
     /// above at the ends), hit at mid-span by 1 kg at 3.13 m/s; DE zone the central 100 mm of
     /// both glass plies: 20,000 DE + 28,000 FE at r = 0.5 mm. Cohesive fracture on (Table 1),
-    /// penalty scale 1/mm (converged, as for `three_point_bending_fracture`).
+    /// penalty scale [`Scene::DEFAULT_PENALTY_SCALE`] (as for `three_point_bending_fracture`).
     pub fn laminated_beam() -> Scene {
         let (l, b) = (200.0 * MM, 10.0 * MM);
         let mut s = Scene::base("laminated_beam");
@@ -158,7 +169,6 @@ impl Scene {
             Ply { thickness: 10.0 * MM, material: Material::GLASS, glass: true },
         ];
         s.de_zone = DeZone::Box { min: [50.0 * MM, 0.0, 0.0], max: [150.0 * MM, 24.0 * MM, b] };
-        s.penalty_scale = 1.0;
         s.supports = Scene::beam_supports(4.0 * MM, &[Side::Below, Side::Above]);
         s.impactor = Some(Scene::impactor_block(1.0, -3.13));
         s.fracture.enabled = true;

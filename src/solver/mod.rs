@@ -190,7 +190,7 @@ impl Model {
             scene: s.name.clone(),
             dt: self.dt,
             safety: s.time_step_safety,
-            term_value: st.min(),
+            term_value: st.limit,
             term,
             advice,
             floor: budget::MIN_STEP,
@@ -264,8 +264,8 @@ impl Model {
             scene,
         };
         model.size_scratch();
-        model.stable = time_step::stable_step(&model);
-        model.dt = model.scene.time_step_safety * model.stable.min();
+        model.stable = time_step::stable_step(&mut model);
+        model.dt = model.scene.time_step_safety * model.stable.limit;
         model
     }
 

@@ -1,4 +1,22 @@
-//! The stable time step of the central-difference scheme, Eq. (22)-(25):
+//! The stable time step of the central-difference scheme.
+//!
+//! The scheme is stable for dt < 2 / omega_max, omega_max the highest natural frequency of the
+//! assembled model linearised with every contact closed. At initialisation we measure it:
+//!
+//! * an estimate from below by Lanczos iteration on M^-1/2 K M^-1/2 ([`lanczos`]; K times a
+//!   vector is a finite difference of the force evaluation, so the estimate is of exactly the
+//!   forces the step integrates: hexahedra, bonds with their rotations, links, contact springs),
+//!   plus the Ritz residual, which bounds how far the top Ritz value can be from an eigenvalue;
+//! * a bound from above by Gershgorin's theorem on the assembled, mass-scaled stiffness
+//!   ([`gershgorin_bound`]): omega_max^2 <= max over the degrees of freedom of the row sums of
+//!   |M^-1/2 K M^-1/2|, assembled from each element's, bond's, link's and contact spring's
+//!   stiffness at the reference configuration.
+//!
+//! The step is `time_step_safety` (default 0.9) times 2 / omega, omega the Lanczos estimate plus
+//! its residual, and never above the bound's 2 / omega_bound: `time_step_safety` is the fraction
+//! of the stability limit a run steps at.
+//!
+//! The paper's single-element estimates are kept as reported terms ([`StableStep`]):
 //!
 //!   dt_cr <= min(dt_dcr, dt_ccr, dt_fcr)                       (22)
 //!   dt_dcr = sqrt(m_d / k_n)                                   (23)  DE lattice
@@ -8,21 +26,25 @@
 //! plus the same form as (23) for every contact penalty (point mass against its spring). In (23)
 //! k_n is the stiffest normal spring of the DE; in (24) n_i is the number of links at node i
 //! (the paper says the number of FEs containing it; the links are what the node's penalty
-//! stiffness adds up over).
-//!
-//! The step used is `time_step_safety` (default 0.5) times this minimum. Eq. (23)-(25) are
-//! single-element estimates, not bounds for the assembled lattice: the highest mode of the
-//! 27-sphere lattice (neighbours moving in opposition, spheres spinning) and the dilatational
-//! checkerboard of one-point hexahedra lie above them. [`max_frequency`] measures the highest
-//! frequency of the assembled model by power iteration; `tests/stability.rs` checks for every
-//! preset and variant that the default step stays below 0.9 of the true limit 2 / omega_max.
+//! stiffness adds up over). They are not bounds for the assembled lattice: its highest mode
+//! (neighbours moving in opposition, spheres spinning) and the dilatational checkerboard of
+//! one-point hexahedra lie above them, which is why the step is taken from the measured limit.
 
 use super::Model;
-use crate::Vec3;
+use crate::{Mat3, Vec3};
 
-/// The terms of Eq. (22), s.
+/// The stability limit and the terms of Eq. (22), s.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StableStep {
+    /// The stability limit the step is a fraction of: 2 / omega, omega the Lanczos estimate of
+    /// omega_max plus its residual, capped by the Gershgorin bound, s.
+    pub limit: f64,
+    /// Lanczos estimate of omega_max (from below), rad/s.
+    pub omega_estimate: f64,
+    /// Its Ritz residual, rad/s (the estimate plus this is used).
+    pub omega_residual: f64,
+    /// Gershgorin bound on omega_max (from above), rad/s.
+    pub omega_bound: f64,
     /// Eq. (25), hexahedra.
     pub fe: f64,
     /// Eq. (23), DE lattice.
@@ -34,7 +56,8 @@ pub struct StableStep {
 }
 
 impl StableStep {
-    /// Eq. (22): the smallest term, s.
+    /// Eq. (22): the smallest of the paper's terms, s (an estimate; the step comes from
+    /// [`StableStep::limit`]).
     pub fn min(&self) -> f64 {
         self.fe.min(self.de).min(self.coupling).min(self.contact)
     }
@@ -54,9 +77,33 @@ impl StableStep {
     }
 }
 
-/// Evaluates Eq. (23)-(25) and the contact terms for a model.
-pub fn stable_step(m: &Model) -> StableStep {
-    let mut s = StableStep { fe: f64::INFINITY, de: f64::INFINITY, coupling: f64::INFINITY, contact: f64::INFINITY };
+/// Lanczos iterations at initialisation: the top Ritz value of the default scene settles to
+/// 1e-4 within about 40 (`tests/stability.rs` checks every preset against 3x as many).
+pub const LANCZOS_ITERATIONS: usize = 60;
+
+/// Measures the stability limit of a model at its reference configuration (Lanczos and
+/// Gershgorin, module doc) and evaluates Eq. (23)-(25) and the contact terms.
+pub fn stable_step(m: &mut Model) -> StableStep {
+    let mut s = paper_terms(m);
+    let (estimate, residual) = lanczos(m, LANCZOS_ITERATIONS);
+    let bound = gershgorin_bound(m);
+    s.omega_estimate = estimate;
+    s.omega_residual = residual;
+    s.omega_bound = bound;
+    let omega = (estimate + residual).min(bound);
+    s.limit = if omega > 0.0 { 2.0 / omega } else { s.min() };
+    s
+}
+
+/// Eq. (23)-(25) and the contact terms.
+pub fn paper_terms(m: &Model) -> StableStep {
+    let mut s = StableStep {
+        fe: f64::INFINITY,
+        de: f64::INFINITY,
+        coupling: f64::INFINITY,
+        contact: f64::INFINITY,
+        ..Default::default()
+    };
     for t in &m.hexes.types {
         let l_min = t.size.iter().copied().fold(f64::INFINITY, f64::min);
         s.fe = s.fe.min(l_min / t.material.wave_speed());
@@ -125,74 +172,308 @@ pub fn stable_step(m: &Model) -> StableStep {
 }
 
 /// Highest natural frequency omega_max (rad/s) of the model linearised about its current
-/// configuration, with every contact held closed, by `iterations` power iterations on
-/// M^-1 K (translations and DE rotations; fixed dofs excluded). The estimate (a Rayleigh
-/// quotient) approaches omega_max from below.
+/// configuration with every contact closed: the Lanczos estimate after `iterations` steps
+/// (from below).
 pub fn max_frequency(model: &Model, iterations: usize) -> f64 {
-    let mut m = model.clone();
-    let bias = 1e-3 * m.scene.cell_size();
+    lanczos(&mut model.clone(), iterations).0
+}
+
+/// Degrees of freedom in the Lanczos vectors: 3 per node, 3 + 3 per DE.
+fn dofs(m: &Model) -> usize {
+    3 * m.node_x.len() + 6 * m.de_x.len()
+}
+
+/// Lanczos iteration on B = M^-1/2 K M^-1/2 (fixed degrees of freedom excluded), K the tangent
+/// stiffness at the model's configuration with every contact closed, K z a finite difference of
+/// the forces. Returns the top Ritz value's omega = sqrt(theta) and a bound on its error,
+/// sqrt(theta + |r|) - sqrt(theta) with r the Ritz residual (rad/s). The model is left as it was
+/// (positions, rotations, forces re-evaluated, stage timings untouched).
+pub fn lanczos(m: &mut Model, iterations: usize) -> (f64, f64) {
+    let n = dofs(m);
+    if n == 0 || iterations == 0 {
+        return (0.0, 0.0);
+    }
+    let (nn, nd) = (m.node_x.len(), m.de_x.len());
+    // M^-1/2 per dof
+    let mut scale = vec![0.0; n];
+    for i in 0..nn {
+        for d in 0..3 {
+            scale[3 * i + d] = m.node_inv_mass[i][d].sqrt();
+        }
+    }
+    for i in 0..nd {
+        for d in 0..3 {
+            scale[3 * nn + 6 * i + d] = m.de_inv_mass[i].sqrt();
+            scale[3 * nn + 6 * i + 3 + d] = m.de_inv_inertia[i].sqrt();
+        }
+    }
+    let saved = (m.node_x.clone(), m.de_x.clone(), m.de_q.clone(), m.de_rot.clone(), m.timings);
+    let cell = m.scene.cell_size();
+    let bias = 1e-3 * cell;
+    let old_bias = (m.impactor.as_ref().map(|i| i.gap_bias), m.supports.gap_bias);
     if let Some(imp) = &mut m.impactor {
         imp.gap_bias = bias;
     }
     m.supports.gap_bias = bias;
-    m.patch = None;
-    let (x0, d0, q0) = (m.node_x.clone(), m.de_x.clone(), m.de_q.clone());
+    let patch = m.patch.take();
     m.compute_forces::<false>();
     let (f0, g0, t0) = (m.node_f.clone(), m.de_f.clone(), m.de_m.clone());
-    let (nn, nd) = (x0.len(), d0.len());
-    // deterministic pseudo-random start
-    let mut seed = 0x9E37_79B9_7F4A_7C15u64;
-    let mut rnd = || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
-    let mut zn: Vec<Vec3> = (0..nn)
-        .map(|n| Vec3::new(rnd(), rnd(), rnd()).component_mul(&m.node_inv_mass[n].map(|v| (v > 0.0) as u8 as f64)))
-        .collect();
-    let mut zd: Vec<Vec3> =
-        (0..nd).map(|d| Vec3::new(rnd(), rnd(), rnd()) * (m.de_inv_mass[d] > 0.0) as u8 as f64).collect();
-    let mut zr: Vec<Vec3> = (0..nd)
-        .map(|d| Vec3::new(rnd(), rnd(), rnd()) * (m.de_inv_inertia[d] > 0.0) as u8 as f64 / m.scene.de_radius)
-        .collect();
-    let mut lambda = 0.0;
-    for _ in 0..iterations {
-        // M-normalise
-        let mut norm = 0.0;
-        for n in 0..nn {
-            norm += m.node_mass[n] * zn[n].norm_squared();
+    // y -> B y
+    let apply = |m: &mut Model, y: &[f64], out: &mut [f64]| {
+        let zmax = y.iter().zip(&scale).map(|(v, s)| (v * s).abs()).fold(0.0, f64::max);
+        if zmax == 0.0 {
+            out.fill(0.0);
+            return;
         }
-        for d in 0..nd {
-            norm += m.de_mass[d] * zd[d].norm_squared() + m.de_inertia[d] * zr[d].norm_squared();
+        // a displacement of 1e-6 cell at most: far inside the closed contacts' bias, far above
+        // the round-off of the positions
+        let eps = 1e-6 * cell / zmax;
+        for i in 0..nn {
+            let z = Vec3::new(y[3 * i] * scale[3 * i], y[3 * i + 1] * scale[3 * i + 1], y[3 * i + 2] * scale[3 * i + 2]);
+            m.node_x[i] = saved.0[i] + z * eps;
         }
-        let s = 1.0 / norm.sqrt();
-        zn.iter_mut().chain(zd.iter_mut()).chain(zr.iter_mut()).for_each(|z| *z *= s);
-        // K z by a finite difference of the forces
-        let eps = 1e-9 * m.scene.cell_size()
-            / zn.iter().chain(zd.iter()).map(|z| z.amax()).fold(1e-300, f64::max).max(1e-300);
-        for n in 0..nn {
-            m.node_x[n] = x0[n] + zn[n] * eps;
-        }
-        for d in 0..nd {
-            m.de_x[d] = d0[d] + zd[d] * eps;
-            m.de_rot[d] = crate::de::rotation::advance(&mut q0[d].clone(), &zr[d], eps);
+        for i in 0..nd {
+            let k = 3 * nn + 6 * i;
+            let z = Vec3::new(y[k] * scale[k], y[k + 1] * scale[k + 1], y[k + 2] * scale[k + 2]);
+            let w = Vec3::new(y[k + 3] * scale[k + 3], y[k + 4] * scale[k + 4], y[k + 5] * scale[k + 5]);
+            m.de_x[i] = saved.1[i] + z * eps;
+            let mut q = saved.2[i];
+            m.de_rot[i] = crate::de::rotation::advance(&mut q, &w, eps);
         }
         m.compute_forces::<false>();
-        let mut rq = 0.0;
-        for n in 0..nn {
-            let kz = -(m.node_f[n] - f0[n]) / eps;
-            rq += zn[n].dot(&kz);
-            zn[n] = kz.component_mul(&m.node_inv_mass[n]);
+        for i in 0..nn {
+            let kz = -(m.node_f[i] - f0[i]) / eps;
+            for d in 0..3 {
+                out[3 * i + d] = kz[d] * scale[3 * i + d];
+            }
         }
-        for d in 0..nd {
-            let kz = -(m.de_f[d] - g0[d]) / eps;
-            let kr = -(m.de_m[d] - t0[d]) / eps;
-            rq += zd[d].dot(&kz) + zr[d].dot(&kr);
-            zd[d] = kz * m.de_inv_mass[d];
-            zr[d] = kr * m.de_inv_inertia[d];
+        for i in 0..nd {
+            let k = 3 * nn + 6 * i;
+            let kz = -(m.de_f[i] - g0[i]) / eps;
+            let kr = -(m.de_m[i] - t0[i]) / eps;
+            for d in 0..3 {
+                out[k + d] = kz[d] * scale[k + d];
+                out[k + 3 + d] = kr[d] * scale[k + 3 + d];
+            }
         }
-        lambda = rq;
+    };
+    // deterministic pseudo-random start, zero on fixed dofs
+    let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+    let mut q: Vec<f64> = scale
+        .iter()
+        .map(|&s| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * (s > 0.0) as u8 as f64
+        })
+        .collect();
+    let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    q.iter_mut().for_each(|v| *v /= norm);
+    let mut q_prev = vec![0.0; n];
+    let mut w = vec![0.0; n];
+    let (mut alpha, mut beta) = (Vec::with_capacity(iterations), Vec::with_capacity(iterations));
+    let mut beta_prev = 0.0;
+    for _ in 0..iterations {
+        apply(m, &q, &mut w);
+        for k in 0..n {
+            w[k] -= beta_prev * q_prev[k];
+        }
+        let a: f64 = w.iter().zip(&q).map(|(x, y)| x * y).sum();
+        for k in 0..n {
+            w[k] -= a * q[k];
+        }
+        let b = w.iter().map(|v| v * v).sum::<f64>().sqrt();
+        alpha.push(a);
+        beta.push(b);
+        if b <= 1e-14 * a.abs() {
+            break;
+        }
+        for k in 0..n {
+            q_prev[k] = q[k];
+            q[k] = w[k] / b;
+        }
+        beta_prev = b;
     }
-    lambda.max(0.0).sqrt()
+    // restore
+    m.node_x = saved.0;
+    m.de_x = saved.1;
+    m.de_q = saved.2;
+    m.de_rot = saved.3;
+    if let (Some(imp), Some(b)) = (m.impactor.as_mut(), old_bias.0) {
+        imp.gap_bias = b;
+    }
+    m.supports.gap_bias = old_bias.1;
+    m.patch = patch;
+    m.compute_forces::<false>();
+    m.timings = saved.4;
+    // the tridiagonal matrix's largest eigenvalue and the last component of its eigenvector
+    let k = alpha.len();
+    let t = nalgebra::DMatrix::from_fn(k, k, |i, j| {
+        if i == j {
+            alpha[i]
+        } else if i + 1 == j {
+            beta[i]
+        } else if j + 1 == i {
+            beta[j]
+        } else {
+            0.0
+        }
+    });
+    let eig = nalgebra::SymmetricEigen::new(t);
+    let (top, &theta) =
+        eig.eigenvalues.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).expect("at least one Ritz value");
+    let residual = (beta[k - 1] * eig.eigenvectors[(k - 1, top)]).abs();
+    let omega = theta.max(0.0).sqrt();
+    (omega, (theta.max(0.0) + residual).sqrt() - omega)
+}
+
+/// Gershgorin's bound on omega_max: sqrt of the largest row sum of |M^-1/2 K M^-1/2|, K the
+/// assembled stiffness at the reference configuration with every contact closed (module doc),
+/// rad/s. Element stiffnesses: each hexahedron kind's by central differences of its forces
+/// (exact for the linear part), the bonds' and links' from their springs in closed form
+/// (B^T S B with B the map from the DOFs to the spring's gap), contact springs along y (a
+/// sphere's along its normal: sqrt(3) k per row at most).
+pub fn gershgorin_bound(m: &Model) -> f64 {
+    let (nn, nd) = (m.node_x.len(), m.de_x.len());
+    let n = dofs(m);
+    let mut row = vec![0.0; n];
+    let node_dof = |i: usize, d: usize| 3 * i + d;
+    let de_dof = |i: usize, d: usize| 3 * nn + 6 * i + d;
+    let mut inv_sqrt = vec![0.0; n];
+    for i in 0..nn {
+        for d in 0..3 {
+            inv_sqrt[node_dof(i, d)] = m.node_inv_mass[i][d].sqrt();
+        }
+    }
+    for i in 0..nd {
+        for d in 0..3 {
+            inv_sqrt[de_dof(i, d)] = m.de_inv_mass[i].sqrt();
+            inv_sqrt[de_dof(i, 3 + d)] = m.de_inv_inertia[i].sqrt();
+        }
+    }
+    // adds |K_rc| / sqrt(m_r m_c) of a dense element matrix over global dofs `g`
+    let add = |row: &mut [f64], g: &[usize], k: &dyn Fn(usize, usize) -> f64| {
+        for (a, &r) in g.iter().enumerate() {
+            if inv_sqrt[r] == 0.0 {
+                continue;
+            }
+            let mut sum = 0.0;
+            for (b, &c) in g.iter().enumerate() {
+                sum += k(a, b).abs() * inv_sqrt[c];
+            }
+            row[r] += sum * inv_sqrt[r];
+        }
+    };
+    // hexahedra: one stiffness per kind, by central differences of the forces at the reference box
+    let kinds: Vec<nalgebra::DMatrix<f64>> = m
+        .hexes
+        .types
+        .iter()
+        .map(|t| {
+            let x0: [Vec3; 8] = std::array::from_fn(|a| {
+                let s = crate::fe::incompatible_modes::NODE_SIGNS[a];
+                Vec3::new((s[0] + 1.0) * 0.5 * t.size[0], (s[1] + 1.0) * 0.5 * t.size[1], (s[2] + 1.0) * 0.5 * t.size[2])
+            });
+            let h = 1e-7 * t.size[0];
+            let mut k = nalgebra::DMatrix::zeros(24, 24);
+            for c in 0..24 {
+                let (mut xp, mut xm) = (x0, x0);
+                xp[c / 3][c % 3] += h;
+                xm[c / 3][c % 3] -= h;
+                let (mut fp, mut fm) = ([Vec3::zeros(); 8], [Vec3::zeros(); 8]);
+                t.forces::<false>(&xp, &mut fp);
+                t.forces::<false>(&xm, &mut fm);
+                for r in 0..24 {
+                    k[(r, c)] = -(fp[r / 3][r % 3] - fm[r / 3][r % 3]) / (2.0 * h);
+                }
+            }
+            k
+        })
+        .collect();
+    let mut g = Vec::with_capacity(24);
+    for (conn, &kind) in m.hexes.nodes.iter().zip(&m.hexes.kind) {
+        g.clear();
+        g.extend(conn.iter().flat_map(|&nd| (0..3).map(move |d| node_dof(nd as usize, d))));
+        let k = &kinds[kind as usize];
+        add(&mut row, &g, &|a, b| k[(a, b)]);
+    }
+    // a spring S (3x3) on the gap B u, B = [blocks (dof base, 3x3 matrix)]: K = B^T S B
+    let skew = |a: &Vec3| Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0);
+    let spring = |row: &mut [f64], blocks: &[(usize, Mat3)], s: &Mat3| {
+        let g: Vec<usize> = blocks.iter().flat_map(|&(base, _)| (0..3).map(move |d| base + d)).collect();
+        let bt: Vec<Mat3> = blocks.iter().map(|(_, b)| b.transpose() * s).collect();
+        add(row, &g, &|a, b| (bt[a / 3] * blocks[b / 3].1)[(a % 3, b % 3)]);
+    };
+    // bonds: gap = u_j - u_i + theta_j x a_j - theta_i x a_i = u_j - u_i - [a_j] theta_j + [a_i] theta_i
+    for b in 0..m.bonds.len() {
+        let (i, j) = (m.bonds.i[b] as usize, m.bonds.j[b] as usize);
+        let half = m.bonds.half[b];
+        let nrm = half.normalize();
+        let (kn, ks) = (m.bonds.normal[b], m.bonds.shear[b]);
+        let s = Mat3::identity() * ks + nrm * nrm.transpose() * (kn - ks);
+        let (ai, aj) = (half, -half);
+        let blocks = [
+            (de_dof(i, 0), -Mat3::identity()),
+            (de_dof(i, 3), skew(&ai)),
+            (de_dof(j, 0), Mat3::identity()),
+            (de_dof(j, 3), -skew(&aj)),
+        ];
+        spring(&mut row, &blocks, &s);
+    }
+    // four-point links: gap = u_n - u_d - theta_d x s = u_n - u_d + [s] theta_d
+    let fp = &m.four_point;
+    for l in 0..fp.len() {
+        let (d, nd_) = (fp.de[l] as usize, fp.node[l] as usize);
+        let blocks =
+            [(node_dof(nd_, 0), Mat3::identity()), (de_dof(d, 0), -Mat3::identity()), (de_dof(d, 3), skew(&fp.offset[l]))];
+        spring(&mut row, &blocks, &(Mat3::identity() * fp.stiffness[l]));
+    }
+    let sc = &m.surface_center;
+    for l in 0..sc.len() {
+        let d = sc.de[l] as usize;
+        let mut blocks: Vec<(usize, Mat3)> =
+            sc.nodes[l].iter().map(|&nd_| (node_dof(nd_ as usize, 0), Mat3::identity() * 0.25)).collect();
+        blocks.push((de_dof(d, 0), -Mat3::identity()));
+        blocks.push((de_dof(d, 3), skew(&sc.offset[l])));
+        spring(&mut row, &blocks, &(Mat3::identity() * sc.stiffness[l]));
+    }
+    // contact springs between dof a and dof b (or the impactor, of inverse root mass `ib`):
+    // along y, a sphere's along its normal (sqrt(3) k per row at most)
+    let pair = |row: &mut [f64], a: usize, b: Option<usize>, ib: f64, k: f64| -> f64 {
+        let ia = inv_sqrt[a];
+        let ib = b.map_or(ib, |b| inv_sqrt[b]);
+        row[a] += k * ia * (ia + ib);
+        let other = k * ib * (ib + ia);
+        if let Some(b) = b {
+            row[b] += other;
+        }
+        other
+    };
+    let mut impactor_row = 0.0;
+    if let Some(imp) = &m.impactor {
+        let factor = if matches!(imp.shape, crate::contact::impactor::ContactShape::Sphere { .. }) {
+            3f64.sqrt()
+        } else {
+            1.0
+        };
+        // free mode: the impactor is a degree of freedom of mass M (the largest coupling)
+        let im = (1.0 / imp.mass).sqrt();
+        for (&nd_, &k) in imp.nodes.iter().zip(&imp.node_stiffness) {
+            impactor_row += pair(&mut row, node_dof(nd_ as usize, 1), None, im, k * factor);
+        }
+        for (&d, &k) in imp.des.iter().zip(&imp.de_stiffness) {
+            impactor_row += pair(&mut row, de_dof(d as usize, 1), None, im, k * factor);
+        }
+    }
+    let sup = &m.supports;
+    for p in 0..sup.lower.len() {
+        let (a, b) = (node_dof(sup.lower[p] as usize, 1), node_dof(sup.upper[p] as usize, 1));
+        pair(&mut row, a, Some(b), 0.0, sup.stiffness[p]);
+    }
+    for p in 0..sup.de.len() {
+        let (a, b) = (node_dof(sup.de_node[p] as usize, 1), de_dof(sup.de[p] as usize, 1));
+        pair(&mut row, a, Some(b), 0.0, sup.de_stiffness[p]);
+    }
+    row.iter().copied().fold(impactor_row, f64::max).sqrt()
 }
