@@ -24,7 +24,7 @@ struct Args {
     /// Penalty scale gamma (1/mm); default: the scene's.
     #[arg(long)]
     gamma: Option<f64>,
-    /// Time step safety factor; default: the scene's (0.5).
+    /// Time step safety factor (the fraction of the measured stability limit); default: the scene's (0.9).
     #[arg(long)]
     safety: Option<f64>,
     /// Simulated time, s; default: the scene's.

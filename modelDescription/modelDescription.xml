@@ -117,7 +117,7 @@
       <Integer start="0"/>
     </ScalarVariable>
     <!-- 25 -->
-    <ScalarVariable name="memory_limit" valueReference="22" causality="parameter" variability="fixed" initial="exact" description="a scene whose model would need more memory is refused at initialisation with the estimate; 0: half the machine's physical memory">
+    <ScalarVariable name="memory_limit" valueReference="22" causality="parameter" variability="fixed" initial="exact" description="a scene whose model would need more memory is refused at initialisation with the estimate; 0: a quarter of the machine's physical memory">
       <Real unit="byte" start="0"/>
     </ScalarVariable>
     <!-- 26 -->

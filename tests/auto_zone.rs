@@ -48,12 +48,9 @@ fn run(zone: DeZone) -> Run {
             damaged_x = (damaged_x.0.min(x), damaged_x.1.max(x));
         }
         onset = fr.first_onset().expect("the beam cracks by 150 us");
-        // x of the first bond to leave the connective state
-        let b = (0..m.bonds.len())
-            .filter(|&b| fr.onset_time[b] >= 0.0)
-            .min_by(|&a, &b| fr.onset_time[a].total_cmp(&fr.onset_time[b]))
-            .unwrap();
-        onset_x = 0.5 * (m.de_x0[m.bonds.i[b] as usize].x + m.de_x0[m.bonds.j[b] as usize].x);
+        // x of the first bond to leave the connective state (of those that left it in the
+        // first step of damage, the one nearest their centroid: `Model::crack_report`)
+        onset_x = m.crack_report().unwrap()[0].onset_position.unwrap()[0];
     }
     Run { history, damaged_x, onset, onset_x, steps: m.steps, de: m.counts.de, wall: clock.elapsed().as_secs_f64() }
 }

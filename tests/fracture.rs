@@ -14,16 +14,21 @@
 //! bond's distance from the symmetry plane x = 100 mm (the beam, supports and impactor are
 //! symmetric, and a first bond at 96 or 104 mm is the same result), the time the crack runs
 //! through the ply and the main crack's distance from the plane. Each tolerance is the larger of
-//! 1.5 times the shift measured when the step is cut (time_step_safety 0.5 -> 0.4, and 0.3 at
-//! r = 1 mm: `cargo run --release --example fracture -- --scene ... --radius R --safety S`) and
-//! the quantum of the figure (0.5 us, about 6 steps, for a time; one cell 2r for a place),
-//! rounded up to a whole quantum.
-//! Measured shifts: 3PB r = 0.5 mm onset 0, place 0, through 1.7 us, main crack 1 mm; r = 1 mm
-//! onset 0.1 us, place 0, through 4.3 us, main crack 2 mm; laminated upper ply onset 0, place
-//! 0, through 0.7 us, main crack 0; lower ply (loaded through the PVB after the upper ply broke,
-//! a broad stress field) onset 2.1 us, place 12 mm, through 2.2 us, main crack 4 mm. Refining r
-//! (1 -> 0.5 mm) moves the onset by 5% and its place by 3 mm: test c holds the two meshes to
-//! twice that (10%, and 8 mm for the main crack's place).
+//! 1.5 times the shift measured when the step is cut (time_step_safety 0.9 -> 0.72, and 0.54 at
+//! r = 1 mm), 1.5 times the largest deviation of the runs with the other instruction sets
+//! (`LAMINATED_GLASS_ISA` = avx2, baseline: the same run with other round-off, which is what CI
+//! on a host without AVX-512 would see) and the quantum of the figure (0.5 us for a time; one
+//! cell 2r for a place), rounded up to a whole quantum
+//! (`cargo run --release --example fracture -- --scene ... --radius R --safety S`).
+//! Measured (pins are the AVX-512 runs at the default 0.9): 3PB r = 0.5 mm onset 0.22 us (step) /
+//! 0 (round-off), place 0 / 0, through 4.45 / 0.40 us, main crack 4 / 0 mm; r = 1 mm onset
+//! 0.16 / 0 us, place 0 / 0, through 1.76 / 2.07 us, main crack 0 / 2 mm; laminated upper
+//! ply onset 0.19 / 0 us, place 0 / 0, through 2.90 / 5.69 us, main crack 0 / 0; lower ply
+//! (loaded through the PVB after the upper ply broke, a broad stress field) onset 2.68 / 1.76
+//! us, place 6 / 3 mm, through 13.0 / 3.7 us, main crack 4 / 1 mm. The onset place is that of
+//! the bond nearest the centroid of those that start in the first step of damage (several do:
+//! the bottom fibre is loaded nearly uniformly under the block). Refining r (1 -> 0.5 mm) moves
+//! the onset by 4%: test c holds the two meshes to 10%, and 8 mm for the main crack's place.
 
 use laminated_glass::de::BondState;
 use laminated_glass::scene::Scene;
@@ -170,10 +175,10 @@ fn b_three_point_bending_one_main_crack_from_the_bottom() {
         "3PB r = 0.5 mm",
         &run.plies[0],
         &Pinned {
-            onset: (89.11 * US, 0.5 * US),
-            onset_from_plane: (1.0 * MM, 1.0 * MM),
-            through: (133.55 * US, 3.0 * US),
-            main_from_plane: (1.5 * MM, 2.0 * MM),
+            onset: (92.82 * US, 0.5 * US),
+            onset_from_plane: (0.0, 1.0 * MM),
+            through: (135.85 * US, 7.0 * US),
+            main_from_plane: (0.5 * MM, 6.0 * MM),
         },
     );
     // one main crack: most broken bonds lie within 5 mm of it (the rest is the cohesive /
@@ -191,10 +196,10 @@ fn c_mesh_size_onset_and_crack_position_close() {
         "3PB r = 1 mm",
         c,
         &Pinned {
-            onset: (93.57 * US, 0.5 * US),
-            onset_from_plane: (4.0 * MM, 2.0 * MM),
-            through: (134.07 * US, 7.0 * US),
-            main_from_plane: (5.0 * MM, 4.0 * MM),
+            onset: (96.84 * US, 0.5 * US),
+            onset_from_plane: (0.0, 2.0 * MM),
+            through: (139.19 * US, 3.5 * US),
+            main_from_plane: (1.0 * MM, 4.0 * MM),
         },
     );
     let (tf, tc) = (f.onset_time.unwrap(), c.onset_time.unwrap());
@@ -241,9 +246,9 @@ fn d_laminated_upper_ply_first_then_lower_two_main_cracks() {
         "laminated, upper ply",
         upper,
         &Pinned {
-            onset: (58.36 * US, 0.5 * US),
+            onset: (60.01 * US, 0.5 * US),
             onset_from_plane: (0.0, 1.0 * MM),
-            through: (96.40 * US, 1.5 * US),
+            through: (96.04 * US, 8.5 * US),
             main_from_plane: (0.5 * MM, 1.0 * MM),
         },
     );
@@ -251,10 +256,10 @@ fn d_laminated_upper_ply_first_then_lower_two_main_cracks() {
         "laminated, lower ply",
         lower,
         &Pinned {
-            onset: (280.25 * US, 3.5 * US),
-            onset_from_plane: (4.0 * MM, 18.0 * MM),
-            through: (308.50 * US, 3.5 * US),
-            main_from_plane: (4.5 * MM, 6.0 * MM),
+            onset: (288.39 * US, 4.0 * US),
+            onset_from_plane: (1.0 * MM, 9.0 * MM),
+            through: (309.79 * US, 19.5 * US),
+            main_from_plane: (1.5 * MM, 6.0 * MM),
         },
     );
     // the upper ply cracks through before the lower one starts: the PVB carries the load in

@@ -1,5 +1,7 @@
-//! Single-thread cost of the three kernels of a step, per item: ns per FE element-step, per DE
-//! bond-step and per link-step, on the combined three-point bending model (r = 1 mm).
+//! Single-thread cost of the kernels of a step, per item: ns per FE element-step, per DE
+//! bond-step, per link-step, per contact point, on the combined three-point bending model
+//! (r = 1 mm), with the instruction set the host has (`LAMINATED_GLASS_ISA=avx2|baseline` for a
+//! narrower one), and the scalar reference kernels beside the vectorised ones.
 //!
 //!   cargo bench --bench kernels
 //!
@@ -23,17 +25,22 @@ fn model() -> Model {
 
 fn kernels(c: &mut Criterion) {
     let mut m = model();
+    println!("instruction set {:?}", m.hexes.schedule.isa);
     let mut g = c.benchmark_group("kernels");
     g.throughput(Throughput::Elements(m.hexes.len() as u64));
     g.bench_function("fe_element_step", |b| {
-        b.iter(|| {
-            black_box(m.hexes.accumulate::<false>(black_box(&m.node_x), &mut m.node_f));
-        })
+        b.iter(|| black_box(m.hexes.accumulate::<false>(black_box(&m.node_x), &mut m.node_f)))
+    });
+    g.bench_function("fe_element_step_scalar_reference", |b| {
+        b.iter(|| black_box(m.hexes.accumulate_reference::<false>(black_box(&m.node_x), &mut m.node_f)))
     });
     g.throughput(Throughput::Elements(m.bonds.len() as u64));
     g.bench_function("de_bond_step", |b| {
+        b.iter(|| black_box(m.bonds.accumulate::<false>(black_box(&m.de_x), &m.de_rot, &mut m.de_f, &mut m.de_m)))
+    });
+    g.bench_function("de_bond_step_scalar_reference", |b| {
         b.iter(|| {
-            black_box(m.bonds.accumulate::<false>(black_box(&m.de_x), &m.de_rot, &mut m.de_f, &mut m.de_m));
+            black_box(m.bonds.accumulate_reference::<false>(black_box(&m.de_x), &m.de_rot, &mut m.de_f, &mut m.de_m))
         })
     });
     g.throughput(Throughput::Elements(m.four_point.len() as u64));
@@ -46,8 +53,18 @@ fn kernels(c: &mut Criterion) {
                 &mut m.de_f,
                 &mut m.de_m,
                 &mut m.node_f,
-            ));
+            ))
         })
+    });
+    let mut imp = m.impactor.clone().unwrap();
+    g.throughput(Throughput::Elements((imp.nodes.len() + imp.des.len()) as u64));
+    g.bench_function("impactor_contact_point_step", |b| {
+        b.iter(|| black_box(imp.accumulate::<false>(black_box(&m.node_x), &mut m.node_f, &m.de_x, &mut m.de_f)))
+    });
+    let sup = m.supports.clone();
+    g.throughput(Throughput::Elements((sup.lower.len() + sup.de.len()) as u64));
+    g.bench_function("support_contact_pair_step", |b| {
+        b.iter(|| black_box(sup.accumulate::<false>(black_box(&m.node_x), &mut m.node_f, &m.de_x, &mut m.de_f)))
     });
     g.throughput(Throughput::Elements(1));
     g.bench_function("whole_step", |b| b.iter(|| m.step()));

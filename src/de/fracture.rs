@@ -42,6 +42,7 @@ use super::Bonds;
 use crate::solver::parallel::{colour_sum, Scatter, SyncPtr, Team};
 use crate::{Mat3, Vec3};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// The joint model a bond is in (section 2.3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -81,9 +82,11 @@ pub struct Fracture {
     /// Time each bond broke, s (-1 if it has not).
     pub break_time: Vec<f64>,
     /// Onset stretch sigma_c L / E of each bond, m.
-    critical_stretch: Vec<f64>,
+    #[serde(skip)]
+    critical_stretch: Arc<Vec<f64>>,
     /// Equivalent area A = k_n L / E of each bond, m^2.
-    area: Vec<f64>,
+    #[serde(skip)]
+    area: Arc<Vec<f64>>,
     /// Slot of each bond in the cohesive list (NONE if not cohesive).
     slot: Vec<u32>,
     /// Bonds that reached their onset in the current evaluation (all false between evaluations).
@@ -108,7 +111,8 @@ pub struct Fracture {
     /// L_0; the contact must not push it out with energy it never stored).
     contact_rest: Vec<f64>,
     /// Ply of each DE (index into the scene's plies).
-    de_ply: Vec<u8>,
+    #[serde(skip)]
+    de_ply: Arc<Vec<u8>>,
     /// Broken bonds per ply.
     broken_per_ply: Vec<u32>,
     /// Time of the first onset, s.
@@ -131,8 +135,8 @@ impl Fracture {
             state: vec![BondState::Connective; n],
             onset_time: vec![-1.0; n],
             break_time: vec![-1.0; n],
-            critical_stretch: length.iter().zip(&modulus).map(|(l, e)| law.strength * l / e).collect(),
-            area: (0..n).map(|b| bonds.normal[b] * length[b] / modulus[b]).collect(),
+            critical_stretch: Arc::new(length.iter().zip(&modulus).map(|(l, e)| law.strength * l / e).collect()),
+            area: Arc::new((0..n).map(|b| bonds.normal[b] * length[b] / modulus[b]).collect()),
             slot: vec![NONE; n],
             pending: vec![false; n],
             flagged: vec![0; bonds.schedule.chunks()],
@@ -144,7 +148,7 @@ impl Fracture {
             coh_work: Vec::with_capacity(n),
             contact: Vec::with_capacity(n),
             contact_rest: length.clone(),
-            de_ply,
+            de_ply: Arc::new(de_ply),
             broken_per_ply: vec![0; ply_modulus.len()],
             first_onset: None,
             onset_energy: 0.0,
@@ -164,6 +168,20 @@ impl Fracture {
         self.coh_force.reserve(k);
         self.coh_separation.reserve(k);
         self.coh_work.reserve(k);
+    }
+
+    /// Completes a fracture state read from a saved state with the immutable parts of `base`
+    /// (the same bonds).
+    pub fn attach(&mut self, base: &Fracture) -> Result<(), String> {
+        let n = base.critical_stretch.len();
+        if self.state.len() != n || self.pending.len() != n || self.law != base.law {
+            return Err("the saved fracture state does not match the model's bonds or law".into());
+        }
+        self.critical_stretch = Arc::clone(&base.critical_stretch);
+        self.area = Arc::clone(&base.area);
+        self.de_ply = Arc::clone(&base.de_ply);
+        self.reserve();
+        Ok(())
     }
 
     /// Equivalent area A of bond `b`, m^2.

@@ -475,7 +475,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             return Err("FMUstate is a null pointer".into());
         }
         let data = unsafe { self::bytes(bytes, size) }?;
-        let snap = Snapshot::from_bytes(data)?;
+        let snap = Snapshot::from_bytes(data, inst.run.model.as_deref())?;
         // SAFETY: checked non-null; as in fmi2GetFMUstate.
         unsafe { *s = inst.states.store(*s, snap)? };
         Ok(fmi2Status::fmi2OK)

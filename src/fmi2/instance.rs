@@ -62,7 +62,7 @@ pub struct Parameters {
     pub do_step_time_limit: Option<f64>,
     /// The most internal steps one fmi2DoStep may take (None: no limit).
     pub max_internal_steps: Option<i32>,
-    /// The most memory the model may need, bytes (None: half the machine's memory).
+    /// The most memory the model may need, bytes (None: a quarter of the machine's memory).
     pub memory_limit: Option<f64>,
     /// Threads of the model (0: the cores available).
     pub threads: i32,
@@ -142,7 +142,7 @@ pub struct Snapshot {
     start_time: f64,
     stop_time: Option<f64>,
     time: f64,
-    model: Option<Box<Model>>,
+    pub(crate) model: Option<Box<Model>>,
     outputs: Outputs,
     terminated: bool,
     /// Field output: index of the next VTK frame and the time it is due, s.
@@ -151,16 +151,18 @@ pub struct Snapshot {
 
 /// First bytes of a serialized FMU state: magic and format version.
 const STATE_MAGIC: &[u8; 8] = b"LGFMUST\0";
-const STATE_VERSION: u32 = 4;
+const STATE_VERSION: u32 = 5;
 /// Magic, version, body length (u64 LE), CRC-32 of the body (u32 LE).
 const STATE_HEADER: usize = 8 + 4 + 8 + 4;
 
 impl Snapshot {
     /// The serialized form (fmi2SerializeFMUstate): magic, format version (u32 LE), the length
     /// of the body (u64 LE) and its CRC-32 (u32 LE), then the body: the crate version string and
-    /// the state in bincode. It holds values only, no pointers.
+    /// the state in postcard (the model's evolving state only: its discretisation is rebuilt from
+    /// the scene, or shared with the instance's model, when the state is read). It holds values
+    /// only, no pointers.
     pub fn to_bytes(&self) -> Result<Vec<u8>, String> {
-        let body = bincode::serialize(&(env!("CARGO_PKG_VERSION"), self)).map_err(|e| e.to_string())?;
+        let body = postcard::to_stdvec(&(env!("CARGO_PKG_VERSION"), self)).map_err(|e| e.to_string())?;
         let mut out = Vec::new();
         out.try_reserve_exact(STATE_HEADER + body.len())
             .map_err(|e| format!("no memory for a serialized state of {} bytes: {e}", body.len()))?;
@@ -175,7 +177,9 @@ impl Snapshot {
     /// Parses [`Snapshot::to_bytes`]; refuses other formats and versions, a length that is not
     /// the buffer's, and a body whose CRC-32 does not match (every burst of up to 32 flipped
     /// bits, so every single-bit flip, is caught; other corruption with probability 1 - 2^-32).
-    pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot, String> {
+    /// The model's discretisation comes from `base` if it is of the same scene (shared), else it
+    /// is rebuilt from the saved scene.
+    pub fn from_bytes(bytes: &[u8], base: Option<&Model>) -> Result<Snapshot, String> {
         if bytes.len() < STATE_HEADER || &bytes[..8] != STATE_MAGIC {
             return Err(format!("the {} bytes are not a serialized LaminatedGlass FMU state (no header)", bytes.len()));
         }
@@ -202,13 +206,13 @@ impl Snapshot {
                 "serialized FMU state is corrupt: CRC-32 {actual:08x} of the body, the header says {crc:08x}"
             ));
         }
-        use bincode::Options;
-        // the limit stops a length field from asking for more memory than the buffer could hold
-        let (crate_version, mut snap): (String, Snapshot) = bincode::options()
-            .with_fixint_encoding()
-            .with_limit(body.len() as u64)
-            .deserialize(body)
-            .map_err(|e| format!("corrupt FMU state: {e}"))?;
+        // postcard reads lengths as it goes and serde allocates at most 1 MiB ahead of the data
+        // it has read, so a corrupt length cannot ask for more memory than the buffer supports
+        let ((crate_version, mut snap), rest): ((String, Snapshot), &[u8]) =
+            postcard::take_from_bytes(body).map_err(|e| format!("corrupt FMU state: {e}"))?;
+        if !rest.is_empty() {
+            return Err(format!("corrupt FMU state: {} bytes after the state", rest.len()));
+        }
         if crate_version != env!("CARGO_PKG_VERSION") {
             return Err(format!(
                 "FMU state written by laminated-glass {crate_version}, this is {}",
@@ -217,6 +221,17 @@ impl Snapshot {
         }
         if state::name(snap.state) == "unknown" {
             return Err(format!("corrupt FMU state: instance state {:#x} is not a state", snap.state));
+        }
+        if let Some(m) = snap.model.as_mut() {
+            let built;
+            let base = match base.filter(|b| b.scene == m.scene) {
+                Some(b) => b,
+                None => {
+                    built = Model::new(&m.scene).map_err(|e| format!("the saved state's scene: {e}"))?;
+                    &built
+                }
+            };
+            m.attach(base).map_err(|e| format!("corrupt FMU state: {e}"))?;
         }
         snap.restore_capacity();
         Ok(snap)
@@ -228,9 +243,6 @@ impl Snapshot {
         if let Some(m) = self.model.as_mut() {
             if let Some(fr) = m.fracture.as_mut() {
                 fr.reserve();
-            }
-            if m.hexes.schedule.isa.is_none() {
-                m.lay_out_kernels();
             }
         }
     }
@@ -267,14 +279,14 @@ pub struct Instance {
 
 type Res<T = ()> = Result<T, String>;
 
-/// Half the machine's physical memory (MemTotal of /proc/meminfo), bytes; 8 GiB where that
+/// A quarter of the machine's physical memory (MemTotal of /proc/meminfo), bytes; 4 GiB where that
 /// cannot be read.
 fn default_memory_limit() -> f64 {
     let total = std::fs::read_to_string("/proc/meminfo").ok().and_then(|t| {
         let line = t.lines().find(|l| l.starts_with("MemTotal:"))?;
         line.split_whitespace().nth(1)?.parse::<f64>().ok()
     });
-    total.map_or(8.0 * 1024f64.powi(3), |kib| 0.5 * kib * 1024.0)
+    total.map_or(4.0 * 1024f64.powi(3), |kib| 0.25 * kib * 1024.0)
 }
 
 /// The `coupling` parameter's values.
@@ -434,7 +446,7 @@ impl Instance {
         let need = budget::memory_estimate(scene);
         let (limit, what) = match self.run.params.memory_limit {
             Some(l) => (l, "memory_limit"),
-            None => (default_memory_limit(), "half the machine's memory (memory_limit = 0)"),
+            None => (default_memory_limit(), "a quarter of the machine's memory (memory_limit = 0)"),
         };
         if need > limit {
             return Err(format!(

@@ -63,13 +63,27 @@ impl Model {
                 cohesive: 0,
                 damaged: 0,
             };
-            // onset
+            // onset: the earliest time; where several bonds start in that step, the one nearest
+            // their centroid (a place that does not depend on how the bonds are numbered)
+            report.onset_time = in_ply.iter().map(|&b| fr.onset_time[b]).filter(|&t| t >= 0.0).min_by(f64::total_cmp);
+            if let Some(t0) = report.onset_time {
+                let tied: Vec<usize> = in_ply.iter().copied().filter(|&b| fr.onset_time[b] == t0).collect();
+                let centroid = tied.iter().map(|&b| mid(b)).sum::<crate::Vec3>() / tied.len() as f64;
+                // (ties in distance broken by position, lexicographically)
+                let key = |b: usize| {
+                    let p = mid(b);
+                    [(p - centroid).norm(), p.x, p.y, p.z]
+                };
+                let nearest = tied
+                    .iter()
+                    .copied()
+                    .min_by(|&a, &b| {
+                        key(a).iter().zip(key(b)).map(|(u, v)| u.total_cmp(&v)).find(|o| o.is_ne()).unwrap_or(std::cmp::Ordering::Equal)
+                    })
+                    .expect("a tied bond");
+                report.onset_position = Some(mid(nearest).into());
+            }
             for &b in &in_ply {
-                let t = fr.onset_time[b];
-                if t >= 0.0 && report.onset_time.is_none_or(|t0| t < t0) {
-                    report.onset_time = Some(t);
-                    report.onset_position = Some(mid(b).into());
-                }
                 match fr.state[b] {
                     BondState::Broken => report.broken += 1,
                     BondState::Cohesive => report.cohesive += 1,

@@ -30,8 +30,10 @@ impl Potential {
 pub struct Energy {
     /// Time of the last evaluation, s.
     pub time: f64,
-    /// Kinetic energy at that time (mean of the two half-step values), translation and
-    /// rotation, J.
+    /// Kinetic energy at that time, translation and rotation, in the form the central-difference
+    /// scheme conserves, 1/2 m v_{n-1/2} . v_{n+1/2} ([`super::Model::kinetic_energy_synchronized`]):
+    /// with it and the trapezoidal work up to t_n the balance of a linear run is exact at any
+    /// stable step, J.
     pub kinetic: f64,
     /// The part of `kinetic` in the rotation of the DEs, J.
     pub kinetic_rotation: f64,

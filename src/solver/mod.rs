@@ -33,6 +33,7 @@ pub use crack_report::PlyCracks;
 pub use drive::{Drive, DriveError, Inputs, StepGuard};
 pub use energy::{Energy, Potential};
 use nalgebra::UnitQuaternion;
+use std::sync::Arc;
 pub use time_step::StableStep;
 
 /// The complete state of a run.
@@ -53,23 +54,29 @@ pub struct Model {
 
     // FE nodes
     /// Reference node positions, m.
-    pub node_x0: Vec<Vec3>,
+    #[serde(skip)]
+    pub node_x0: Arc<Vec<Vec3>>,
     /// Node positions, m.
     pub node_x: Vec<Vec3>,
     /// Node velocities (half step), m/s.
     pub node_v: Vec<Vec3>,
     /// Node forces, N.
+    #[serde(skip)]
     pub node_f: Vec<Vec3>,
     /// Node masses, kg.
-    pub node_mass: Vec<f64>,
+    #[serde(skip)]
+    pub node_mass: Arc<Vec<f64>>,
     /// Per-dof inverse masses (0 for fixed dofs), 1/kg.
-    pub node_inv_mass: Vec<Vec3>,
+    #[serde(skip)]
+    pub node_inv_mass: Arc<Vec<Vec3>>,
     /// Hexahedra.
-    pub hexes: HexForces,
+    #[serde(skip)]
+    pub hexes: Arc<HexForces>,
 
     // DEs
     /// Reference DE centres, m.
-    pub de_x0: Vec<Vec3>,
+    #[serde(skip)]
+    pub de_x0: Arc<Vec<Vec3>>,
     /// DE centres, m.
     pub de_x: Vec<Vec3>,
     /// DE velocities (half step), m/s.
@@ -79,39 +86,54 @@ pub struct Model {
     /// DE orientations.
     pub de_q: Vec<UnitQuaternion<f64>>,
     /// DE rotation matrices (from `de_q`).
+    #[serde(skip)]
     pub de_rot: Vec<Mat3>,
     /// DE forces, N.
+    #[serde(skip)]
     pub de_f: Vec<Vec3>,
     /// DE moments, N m.
+    #[serde(skip)]
     pub de_m: Vec<Vec3>,
     /// DE masses, kg.
-    pub de_mass: Vec<f64>,
+    #[serde(skip)]
+    pub de_mass: Arc<Vec<f64>>,
     /// DE inverse masses (0 if fixed), 1/kg.
-    pub de_inv_mass: Vec<f64>,
+    #[serde(skip)]
+    pub de_inv_mass: Arc<Vec<f64>>,
     /// DE rotary inertias, kg m^2.
-    pub de_inertia: Vec<f64>,
+    #[serde(skip)]
+    pub de_inertia: Arc<Vec<f64>>,
     /// DE inverse inertias (0 if fixed).
-    pub de_inv_inertia: Vec<f64>,
+    #[serde(skip)]
+    pub de_inv_inertia: Arc<Vec<f64>>,
     /// Lattice bonds.
-    pub bonds: Bonds,
+    #[serde(skip)]
+    pub bonds: Arc<Bonds>,
     /// Bond states and the cohesive law, when the scene's fracture is on.
     pub fracture: Option<Fracture>,
-    de_bond_start: Vec<u32>,
-    de_bond_list: Vec<u32>,
+    #[serde(skip)]
+    de_bond_start: Arc<Vec<u32>>,
+    #[serde(skip)]
+    de_bond_list: Arc<Vec<u32>>,
 
     /// Four-point links.
-    pub four_point: FourPointLinks,
+    #[serde(skip)]
+    pub four_point: Arc<FourPointLinks>,
     /// Surface-centre links.
-    pub surface_center: SurfaceCenterLinks,
+    #[serde(skip)]
+    pub surface_center: Arc<SurfaceCenterLinks>,
     /// The rigid impactor.
     pub impactor: Option<RigidImpactor>,
     /// Support contact pairs.
-    pub supports: SupportContacts,
+    #[serde(skip)]
+    pub supports: Arc<SupportContacts>,
     patch: Option<ForcePatch>,
     patch_nodes: Vec<(u32, f64)>,
     patch_des: Vec<(u32, f64)>,
-    probe: PointProbe,
-    stress_probe: Option<CellRef>,
+    #[serde(skip)]
+    probe: Arc<PointProbe>,
+    #[serde(skip)]
+    stress_probe: Arc<Option<CellRef>>,
 
     /// Energy bookkeeping.
     pub energy: Energy,
@@ -220,14 +242,14 @@ impl Model {
             dt: 0.0,
             stable: StableStep::default(),
             steps: 0,
-            node_x0: m.node_x.clone(),
+            node_x0: Arc::new(m.node_x.clone()),
             node_x: m.node_x,
             node_v: vec![Vec3::zeros(); nn],
             node_f: vec![Vec3::zeros(); nn],
-            node_mass: m.node_mass,
-            node_inv_mass,
-            hexes: m.hexes,
-            de_x0: m.de_x.clone(),
+            node_mass: Arc::new(m.node_mass),
+            node_inv_mass: Arc::new(node_inv_mass),
+            hexes: Arc::new(m.hexes),
+            de_x0: Arc::new(m.de_x.clone()),
             de_x: m.de_x,
             de_v: vec![Vec3::zeros(); nd],
             de_omega: vec![Vec3::zeros(); nd],
@@ -235,23 +257,23 @@ impl Model {
             de_rot: vec![Mat3::identity(); nd],
             de_f: vec![Vec3::zeros(); nd],
             de_m: vec![Vec3::zeros(); nd],
-            de_mass: m.de_mass,
-            de_inv_mass,
-            de_inertia: m.de_inertia,
-            de_inv_inertia,
-            bonds: m.bonds,
+            de_mass: Arc::new(m.de_mass),
+            de_inv_mass: Arc::new(de_inv_mass),
+            de_inertia: Arc::new(m.de_inertia),
+            de_inv_inertia: Arc::new(de_inv_inertia),
+            bonds: Arc::new(m.bonds),
             fracture,
-            de_bond_start: m.de_bond_start,
-            de_bond_list: m.de_bond_list,
-            four_point: m.four_point,
-            surface_center: m.surface_center,
+            de_bond_start: Arc::new(m.de_bond_start),
+            de_bond_list: Arc::new(m.de_bond_list),
+            four_point: Arc::new(m.four_point),
+            surface_center: Arc::new(m.surface_center),
             impactor: m.impactor,
-            supports: m.supports,
+            supports: Arc::new(m.supports),
             patch: scene.force_patch.clone(),
             patch_nodes: m.patch_nodes,
             patch_des: m.patch_des,
-            probe: m.probe,
-            stress_probe: m.stress_probe,
+            probe: Arc::new(m.probe),
+            stress_probe: Arc::new(m.stress_probe),
             energy: Energy::default(),
             timings: StageTimes::default(),
             drive: Drive::Scene,
@@ -269,13 +291,61 @@ impl Model {
         model
     }
 
-    /// Lays the elements and bonds out for this host's vectorised kernels (after a saved state is
-    /// read: the layout is not saved).
-    pub fn lay_out_kernels(&mut self) {
-        let isa = crate::simd::Isa::detect();
-        self.hexes.schedule(isa);
-        self.bonds.lay_out(isa);
+    /// Completes a model read from a saved state (which holds the evolving state only) with the
+    /// discretisation of `base`, a model of the same scene: the immutable parts are shared, not
+    /// copied; the rotations follow from the orientations and the forces are re-evaluated at the
+    /// saved configuration (which changes no state: a bond's state and its cohesive work depend
+    /// on the configuration only).
+    pub fn attach(&mut self, base: &Model) -> Result<(), String> {
+        if self.scene != base.scene || self.counts != base.counts {
+            return Err(format!(
+                "the saved state is of scene '{}' ({:?}), not of the model given ('{}', {:?})",
+                self.scene.name, self.counts, base.scene.name, base.counts
+            ));
+        }
+        let lengths = [
+            (self.node_x.len(), base.node_x0.len()),
+            (self.node_v.len(), base.node_x0.len()),
+            (self.de_x.len(), base.de_x0.len()),
+            (self.de_v.len(), base.de_x0.len()),
+            (self.de_omega.len(), base.de_x0.len()),
+            (self.de_q.len(), base.de_x0.len()),
+        ];
+        if lengths.iter().any(|(a, b)| a != b) {
+            return Err("the saved state's arrays do not match its scene".into());
+        }
+        match (&mut self.fracture, &base.fracture) {
+            (Some(f), Some(b)) => f.attach(b)?,
+            (None, None) => {}
+            _ => return Err("the saved state and the model disagree on fracture".into()),
+        }
+        self.node_x0 = Arc::clone(&base.node_x0);
+        self.node_mass = Arc::clone(&base.node_mass);
+        self.node_inv_mass = Arc::clone(&base.node_inv_mass);
+        self.hexes = Arc::clone(&base.hexes);
+        self.de_x0 = Arc::clone(&base.de_x0);
+        self.de_mass = Arc::clone(&base.de_mass);
+        self.de_inv_mass = Arc::clone(&base.de_inv_mass);
+        self.de_inertia = Arc::clone(&base.de_inertia);
+        self.de_inv_inertia = Arc::clone(&base.de_inv_inertia);
+        self.bonds = Arc::clone(&base.bonds);
+        self.de_bond_start = Arc::clone(&base.de_bond_start);
+        self.de_bond_list = Arc::clone(&base.de_bond_list);
+        self.four_point = Arc::clone(&base.four_point);
+        self.surface_center = Arc::clone(&base.surface_center);
+        self.supports = Arc::clone(&base.supports);
+        self.probe = Arc::clone(&base.probe);
+        self.stress_probe = Arc::clone(&base.stress_probe);
+        self.team = base.team.clone();
+        self.de_rot = self.de_q.iter().map(|q| q.to_rotation_matrix().into_inner()).collect();
+        self.node_f = vec![Vec3::zeros(); self.node_x.len()];
+        self.de_f = vec![Vec3::zeros(); self.de_x.len()];
+        self.de_m = vec![Vec3::zeros(); self.de_x.len()];
         self.size_scratch();
+        let timings = self.timings;
+        self.compute_forces::<false>();
+        self.timings = timings;
+        Ok(())
     }
 
     /// Sizes the per-chunk scratch for the kernels' chunk counts.
@@ -519,35 +589,38 @@ impl Model {
         let potential = self.compute_forces::<ENERGY>();
         let clock = std::time::Instant::now();
         let patch = self.patch_force(self.time);
-        // work F_n . (x_{n+1} - x_{n-1}) / 2
+        // work F_n . (x_{n+1} - x_{n-1}) / 2; its first half F_n . (x_n - x_{n-1}) / 2 completes
+        // the trapezoidal work up to t_n that pairs with the kinetic energy at t_n
         let mut work = 0.5 * dt_prev * self.patch_power(patch);
-        let kinetic_before = if ENERGY { self.kinetic_energy_half_step() } else { (0.0, 0.0) };
+        // K_n = 1/2 m v_{n-1/2} . v_{n+1/2}, the form the scheme conserves (from the forces just
+        // evaluated, before the kick)
+        let kinetic = if ENERGY { self.kinetic_energy_parts() } else { [0.0; 2] };
         let dissipated = if self.scene.mass_damping > 0.0 {
             self.kick_and_drift::<true>(kick, dt)
         } else {
             self.kick_and_drift::<false>(kick, dt)
         };
+        let mut first_half = work;
         if let Some(imp) = &mut self.impactor {
             match self.drive {
                 Drive::Motion => {
                     // the prescribed body does work -F dy on the glass
                     work -= imp.force * self.inputs.velocity * kick;
+                    first_half -= imp.force * self.inputs.velocity * 0.5 * dt_prev;
                 }
                 Drive::Free => {
                     let v_old = imp.velocity;
                     imp.velocity += kick * (imp.force + self.inputs.force) / imp.mass;
                     work += self.inputs.force * 0.5 * (v_old * dt_prev + imp.velocity * dt);
+                    first_half += self.inputs.force * 0.5 * v_old * dt_prev;
                 }
                 Drive::Scene | Drive::Force => imp.velocity += kick * imp.force / imp.mass,
             }
         }
         work += 0.5 * dt * self.patch_power(patch);
         if ENERGY {
-            // the mean kinetic energy of the two half steps pairs with half of this step's work
-            let after = self.kinetic_energy_half_step();
-            let kinetic = [0.5 * (kinetic_before.0 + after.0), 0.5 * (kinetic_before.1 + after.1)];
             let fracture = self.fracture.as_ref().map_or(0.0, |fr| fr.dissipated(potential.cohesive));
-            self.energy.record(self.time, kinetic, potential, 0.5 * work, 0.5 * dissipated, fracture);
+            self.energy.record(self.time, kinetic, potential, first_half, 0.5 * dissipated, fracture);
         }
         self.energy.external_work += work;
         self.energy.damping += dissipated;
@@ -666,8 +739,14 @@ impl Model {
     /// energy into the stiffest modes. The forces must be those at the current configuration
     /// (after [`Model::compute_forces`]).
     pub fn kinetic_energy_synchronized(&self) -> f64 {
+        self.kinetic_energy_parts()[0]
+    }
+
+    /// [`Model::kinetic_energy_synchronized`] and its part in the rotation of the DEs, J.
+    pub fn kinetic_energy_parts(&self) -> [f64; 2] {
         let kick = 0.5 * (self.prev_dt + self.dt);
         let mut k = 0.0;
+        let mut rot = 0.0;
         for n in 0..self.node_v.len() {
             let v = self.node_v[n];
             k += self.node_mass[n] * v.dot(&(v + self.node_f[n].component_mul(&self.node_inv_mass[n]) * kick));
@@ -675,14 +754,14 @@ impl Model {
         for d in 0..self.de_v.len() {
             let (v, w) = (self.de_v[d], self.de_omega[d]);
             k += self.de_mass[d] * v.dot(&(v + self.de_f[d] * (self.de_inv_mass[d] * kick)));
-            k += self.de_inertia[d] * w.dot(&(w + self.de_m[d] * (self.de_inv_inertia[d] * kick)));
+            rot += self.de_inertia[d] * w.dot(&(w + self.de_m[d] * (self.de_inv_inertia[d] * kick)));
         }
         if let Some(imp) = self.impactor.as_ref().filter(|_| self.drive != Drive::Motion) {
             let extra = if self.drive == Drive::Free { self.inputs.force } else { 0.0 };
             let v = imp.velocity;
             k += imp.mass * v * (v + kick * (imp.force + extra) / imp.mass);
         }
-        0.5 * k
+        [0.5 * (k + rot), 0.5 * rot]
     }
 
     /// Total linear momentum, N s.
@@ -735,9 +814,10 @@ impl Model {
     /// Stress of the scene's stress-probe cell, Pa: the averaged DE stress of Eq. (9) or the
     /// FE element's one-point stress. Forces are re-evaluated for that cell only.
     pub fn probe_stress(&self) -> Option<Mat3> {
-        match self.stress_probe? {
-            CellRef::Fe(e) => Some(self.hexes.stress(e as usize, &self.node_x)),
-            CellRef::De(d) => Some(self.de_stress(d as usize)),
+        match *self.stress_probe.as_ref() {
+            None => None,
+            Some(CellRef::Fe(e)) => Some(self.hexes.stress(e as usize, &self.node_x)),
+            Some(CellRef::De(d)) => Some(self.de_stress(d as usize)),
         }
     }
 

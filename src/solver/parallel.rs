@@ -10,7 +10,9 @@
 //! a microsecond and allocate nothing: the team publishes a borrowed job with one atomic store,
 //! its workers spin briefly on it and then sleep on a condition variable between runs. The
 //! calling thread runs a share of every job itself, so host callbacks (logging) stay on the
-//! host's thread.
+//! host's thread; work items are handed out one by one, and a worker that is asleep or
+//! descheduled when the job starts simply does not join it, so an oversubscribed host (several
+//! instances side by side) costs the caller no waiting.
 //!
 //! # Determinism
 //! [`Team::for_each`] hands out work items in any order to any thread; callers make the result
@@ -25,30 +27,40 @@ use std::sync::{Arc, Condvar, Mutex};
 use std::thread::JoinHandle;
 
 /// A job as the workers see it: a borrowed closure with its lifetime erased (valid while
-/// [`Team::run`] waits for every worker to finish it).
+/// [`Team::for_each`] waits for every worker that joined it).
 #[derive(Clone, Copy)]
-struct JobRef(*const (dyn Fn(usize) + Sync));
+struct JobRef(*const (dyn Fn() + Sync));
+
+// SAFETY: the job pointer is only dereferenced by a worker that joined the job, and
+// `Team::for_each` keeps the closure alive until every such worker has left it; the closure is
+// `Sync`.
+unsafe impl Send for JobRef {}
+unsafe impl Sync for JobRef {}
+
+/// Bits of [`Shared::state`]: the job's epoch above, a closed flag and the count of workers in
+/// the job below.
+const CLOSED: u64 = 1 << 15;
+const ACTIVE: u64 = CLOSED - 1;
 
 /// What the calling thread and the workers share.
 struct Shared {
-    /// Incremented when a job is published (and at shutdown).
+    /// Epoch of the current job (incremented when one is published, and at shutdown).
     epoch: AtomicU64,
-    /// The current job (written only while no worker runs one).
+    /// epoch << 16 | CLOSED | workers in the job: a worker joins the job of its epoch only while
+    /// it is open, so the caller never waits for a worker that is asleep or descheduled; it
+    /// closes the job when its own share is done and waits only for those inside.
+    state: AtomicU64,
+    /// The current job (written only while no worker is inside one).
     job: Mutex<Option<JobRef>>,
-    /// Workers that have not finished the current job.
-    remaining: AtomicUsize,
     /// Set when a worker's share of a job panicked.
     panicked: AtomicBool,
     shutdown: AtomicBool,
+    /// Workers asleep (the caller wakes them only if there are any).
+    sleepers: AtomicUsize,
     /// Sleeping workers wait here for the next epoch.
     sleep: Mutex<()>,
     wake: Condvar,
 }
-
-// SAFETY: the job pointer is only dereferenced while `Team::run` keeps the closure alive and
-// waits; the closure is `Sync`.
-unsafe impl Send for JobRef {}
-unsafe impl Sync for JobRef {}
 
 /// A fork-join team of `threads` threads: the caller plus `threads - 1` workers.
 pub struct Team {
@@ -92,10 +104,11 @@ impl Team {
     pub fn new(threads: usize) -> std::io::Result<Team> {
         let shared = Arc::new(Shared {
             epoch: AtomicU64::new(0),
+            state: AtomicU64::new(CLOSED),
             job: Mutex::new(None),
-            remaining: AtomicUsize::new(0),
             panicked: AtomicBool::new(false),
             shutdown: AtomicBool::new(false),
+            sleepers: AtomicUsize::new(0),
             sleep: Mutex::new(()),
             wake: Condvar::new(),
         });
@@ -103,11 +116,11 @@ impl Team {
         // more threads than cores: a spinning worker would take a core from one with work
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         let spin = if threads <= cores { SPIN } else { std::time::Duration::ZERO };
-        for id in 1..threads.max(1) {
+        for id in 1..threads.clamp(1, ACTIVE as usize) {
             let shared = Arc::clone(&team.shared);
             let handle = std::thread::Builder::new()
                 .name(format!("laminated-glass-{id}"))
-                .spawn(move || worker(&shared, id, spin))?;
+                .spawn(move || worker(&shared, spin))?;
             team.workers.push(handle);
         }
         Ok(team)
@@ -118,33 +131,50 @@ impl Team {
         self.workers.len() + 1
     }
 
-    /// Runs `f(thread)` on every thread of the team (thread 0 is the caller) and returns when
-    /// all have finished. A panic in any share is re-raised here.
-    pub fn run(&self, f: &(dyn Fn(usize) + Sync)) {
-        let Some(_busy) = self.busy.try_lock().ok().filter(|_| !self.workers.is_empty()) else {
-            // no workers, or the team is running another caller's job: every share here
-            for t in 0..self.threads() {
-                f(t);
-            }
+    /// Calls `f(item)` for every item in `0..n`, spread over the caller and the workers that
+    /// are awake (each item once, in no particular order or thread), and returns when all are
+    /// done. A panic in any item is re-raised here.
+    pub fn for_each(&self, n: usize, f: &(dyn Fn(usize) + Sync)) {
+        let busy = self.busy.try_lock().ok().filter(|_| !self.workers.is_empty() && n > 1);
+        let Some(_busy) = busy else {
+            // no workers, or the team is running another caller's job: all here
+            (0..n).for_each(f);
             return;
         };
+        let next = AtomicUsize::new(0);
+        let share = || loop {
+            let k = next.fetch_add(1, Ordering::Relaxed);
+            if k >= n {
+                break;
+            }
+            f(k);
+        };
         let s = &*self.shared;
-        // SAFETY (lifetime erasure): the workers dereference the job only between the epoch
-        // increment below and their decrement of `remaining`; we wait for `remaining == 0`
-        // before returning, so `f` outlives every use.
-        let job: JobRef = JobRef(unsafe {
-            std::mem::transmute::<*const (dyn Fn(usize) + Sync + '_), *const (dyn Fn(usize) + Sync + 'static)>(f)
+        let job: &(dyn Fn() + Sync) = &share;
+        // SAFETY (lifetime erasure): workers dereference the job only after joining it, and we
+        // close it and wait for every worker inside before returning, so `share` outlives every
+        // use.
+        let job = JobRef(unsafe {
+            std::mem::transmute::<*const (dyn Fn() + Sync + '_), *const (dyn Fn() + Sync + 'static)>(job)
         });
         *s.job.lock().unwrap_or_else(|e| e.into_inner()) = Some(job);
-        s.remaining.store(self.workers.len(), Ordering::Release);
-        s.epoch.fetch_add(1, Ordering::AcqRel);
-        {
+        let epoch = s.epoch.load(Ordering::Relaxed) + 1;
+        s.state.store(epoch << 16, Ordering::SeqCst);
+        s.epoch.store(epoch, Ordering::SeqCst);
+        if s.sleepers.load(Ordering::SeqCst) > 0 {
             let _guard = s.sleep.lock().unwrap_or_else(|e| e.into_inner());
             s.wake.notify_all();
         }
-        let mine = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(0)));
-        while s.remaining.load(Ordering::Acquire) != 0 {
-            std::hint::spin_loop();
+        let mine = std::panic::catch_unwind(std::panic::AssertUnwindSafe(share));
+        // close the job and wait for the workers inside it
+        let mut spins = 0u32;
+        while s.state.fetch_or(CLOSED, Ordering::AcqRel) & ACTIVE != 0 {
+            spins += 1;
+            if spins < 4096 {
+                std::hint::spin_loop();
+            } else {
+                std::thread::yield_now();
+            }
         }
         if let Err(p) = mine {
             std::panic::resume_unwind(p);
@@ -153,31 +183,14 @@ impl Team {
             panic!("a worker thread of the model panicked");
         }
     }
-
-    /// Calls `f(item)` for every item in `0..n`, spread over the team's threads (each item once,
-    /// in no particular order or thread).
-    pub fn for_each(&self, n: usize, f: &(dyn Fn(usize) + Sync)) {
-        if self.workers.is_empty() || n <= 1 {
-            (0..n).for_each(f);
-            return;
-        }
-        let next = AtomicUsize::new(0);
-        self.run(&|_| loop {
-            let k = next.fetch_add(1, Ordering::Relaxed);
-            if k >= n {
-                break;
-            }
-            f(k);
-        });
-    }
 }
 
 impl Drop for Team {
     /// Stops and joins every worker: no thread of the team outlives it.
     fn drop(&mut self) {
         let s = &*self.shared;
-        s.shutdown.store(true, Ordering::Release);
-        s.epoch.fetch_add(1, Ordering::AcqRel);
+        s.shutdown.store(true, Ordering::SeqCst);
+        s.epoch.fetch_add(1, Ordering::SeqCst);
         {
             let _guard = s.sleep.lock().unwrap_or_else(|e| e.into_inner());
             s.wake.notify_all();
@@ -194,40 +207,56 @@ impl std::fmt::Debug for Team {
     }
 }
 
-fn worker(s: &Shared, id: usize, spin: std::time::Duration) {
+fn worker(s: &Shared, spin: std::time::Duration) {
     let mut seen = 0u64;
     loop {
         // wait for the next epoch: spin, then sleep
         let spin_start = std::time::Instant::now();
         let mut spins = 0u32;
-        loop {
-            let e = s.epoch.load(Ordering::Acquire);
+        let epoch = loop {
+            let e = s.epoch.load(Ordering::SeqCst);
             if e != seen {
-                seen = e;
-                break;
+                break e;
             }
             spins += 1;
             if spins % 1024 == 0 && spin_start.elapsed() >= spin {
                 let guard = s.sleep.lock().unwrap_or_else(|e| e.into_inner());
-                if s.epoch.load(Ordering::Acquire) == seen {
+                s.sleepers.fetch_add(1, Ordering::SeqCst);
+                if s.epoch.load(Ordering::SeqCst) == seen {
                     let _unused = s.wake.wait_timeout(guard, std::time::Duration::from_millis(100));
                 }
+                s.sleepers.fetch_sub(1, Ordering::SeqCst);
             } else {
                 std::hint::spin_loop();
             }
-        }
-        if s.shutdown.load(Ordering::Acquire) {
+        };
+        seen = epoch;
+        if s.shutdown.load(Ordering::SeqCst) {
             return;
+        }
+        // join the job if it is still open
+        let mut st = s.state.load(Ordering::Acquire);
+        let joined = loop {
+            if st >> 16 != epoch || st & CLOSED != 0 {
+                break false;
+            }
+            match s.state.compare_exchange_weak(st, st + 1, Ordering::AcqRel, Ordering::Acquire) {
+                Ok(_) => break true,
+                Err(now) => st = now,
+            }
+        };
+        if !joined {
+            continue;
         }
         let job = *s.job.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(JobRef(f)) = job {
-            // SAFETY: see `Team::run`: the closure lives until `remaining` reaches zero.
+            // SAFETY: see `Team::for_each`: the closure lives until this worker leaves the job.
             let f = unsafe { &*f };
-            if std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(id))).is_err() {
+            if std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).is_err() {
                 s.panicked.store(true, Ordering::Release);
             }
         }
-        s.remaining.fetch_sub(1, Ordering::AcqRel);
+        s.state.fetch_sub(1, Ordering::AcqRel);
     }
 }
 
@@ -375,8 +404,8 @@ mod tests {
     fn a_panic_in_a_worker_reaches_the_caller_and_the_team_still_works() {
         let team = Team::new(2).unwrap();
         let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            team.run(&|t| {
-                if t == 1 {
+            team.for_each(100, &|k| {
+                if k == 57 {
                     panic!("boom");
                 }
             })

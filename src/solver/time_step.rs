@@ -31,6 +31,7 @@
 //! one-point hexahedra lie above them, which is why the step is taken from the measured limit.
 
 use super::Model;
+use std::sync::Arc;
 use crate::{Mat3, Vec3};
 
 /// The stability limit and the terms of Eq. (22), s.
@@ -214,7 +215,7 @@ pub fn lanczos(m: &mut Model, iterations: usize) -> (f64, f64) {
     if let Some(imp) = &mut m.impactor {
         imp.gap_bias = bias;
     }
-    m.supports.gap_bias = bias;
+    Arc::make_mut(&mut m.supports).gap_bias = bias;
     let patch = m.patch.take();
     m.compute_forces::<false>();
     let (f0, g0, t0) = (m.node_f.clone(), m.de_f.clone(), m.de_m.clone());
@@ -303,7 +304,7 @@ pub fn lanczos(m: &mut Model, iterations: usize) -> (f64, f64) {
     if let (Some(imp), Some(b)) = (m.impactor.as_mut(), old_bias.0) {
         imp.gap_bias = b;
     }
-    m.supports.gap_bias = old_bias.1;
+    Arc::make_mut(&mut m.supports).gap_bias = old_bias.1;
     m.patch = patch;
     m.compute_forces::<false>();
     m.timings = saved.4;
