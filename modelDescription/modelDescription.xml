@@ -101,7 +101,7 @@
       <Real unit="m/s" start="-1"/>
     </ScalarVariable>
     <!-- 21 -->
-    <ScalarVariable name="time_step_safety" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="the internal step as a fraction of the stability limit 2 / omega_max measured at initialisation (Lanczos, capped by a Gershgorin bound), in (0, 1]">
+    <ScalarVariable name="time_step_safety" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="the internal step as a fraction of the stability limit 2 / omega_max measured at initialisation (Lanczos, capped by a Gershgorin bound), in (0, 1]; overrides the scene's (presets: 0.9, 0.5 with fracture)">
       <Real start="0.9"/>
     </ScalarVariable>
     <!-- 22 -->

@@ -3,13 +3,12 @@
 //!
 //! Whole-glass DE is the reference: the lattice everywhere, no interface. The auto zone is DE
 //! within one thickness of the impact footprint (78-122 mm) and FE outside, coupled by the
-//! four-point links at the step-neutral gamma (`StableStep::step_neutral_penalty_scale`: the
-//! stiffest whose Eq. (24) does not cut the step below the FE and DE terms; 0.22/mm here, inside
-//! the converged 0.1-1/mm of the README's gamma sweep). At the fracture preset's 1/mm the links
-//! halve the step and the combined run costs more than whole-glass DE (`effect_costs`). Times
-//! are printed, not asserted; what the test asserts about cost is deterministic: the auto run
-//! takes no more steps and has under a third of the DEs (an FE element-step costs less than a
-//! DE's bonds: 107 ns against 9 x 18.4 ns, `cargo bench`).
+//! four-point links at the presets' gamma = 0.1/mm (converged, and nearly step-neutral: the
+//! links lower the measured stability limit by 4%, where 1/mm lowers it by 37%; the step is a
+//! fixed fraction of that limit, `solver::time_step`). Times are printed, not asserted; what the
+//! test asserts about cost is deterministic: the auto run takes at most 5% more steps (the 4% of
+//! the links) and has under a third of the DEs (an FE element-step costs less than a DE's
+//! bonds: about 30 ns against 9 x 14 ns, `cargo bench --bench kernels`).
 
 use laminated_glass::scene::{DeZone, Scene};
 use laminated_glass::solver::{Inputs, Model};
@@ -31,7 +30,6 @@ fn run(zone: DeZone) -> Run {
     let mut s = Scene::three_point_bending_fracture();
     s.de_radius = 1e-3;
     s.de_zone = zone;
-    s.penalty_scale = Model::new(&s).unwrap().stable.step_neutral_penalty_scale(s.penalty_scale);
     println!("{:?}: gamma = {:.3}/mm", s.de_zone, s.penalty_scale);
     let mut m = Model::new(&s).unwrap();
     let clock = Instant::now();
@@ -141,9 +139,9 @@ fn auto_zone_reproduces_whole_glass_de_and_costs_less() {
         zone.max[0] * 1e3
     );
     assert!(whole.damaged_x.0 >= zone.min[0] && whole.damaged_x.1 <= zone.max[0]);
-    // cost: no more steps, under a third of the DEs
+    // cost: at most the links' 4% more steps (5%), under a third of the DEs
     assert!(
-        auto.steps <= whole.steps && auto.de * 3 < whole.de,
+        auto.steps as f64 <= 1.05 * whole.steps as f64 && auto.de * 3 < whole.de,
         "{} / {} steps, {} / {} DE",
         auto.steps,
         whole.steps,

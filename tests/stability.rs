@@ -1,11 +1,11 @@
-//! The automatic step (safety x Eq. 22-25) is stable: for every preset and coupling variant it
-//! stays below 0.9 of the central-difference limit 2 / omega_max, omega_max measured on the
-//! assembled model by power iteration with every contact closed. The power iteration approaches
-//! omega_max from below; 400 iterations bring it within a few per cent on these models (the
-//! estimate changes by less than 1% between 200 and 400 iterations, checked below), which the
-//! 10% margin covers. An undamped run of 20,000 steps through impact, rebound and free
-//! vibration keeps its energy balance within 0.5%, and the work of a ramped load is accounted
-//! for to 1e-6 of it.
+//! The automatic step is stable. It is `time_step_safety` (0.9) of the limit 2 / omega_max that
+//! the model measures at initialisation (`solver::time_step`: Lanczos from below plus its Ritz
+//! residual, capped by a Gershgorin bound from above). Checked for every preset and variant:
+//! the estimate is settled (the 60-iteration value within 1e-4 of a 180-iteration one), lies
+//! below the bound, and the step is at most 0.9 of 2 / omega_max; and every preset and hard
+//! case runs 10^5 steps at that step with a bounded energy balance. An undamped run of 20,000
+//! steps through impact, rebound and free vibration keeps its energy balance within 0.5%, and
+//! the work of a ramped load is accounted for to 1e-6 of it.
 //!
 //! # The energy error of the central-difference scheme
 //! For a linear mode x'' = -w^2 x the scheme conserves v_{n-1/2} v_{n+1/2} + w^2 x_n^2 exactly
@@ -23,55 +23,113 @@ use laminated_glass::solver::{time_step::max_frequency, Model};
 
 fn check(scene: &Scene) {
     let m = Model::new(scene).unwrap();
-    let w200 = max_frequency(&m, 200);
-    let w400 = max_frequency(&m, 400);
-    assert!((w400 - w200).abs() < 0.01 * w400, "{}: power iteration not settled: {w200:e} -> {w400:e}", scene.name);
-    let limit = 2.0 / w400;
+    let w180 = max_frequency(&m, 180);
+    let st = m.stable;
     assert!(
-        m.dt < 0.9 * limit,
-        "{} ({:?}): dt = {:e} s but 2/omega_max = {limit:e} s; Eq. 22 terms {:?}",
+        (st.omega_estimate - w180).abs() <= 1e-4 * w180,
+        "{}: Lanczos not settled: {:e} (init) against {w180:e} (180 iterations)",
+        scene.name,
+        st.omega_estimate
+    );
+    assert!(st.omega_estimate <= st.omega_bound, "{}: estimate {:e} above the bound {:e}", scene.name, st.omega_estimate, st.omega_bound);
+    let limit = 2.0 / w180;
+    assert!(
+        m.dt <= 0.9 * limit * (1.0 + 1e-12),
+        "{} ({:?}): dt = {:e} s but 2/omega_max = {limit:e} s; {:?}",
         scene.name,
         scene.coupling,
         m.dt,
         m.stable
     );
     println!(
-        "{} {:?}: dt = {:.3e} s = {:.2} of 2/omega_max ({:.3e} s)",
+        "{} {:?}: dt = {:.3e} s = {:.3} of 2/omega_max ({:.3e} s); Gershgorin bound {:.2}x the estimate; Eq. 22 {:.2} of the limit",
         scene.name,
         scene.coupling,
         m.dt,
         m.dt / limit,
-        limit
+        limit,
+        st.omega_bound / st.omega_estimate,
+        st.min() / limit
     );
+}
+
+/// The scenes of the stability suite: every preset with both couplings, a stiff penalty, FE
+/// only, DE only, supports on DE cells, the auto zone and a sphere impactor, at `r`.
+fn suite(r: f64) -> Vec<Scene> {
+    let mut out = vec![];
+    for name in laminated_glass::scene::Scene::PRESETS {
+        for coupling in [Coupling::FourPoint, Coupling::SurfaceCenter] {
+            let mut s = if name == "cantilever" { Scene::cantilever(2.0 * r) } else { Scene::preset(name).unwrap() };
+            s.de_radius = r;
+            s.coupling = coupling;
+            out.push(s);
+        }
+    }
+    // stiff penalty, FE only and DE only
+    let mut s = Scene::cantilever(2.0 * r);
+    s.de_radius = r;
+    s.penalty_scale = 10.0;
+    out.push(s.clone());
+    s.de_zone = DeZone::None;
+    out.push(s.clone());
+    s.de_zone = DeZone::Whole;
+    out.push(s);
+    // supports in contact with DE cells, the auto zone, a sphere impactor
+    let mut s = Scene::three_point_bending_fracture();
+    s.de_radius = r;
+    s.de_zone = DeZone::Whole;
+    out.push(s.clone());
+    s.de_zone = DeZone::Auto;
+    s.impactor.as_mut().unwrap().shape = ImpactorShape::Sphere { radius: 0.0825 };
+    out.push(s);
+    out
 }
 
 #[test]
 fn automatic_step_is_below_the_stability_limit() {
-    for name in laminated_glass::scene::Scene::PRESETS {
-        for coupling in [Coupling::FourPoint, Coupling::SurfaceCenter] {
-            let mut s = Scene::preset(name).unwrap();
-            s.de_radius = 1e-3;
-            s.coupling = coupling;
-            check(&s);
-        }
+    for s in suite(1e-3) {
+        check(&s);
     }
-    // stiff penalty, FE only and DE only
-    let mut s = Scene::cantilever(4e-3);
-    s.de_radius = 1e-3;
-    s.penalty_scale = 10.0;
-    check(&s);
-    s.de_zone = DeZone::None;
-    check(&s);
-    s.de_zone = DeZone::Whole;
-    check(&s);
-    // supports in contact with DE cells, the auto zone, a sphere impactor
-    let mut s = Scene::three_point_bending_fracture();
-    s.de_radius = 1e-3;
-    s.de_zone = DeZone::Whole;
-    check(&s);
-    s.de_zone = DeZone::Auto;
-    s.impactor.as_mut().unwrap().shape = ImpactorShape::Sphere { radius: 0.0825 };
-    check(&s);
+}
+
+/// `STABILITY_STEPS` (default 20,000; the README's run: 10^5) steps of every scene of the suite
+/// at the automatic step, at r = 1 mm, on 2 threads. The balance
+/// E_kin + E_pot - W_ext + D, with the kinetic energy in the scheme's conserved form, stays
+/// within 2% of the energy put in (the impactor's kinetic energy, or the load's largest work):
+/// the bound of the fracture runs (tests/fracture.rs: the state switches make their error first
+/// order in dt), measured below 0.5% for every elastic scene (printed). An instability grows
+/// without bound and leaves it within a few hundred steps.
+#[test]
+fn every_scene_runs_many_steps_with_a_bounded_balance() {
+    let steps: u32 = std::env::var("STABILITY_STEPS").ok().and_then(|v| v.parse().ok()).unwrap_or(20_000);
+    for s in suite(1e-3) {
+        let mut m = Model::new(&s).unwrap();
+        m.set_threads(2).unwrap();
+        m.step_with_energy();
+        let e0 = m.energy.balance();
+        let mut scale = m.energy.kinetic.abs().max(1e-30);
+        let mut worst: f64 = 0.0;
+        for i in 1..steps {
+            if i % 500 == 0 {
+                m.step_with_energy();
+                scale = scale.max(m.energy.external_work.abs());
+                worst = worst.max((m.energy.balance() - e0).abs());
+            } else {
+                m.step();
+            }
+        }
+        assert!(m.state_is_finite(), "{} {:?}: diverged", s.name, s.coupling);
+        println!(
+            "{} {:?} ({:?}): {steps} steps of {:.3e} s, balance within {:.2e} of {:.3e} J",
+            s.name,
+            s.coupling,
+            s.de_zone,
+            m.dt,
+            worst / scale,
+            scale
+        );
+        assert!(worst <= 0.02 * scale, "{} {:?}: balance off by {worst:e} J of {scale:e} J", s.name, s.coupling);
+    }
 }
 
 /// Energy conservation: the three-point bending preset (r = 1 mm, no damping), 20,000 steps

@@ -279,7 +279,8 @@ pub struct Scene {
     pub stress_probe: [f64; 3],
     /// Simulated duration of a stand-alone run, s.
     pub duration: f64,
-    /// The fraction of the measured stability limit 2 / omega_max the step is; default 0.9 (see
+    /// The fraction of the measured stability limit 2 / omega_max the step is; default 0.9, 0.5
+    /// with fracture ([`Scene::FRACTURE_TIME_STEP_SAFETY`] says why; see
     /// [`crate::solver::time_step`]).
     pub time_step_safety: f64,
     /// Contact penalty per unit area = scale * E / (2r) of the softer body; default 1.

@@ -23,6 +23,15 @@ impl Scene {
     /// ([`crate::solver::time_step`]).
     pub const DEFAULT_TIME_STEP_SAFETY: f64 = 0.9;
 
+    /// The fraction for scenes with fracture: the limit is measured on the intact lattice, and a
+    /// cohesive bond that unloads does so along the secant to the origin, of stiffness
+    /// A sigma_c (1 - delta_max / delta_c) / delta_max: 7-100 times the intact bond's k_n at these
+    /// meshes (the critical separation 0.2 um is far below the onset stretch sigma_c L / E, 1.35
+    /// um at r = 0.5 mm). At 0.9 the laminated beam at r = 1 mm runs away after its lower ply
+    /// fragments (2.5 ms, `tests/stability.rs`); at 0.5 every fracture scene of the stability
+    /// suite keeps its balance.
+    pub const FRACTURE_TIME_STEP_SAFETY: f64 = 0.5;
+
     /// Names of the built-in presets (shipped as files in the FMU's resources/ too).
     pub const PRESETS: [&'static str; 4] =
         ["three_point_bending", "three_point_bending_fracture", "laminated_beam", "cantilever"];
@@ -149,6 +158,7 @@ impl Scene {
         s.name = "three_point_bending_fracture".into();
         s.impactor = Some(Scene::impactor_block(1.0, -3.13));
         s.fracture.enabled = true;
+        s.time_step_safety = Scene::FRACTURE_TIME_STEP_SAFETY;
         s.duration = 300e-6;
         s
     }
@@ -172,6 +182,7 @@ impl Scene {
         s.supports = Scene::beam_supports(4.0 * MM, &[Side::Below, Side::Above]);
         s.impactor = Some(Scene::impactor_block(1.0, -3.13));
         s.fracture.enabled = true;
+        s.time_step_safety = Scene::FRACTURE_TIME_STEP_SAFETY;
         s.probe = [0.5 * l, 0.0, 0.5 * b];
         s.stress_probe = [0.5 * l + 0.5 * MM, 0.0, 0.5 * b];
         s.duration = 0.5e-3;

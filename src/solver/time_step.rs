@@ -63,8 +63,10 @@ impl StableStep {
         self.fe.min(self.de).min(self.coupling).min(self.contact)
     }
 
-    /// The stiffest penalty scale gamma (1/mm) whose links do not shorten the step, for a model
-    /// built with `gamma`: K_c is linear in gamma, so Eq. (24) scales as gamma^(-1/2) and equals
+    /// The stiffest penalty scale gamma (1/mm) whose links do not shorten the step by the
+    /// paper's estimates, for a model built with `gamma` (the measured limit falls earlier: on the
+    /// three-point bending beam at r = 0.5 mm the links lower it by 4% at 0.1/mm, 15% at 0.3/mm
+    /// and 37% at 1/mm): K_c is linear in gamma, so Eq. (24) scales as gamma^(-1/2) and equals
     /// the smallest other term at gamma (dt_ccr / min(dt_dcr, dt_fcr, contact))^2. Below it the
     /// coupling costs no steps; above it every doubling of gamma costs sqrt(2) in steps. `gamma`
     /// itself if there are no links.
@@ -78,8 +80,9 @@ impl StableStep {
     }
 }
 
-/// Lanczos iterations at initialisation: the top Ritz value of the default scene settles to
-/// 1e-4 within about 40 (`tests/stability.rs` checks every preset against 3x as many).
+/// The most Lanczos iterations at initialisation; the iteration stops earlier once the top
+/// Ritz value moves by less than 1e-6 over 10 iterations (on the presets after 40-60;
+/// `tests/stability.rs` checks every preset against 3x as many).
 pub const LANCZOS_ITERATIONS: usize = 60;
 
 /// Measures the stability limit of a model at its reference configuration (Lanczos and
@@ -275,7 +278,8 @@ pub fn lanczos(m: &mut Model, iterations: usize) -> (f64, f64) {
     let mut w = vec![0.0; n];
     let (mut alpha, mut beta) = (Vec::with_capacity(iterations), Vec::with_capacity(iterations));
     let mut beta_prev = 0.0;
-    for _ in 0..iterations {
+    let mut last_top = f64::NAN;
+    for it in 0..iterations {
         apply(m, &q, &mut w);
         for k in 0..n {
             w[k] -= beta_prev * q_prev[k];
@@ -289,6 +293,14 @@ pub fn lanczos(m: &mut Model, iterations: usize) -> (f64, f64) {
         beta.push(b);
         if b <= 1e-14 * a.abs() {
             break;
+        }
+        // settled: the top Ritz value moved by less than 1e-6 over the last 10 iterations
+        if (it + 1) % 10 == 0 && it + 1 >= 20 {
+            let top = top_ritz(&alpha, &beta).0;
+            if (top - last_top).abs() <= 1e-6 * top {
+                break;
+            }
+            last_top = top;
         }
         for k in 0..n {
             q_prev[k] = q[k];
@@ -308,7 +320,15 @@ pub fn lanczos(m: &mut Model, iterations: usize) -> (f64, f64) {
     m.patch = patch;
     m.compute_forces::<false>();
     m.timings = saved.4;
-    // the tridiagonal matrix's largest eigenvalue and the last component of its eigenvector
+    let (theta, last) = top_ritz(&alpha, &beta);
+    let residual = (beta[alpha.len() - 1] * last).abs();
+    let omega = theta.max(0.0).sqrt();
+    (omega, (theta.max(0.0) + residual).sqrt() - omega)
+}
+
+/// The largest eigenvalue of the tridiagonal Lanczos matrix (diagonal `alpha`, off-diagonal
+/// `beta`) and the last component of its eigenvector.
+fn top_ritz(alpha: &[f64], beta: &[f64]) -> (f64, f64) {
     let k = alpha.len();
     let t = nalgebra::DMatrix::from_fn(k, k, |i, j| {
         if i == j {
@@ -324,9 +344,29 @@ pub fn lanczos(m: &mut Model, iterations: usize) -> (f64, f64) {
     let eig = nalgebra::SymmetricEigen::new(t);
     let (top, &theta) =
         eig.eigenvalues.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).expect("at least one Ritz value");
-    let residual = (beta[k - 1] * eig.eigenvectors[(k - 1, top)]).abs();
-    let omega = theta.max(0.0).sqrt();
-    (omega, (theta.max(0.0) + residual).sqrt() - omega)
+    (theta, eig.eigenvectors[(k - 1, top)])
+}
+
+/// Adds the rows of |M^-1/2 K M^-1/2| of a spring S (3x3) on the gap sum_k B_k u_k (blocks of
+/// three dofs from `base`): K = B^T S B, block (k, l) = B_k^T S B_l.
+fn spring_rows<const N: usize>(row: &mut [f64], inv_sqrt: &[f64], blocks: &[(usize, Mat3); N], s: &Mat3) {
+    let bts: [Mat3; N] = std::array::from_fn(|k| blocks[k].1.transpose() * s);
+    let w: [[f64; 3]; N] = std::array::from_fn(|l| std::array::from_fn(|b| inv_sqrt[blocks[l].0 + b]));
+    for k in 0..N {
+        let mut sum = [0.0; 3];
+        for l in 0..N {
+            let kl = bts[k] * blocks[l].1;
+            for a in 0..3 {
+                for b in 0..3 {
+                    sum[a] += kl[(a, b)].abs() * w[l][b];
+                }
+            }
+        }
+        for a in 0..3 {
+            let r = blocks[k].0 + a;
+            row[r] += sum[a] * inv_sqrt[r];
+        }
+    }
 }
 
 /// Gershgorin's bound on omega_max: sqrt of the largest row sum of |M^-1/2 K M^-1/2|, K the
@@ -353,21 +393,9 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
             inv_sqrt[de_dof(i, 3 + d)] = m.de_inv_inertia[i].sqrt();
         }
     }
-    // adds |K_rc| / sqrt(m_r m_c) of a dense element matrix over global dofs `g`
-    let add = |row: &mut [f64], g: &[usize], k: &dyn Fn(usize, usize) -> f64| {
-        for (a, &r) in g.iter().enumerate() {
-            if inv_sqrt[r] == 0.0 {
-                continue;
-            }
-            let mut sum = 0.0;
-            for (b, &c) in g.iter().enumerate() {
-                sum += k(a, b).abs() * inv_sqrt[c];
-            }
-            row[r] += sum * inv_sqrt[r];
-        }
-    };
-    // hexahedra: one stiffness per kind, by central differences of the forces at the reference box
-    let kinds: Vec<nalgebra::DMatrix<f64>> = m
+    // hexahedra: one |stiffness| per kind, by central differences of the forces at the
+    // reference box
+    let kinds: Vec<[[f64; 24]; 24]> = m
         .hexes
         .types
         .iter()
@@ -377,7 +405,7 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
                 Vec3::new((s[0] + 1.0) * 0.5 * t.size[0], (s[1] + 1.0) * 0.5 * t.size[1], (s[2] + 1.0) * 0.5 * t.size[2])
             });
             let h = 1e-7 * t.size[0];
-            let mut k = nalgebra::DMatrix::zeros(24, 24);
+            let mut k = [[0.0; 24]; 24];
             for c in 0..24 {
                 let (mut xp, mut xm) = (x0, x0);
                 xp[c / 3][c % 3] += h;
@@ -386,41 +414,38 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
                 t.forces::<false>(&xp, &mut fp);
                 t.forces::<false>(&xm, &mut fm);
                 for r in 0..24 {
-                    k[(r, c)] = -(fp[r / 3][r % 3] - fm[r / 3][r % 3]) / (2.0 * h);
+                    k[r][c] = ((fp[r / 3][r % 3] - fm[r / 3][r % 3]) / (2.0 * h)).abs();
                 }
             }
             k
         })
         .collect();
-    let mut g = Vec::with_capacity(24);
     for (conn, &kind) in m.hexes.nodes.iter().zip(&m.hexes.kind) {
-        g.clear();
-        g.extend(conn.iter().flat_map(|&nd| (0..3).map(move |d| node_dof(nd as usize, d))));
+        let g: [usize; 24] = std::array::from_fn(|a| node_dof(conn[a / 3] as usize, a % 3));
+        let w: [f64; 24] = std::array::from_fn(|a| inv_sqrt[g[a]]);
         let k = &kinds[kind as usize];
-        add(&mut row, &g, &|a, b| k[(a, b)]);
+        for r in 0..24 {
+            if w[r] > 0.0 {
+                let sum: f64 = k[r].iter().zip(&w).map(|(kv, wv)| kv * wv).sum();
+                row[g[r]] += sum * w[r];
+            }
+        }
     }
-    // a spring S (3x3) on the gap B u, B = [blocks (dof base, 3x3 matrix)]: K = B^T S B
-    let skew = |a: &Vec3| Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0);
-    let spring = |row: &mut [f64], blocks: &[(usize, Mat3)], s: &Mat3| {
-        let g: Vec<usize> = blocks.iter().flat_map(|&(base, _)| (0..3).map(move |d| base + d)).collect();
-        let bt: Vec<Mat3> = blocks.iter().map(|(_, b)| b.transpose() * s).collect();
-        add(row, &g, &|a, b| (bt[a / 3] * blocks[b / 3].1)[(a % 3, b % 3)]);
-    };
     // bonds: gap = u_j - u_i + theta_j x a_j - theta_i x a_i = u_j - u_i - [a_j] theta_j + [a_i] theta_i
+    let skew = |a: &Vec3| Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0);
     for b in 0..m.bonds.len() {
         let (i, j) = (m.bonds.i[b] as usize, m.bonds.j[b] as usize);
         let half = m.bonds.half[b];
         let nrm = half.normalize();
         let (kn, ks) = (m.bonds.normal[b], m.bonds.shear[b]);
         let s = Mat3::identity() * ks + nrm * nrm.transpose() * (kn - ks);
-        let (ai, aj) = (half, -half);
         let blocks = [
             (de_dof(i, 0), -Mat3::identity()),
-            (de_dof(i, 3), skew(&ai)),
+            (de_dof(i, 3), skew(&half)),
             (de_dof(j, 0), Mat3::identity()),
-            (de_dof(j, 3), -skew(&aj)),
+            (de_dof(j, 3), skew(&half)),
         ];
-        spring(&mut row, &blocks, &s);
+        spring_rows(&mut row, &inv_sqrt, &blocks, &s);
     }
     // four-point links: gap = u_n - u_d - theta_d x s = u_n - u_d + [s] theta_d
     let fp = &m.four_point;
@@ -428,16 +453,23 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
         let (d, nd_) = (fp.de[l] as usize, fp.node[l] as usize);
         let blocks =
             [(node_dof(nd_, 0), Mat3::identity()), (de_dof(d, 0), -Mat3::identity()), (de_dof(d, 3), skew(&fp.offset[l]))];
-        spring(&mut row, &blocks, &(Mat3::identity() * fp.stiffness[l]));
+        spring_rows(&mut row, &inv_sqrt, &blocks, &(Mat3::identity() * fp.stiffness[l]));
     }
+    // surface-centre links: the gap to the mean of four nodes
     let sc = &m.surface_center;
     for l in 0..sc.len() {
         let d = sc.de[l] as usize;
-        let mut blocks: Vec<(usize, Mat3)> =
-            sc.nodes[l].iter().map(|&nd_| (node_dof(nd_ as usize, 0), Mat3::identity() * 0.25)).collect();
-        blocks.push((de_dof(d, 0), -Mat3::identity()));
-        blocks.push((de_dof(d, 3), skew(&sc.offset[l])));
-        spring(&mut row, &blocks, &(Mat3::identity() * sc.stiffness[l]));
+        let n = &sc.nodes[l];
+        let quarter = Mat3::identity() * 0.25;
+        let blocks = [
+            (node_dof(n[0] as usize, 0), quarter),
+            (node_dof(n[1] as usize, 0), quarter),
+            (node_dof(n[2] as usize, 0), quarter),
+            (node_dof(n[3] as usize, 0), quarter),
+            (de_dof(d, 0), -Mat3::identity()),
+            (de_dof(d, 3), skew(&sc.offset[l])),
+        ];
+        spring_rows(&mut row, &inv_sqrt, &blocks, &(Mat3::identity() * sc.stiffness[l]));
     }
     // contact springs between dof a and dof b (or the impactor, of inverse root mass `ib`):
     // along y, a sphere's along its normal (sqrt(3) k per row at most)
