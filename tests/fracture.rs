@@ -14,18 +14,19 @@
 //! bond's distance from the symmetry plane x = 100 mm (the beam, supports and impactor are
 //! symmetric, and a first bond at 96 or 104 mm is the same result), the time the crack runs
 //! through the ply and the main crack's distance from the plane. Each tolerance is the larger of
-//! 1.5 times the shift measured when the step is cut (time_step_safety 0.9 -> 0.72, and 0.54 at
+//! 1.5 times the shift measured when the step is cut (time_step_safety 0.5 -> 0.4, and 0.3 at
 //! r = 1 mm), 1.5 times the largest deviation of the runs with the other instruction sets
 //! (`LAMINATED_GLASS_ISA` = avx2, baseline: the same run with other round-off, which is what CI
 //! on a host without AVX-512 would see) and the quantum of the figure (0.5 us for a time; one
 //! cell 2r for a place), rounded up to a whole quantum
 //! (`cargo run --release --example fracture -- --scene ... --radius R --safety S`).
-//! Measured (pins are the AVX-512 runs at the default 0.9): 3PB r = 0.5 mm onset 0.22 us (step) /
-//! 0 (round-off), place 0 / 0, through 4.45 / 0.40 us, main crack 4 / 0 mm; r = 1 mm onset
-//! 0.16 / 0 us, place 0 / 0, through 1.76 / 2.07 us, main crack 0 / 2 mm; laminated upper
-//! ply onset 0.19 / 0 us, place 0 / 0, through 2.90 / 5.69 us, main crack 0 / 0; lower ply
-//! (loaded through the PVB after the upper ply broke, a broad stress field) onset 2.68 / 1.76
-//! us, place 6 / 3 mm, through 13.0 / 3.7 us, main crack 4 / 1 mm. The onset place is that of
+//! Measured (pins are the AVX-512 runs at the fracture presets' 0.5): 3PB r = 0.5 mm onset
+//! 0.08 us (step) / 0 (round-off), place 0 / 0, through 1.14 / 3.15 us, main crack 6 / 6 mm
+//! (it falls 0.5 or 6.5 mm from the plane); r = 1 mm onset 0.09 / 0 us, place 0 / 0, through
+//! 4.19 / 2.15 us, main crack 2 / 2 mm; laminated upper ply onset 0.05 / 0 us, place 0 / 0,
+//! through 5.98 / 6.62 us, main crack 1 / 1 mm; lower ply (loaded through the PVB after the
+//! upper ply broke, a broad stress field) onset 2.08 / 3.09 us, place 2 / 4 mm, through 14.5 /
+//! 8.0 us, main crack 6 / 8 mm. The onset place is that of
 //! the bond nearest the centroid of those that start in the first step of damage (several do:
 //! the bottom fibre is loaded nearly uniformly under the block). Refining r (1 -> 0.5 mm) moves
 //! the onset by 4%: test c holds the two meshes to 10%, and 8 mm for the main crack's place.
@@ -175,10 +176,10 @@ fn b_three_point_bending_one_main_crack_from_the_bottom() {
         "3PB r = 0.5 mm",
         &run.plies[0],
         &Pinned {
-            onset: (92.82 * US, 0.5 * US),
+            onset: (93.31 * US, 0.5 * US),
             onset_from_plane: (0.0, 1.0 * MM),
-            through: (135.85 * US, 7.0 * US),
-            main_from_plane: (0.5 * MM, 6.0 * MM),
+            through: (138.81 * US, 5.0 * US),
+            main_from_plane: (6.5 * MM, 9.0 * MM),
         },
     );
     // one main crack: most broken bonds lie within 5 mm of it (the rest is the cohesive /
@@ -198,7 +199,7 @@ fn c_mesh_size_onset_and_crack_position_close() {
         &Pinned {
             onset: (96.84 * US, 0.5 * US),
             onset_from_plane: (0.0, 2.0 * MM),
-            through: (139.19 * US, 3.5 * US),
+            through: (136.87 * US, 6.5 * US),
             main_from_plane: (1.0 * MM, 4.0 * MM),
         },
     );
@@ -246,20 +247,20 @@ fn d_laminated_upper_ply_first_then_lower_two_main_cracks() {
         "laminated, upper ply",
         upper,
         &Pinned {
-            onset: (60.01 * US, 0.5 * US),
+            onset: (59.68 * US, 0.5 * US),
             onset_from_plane: (0.0, 1.0 * MM),
-            through: (96.04 * US, 8.5 * US),
-            main_from_plane: (0.5 * MM, 1.0 * MM),
+            through: (93.24 * US, 10.0 * US),
+            main_from_plane: (1.5 * MM, 2.0 * MM),
         },
     );
     check_pinned(
         "laminated, lower ply",
         lower,
         &Pinned {
-            onset: (288.39 * US, 4.0 * US),
-            onset_from_plane: (1.0 * MM, 9.0 * MM),
-            through: (309.79 * US, 19.5 * US),
-            main_from_plane: (1.5 * MM, 6.0 * MM),
+            onset: (291.84 * US, 5.0 * US),
+            onset_from_plane: (4.0 * MM, 6.0 * MM),
+            through: (317.81 * US, 22.0 * US),
+            main_from_plane: (1.5 * MM, 12.0 * MM),
         },
     );
     // the upper ply cracks through before the lower one starts: the PVB carries the load in
