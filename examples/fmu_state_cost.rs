@@ -2,6 +2,9 @@
 //! communication steps of 1 us: bytes and wall time of fmi2GetFMUstate, fmi2SetFMUstate,
 //! fmi2SerializeFMUstate and fmi2DeSerializeFMUstate, through the exported functions in-process
 //! (median of `--repeat` calls; the heap growth of one held state is read from the allocator).
+//! Then the heap a model holds per item: an FE-only and a DE-only glass block of 20 x 10 x 5
+//! cells (r = 0.5 mm), built and stepped once, live bytes over elements (with their nodes) and
+//! over DEs (with their bonds), with and without fracture.
 //!
 //!   cargo run --release --example fmu_state_cost [-- --repeat 20 --scene three_point_bending]
 
@@ -112,4 +115,26 @@ fn main() {
         median_us(de)
     );
     unsafe { fmi2FreeInstance(c) };
+    use laminated_glass::scene::{DeZone, Material, Scene};
+    use laminated_glass::solver::Model;
+    println!();
+    println!("| model (20 x 10 x 5 cells, r = 0.5 mm) | live heap (bytes) | per item |");
+    println!("|---|---|---|");
+    for (what, zone, fracture) in [
+        ("FE only: per element", DeZone::None, false),
+        ("DE only: per DE", DeZone::Whole, false),
+        ("DE only, fracture: per DE", DeZone::Whole, true),
+    ] {
+        let mut s = Scene::glass_block("block", [20e-3, 10e-3, 5e-3], Material::GLASS);
+        let fe_only = zone == DeZone::None;
+        s.de_zone = zone;
+        s.fracture.enabled = fracture;
+        let before = LIVE.load(Ordering::Relaxed);
+        let mut m = Model::new(&s).unwrap();
+        m.step();
+        let bytes = LIVE.load(Ordering::Relaxed) - before;
+        let items = if fe_only { m.counts.glass_fe } else { m.counts.de };
+        println!("| {what} ({items} items) | {bytes} | {:.0} |", bytes as f64 / items as f64);
+        drop(m);
+    }
 }

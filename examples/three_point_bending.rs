@@ -40,6 +40,9 @@ struct Args {
     /// CSV file to write.
     #[arg(long, default_value = "three_point_bending.csv")]
     out: String,
+    /// Threads (0: the cores available).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -60,11 +63,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if args.fe_only {
         scene.de_zone = DeZone::None;
     }
+    let build = std::time::Instant::now();
     let mut model = Model::new(&scene)?;
+    model.set_threads(args.threads)?;
     let c = model.counts;
     eprintln!(
-        "{}: {} DE, {} glass FE, {} support FE, {} bonds, {} links; dt = {:.3e} s (Eq. 22 terms: FE {:.3e}, DE {:.3e}, link {:.3e}, contact {:.3e})",
-        scene.name, c.de, c.glass_fe, c.support_fe, c.bonds, c.links, model.dt, model.stable.fe, model.stable.de, model.stable.coupling, model.stable.contact
+        "{}: {} DE, {} glass FE, {} support FE, {} bonds, {} links; built in {:.2} s; dt = {:.3e} s = {} of the measured limit {:.3e} s (Eq. 22 terms: FE {:.3e}, DE {:.3e}, link {:.3e}, contact {:.3e}); {} threads",
+        scene.name, c.de, c.glass_fe, c.support_fe, c.bonds, c.links, build.elapsed().as_secs_f64(), model.dt, scene.time_step_safety, model.stable.limit, model.stable.fe, model.stable.de, model.stable.coupling, model.stable.contact, model.threads()
     );
     let mut w = csv::Writer::from_path(&args.out)?;
     w.write_record([

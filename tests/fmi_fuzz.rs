@@ -15,8 +15,10 @@
 //! - no read returns fmi2OK with a non-finite Real output; `crack` and `crack_time` agree;
 //! - a serialized state that was corrupted (truncated, a bit flipped) is an fmi2Error.
 //!
-//! 10^4 sequences in the default suite; `FUZZ_SEQUENCES=1000000 cargo test --release --test
-//! fmi_fuzz` is the longer run (README).
+//! 3,000 sequences in the default suite (every model a sequence builds now measures its
+//! stability limit, 20-60 force evaluations, which made a sequence about 10x dearer: 3,000 keep
+//! the fuzzer near a minute); `FUZZ_SEQUENCES=1000000 cargo test --release --test fmi_fuzz` is
+//! the longer run (README).
 
 mod common;
 
@@ -676,7 +678,7 @@ fn run_sequence(seq: &Sequence) -> Result<(), TestCaseError> {
 static CALLS: AtomicU64 = AtomicU64::new(0);
 
 fn sequences() -> u32 {
-    std::env::var("FUZZ_SEQUENCES").ok().and_then(|v| v.parse().ok()).unwrap_or(10_000)
+    std::env::var("FUZZ_SEQUENCES").ok().and_then(|v| v.parse().ok()).unwrap_or(3_000)
 }
 
 #[test]

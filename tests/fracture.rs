@@ -313,7 +313,8 @@ fn f_fracture_off_is_the_elastic_solver_bit_for_bit() {
     let k = identical_steps(&mut a, &mut b, n, |m| m.fracture.as_ref().unwrap().first_onset().is_some());
     let onset = b.fracture.as_ref().unwrap().first_onset().expect("cracks within 120 us");
     assert!(k > 0 && k < n);
-    assert!((b.time - onset).abs() <= b.dt, "stopped at {} s, onset at {} s", b.time, onset);
+    // (one step after the onset; t_n + dt - t_n may exceed dt by a rounding)
+    assert!((b.time - onset).abs() <= b.dt * (1.0 + 1e-9), "stopped at {} s, onset at {} s", b.time, onset);
     a.step();
     b.step();
     assert_ne!(a.de_x, b.de_x, "after the onset the runs must differ");

@@ -17,19 +17,21 @@ pub const MIN_STEP: f64 = 1e-10;
 /// initialisation: 100 s per simulated millisecond.
 pub const COST_WARNING: f64 = 1e5;
 
-/// Measured single-thread cost of one item in one step, s (`cargo bench --bench kernels`, the
-/// three-point bending model at r = 1 mm, on the project's 2-core machine).
+/// Measured single-thread cost of one item in one step, s, with the vectorised kernels at
+/// AVX-512 (`cargo run --release --example thread_scaling`: the stage times of the default
+/// scene, three-point bending at r = 0.5 mm, on the project's 2-core machine; `cargo bench
+/// --bench kernels` measures the kernels alone).
 pub mod kernel_cost {
     /// One hexahedron's internal forces.
-    pub const FE_ELEMENT: f64 = 124e-9;
+    pub const FE_ELEMENT: f64 = 35e-9;
     /// One DE bond (elastic; a cohesive bond costs about as much).
-    pub const BOND: f64 = 31e-9;
+    pub const BOND: f64 = 16e-9;
     /// One DE/FE link.
     pub const LINK: f64 = 5e-9;
     /// The velocity and position update of one FE node.
     pub const NODE: f64 = 4e-9;
     /// The velocity, position and rotation update of one DE.
-    pub const DE: f64 = 30e-9;
+    pub const DE: f64 = 22e-9;
 }
 
 /// Memory of a model, bytes per item: the state arrays of the solver, the discretisation's

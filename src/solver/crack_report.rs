@@ -26,7 +26,8 @@ pub struct PlyCracks {
     pub onset_position: Option<[f64; 3]>,
     /// x of the main crack's column centre, m.
     pub main_crack_x: Option<f64>,
-    /// Time at which damage spanned the ply's thickness in the main crack's band, s.
+    /// Time at which damage first spanned the ply's thickness in a column's band (the main
+    /// crack's or a competing one), s.
     pub through_time: Option<f64>,
     /// Bonds broken and cohesive now.
     pub broken: usize,
@@ -107,16 +108,31 @@ impl Model {
             }
             if let Some((&col, _)) = columns.iter().max_by_key(|(_, &n)| n) {
                 report.main_crack_x = Some((col as f64 + 0.5) * h);
-                let mut first = vec![f64::INFINITY; layers];
+            }
+            // through: the first time the damage in some column's band spans the thickness (the
+            // main crack's, or a competing one that got there first)
+            let cols: Vec<i64> = damaged
+                .iter()
+                .enumerate()
+                .filter(|(_, t)| t.is_finite())
+                .map(|(d, _)| cell(self.de_x0[d].x))
+                .collect::<std::collections::BTreeSet<i64>>()
+                .into_iter()
+                .collect();
+            let mut first = vec![f64::INFINITY; layers];
+            for &c in &cols {
+                first.fill(f64::INFINITY);
                 for (d, &t) in damaged.iter().enumerate() {
                     let x = self.de_x0[d];
-                    if t.is_finite() && (cell(x.x) - col).abs() <= BAND {
+                    if t.is_finite() && (cell(x.x) - c).abs() <= BAND {
                         let layer = (((x.y - y0) / h).floor() as usize).min(layers - 1);
                         first[layer] = first[layer].min(t);
                     }
                 }
                 let through = first.iter().cloned().fold(0.0, f64::max);
-                report.through_time = through.is_finite().then_some(through);
+                if through.is_finite() && report.through_time.is_none_or(|t| through < t) {
+                    report.through_time = Some(through);
+                }
             }
             out.push(report);
         }

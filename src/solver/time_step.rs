@@ -81,8 +81,8 @@ impl StableStep {
 }
 
 /// The most Lanczos iterations at initialisation; the iteration stops earlier once the top
-/// Ritz value moves by less than 1e-6 over 10 iterations (on the presets after 40-60;
-/// `tests/stability.rs` checks every preset against 3x as many).
+/// Ritz value (omega^2) moves by less than 1e-5 over 5 iterations (`tests/stability.rs` checks
+/// every preset's omega against 180 iterations, to 1e-4).
 pub const LANCZOS_ITERATIONS: usize = 60;
 
 /// Measures the stability limit of a model at its reference configuration (Lanczos and
@@ -176,10 +176,10 @@ pub fn paper_terms(m: &Model) -> StableStep {
 }
 
 /// Highest natural frequency omega_max (rad/s) of the model linearised about its current
-/// configuration with every contact closed: the Lanczos estimate after `iterations` steps
-/// (from below).
+/// configuration with every contact closed: the Lanczos estimate after exactly `iterations`
+/// steps (from below).
 pub fn max_frequency(model: &Model, iterations: usize) -> f64 {
-    lanczos(&mut model.clone(), iterations).0
+    lanczos_counted(&mut model.clone(), iterations, false).0 .0
 }
 
 /// Degrees of freedom in the Lanczos vectors: 3 per node, 3 + 3 per DE.
@@ -193,9 +193,14 @@ fn dofs(m: &Model) -> usize {
 /// sqrt(theta + |r|) - sqrt(theta) with r the Ritz residual (rad/s). The model is left as it was
 /// (positions, rotations, forces re-evaluated, stage timings untouched).
 pub fn lanczos(m: &mut Model, iterations: usize) -> (f64, f64) {
+    lanczos_counted(m, iterations, true).0
+}
+
+/// [`lanczos`] and the iterations it took; with `settle` false it takes all `iterations`.
+pub fn lanczos_counted(m: &mut Model, iterations: usize, settle: bool) -> ((f64, f64), usize) {
     let n = dofs(m);
     if n == 0 || iterations == 0 {
-        return (0.0, 0.0);
+        return ((0.0, 0.0), 0);
     }
     let (nn, nd) = (m.node_x.len(), m.de_x.len());
     // M^-1/2 per dof
@@ -294,10 +299,10 @@ pub fn lanczos(m: &mut Model, iterations: usize) -> (f64, f64) {
         if b <= 1e-14 * a.abs() {
             break;
         }
-        // settled: the top Ritz value moved by less than 1e-6 over the last 10 iterations
-        if (it + 1) % 10 == 0 && it + 1 >= 20 {
+        // settled: the top Ritz value moved by less than 1e-5 over the last 5 iterations
+        if settle && (it + 1) % 5 == 0 && it + 1 >= 15 {
             let top = top_ritz(&alpha, &beta).0;
-            if (top - last_top).abs() <= 1e-6 * top {
+            if (top - last_top).abs() <= 1e-5 * top {
                 break;
             }
             last_top = top;
@@ -323,7 +328,7 @@ pub fn lanczos(m: &mut Model, iterations: usize) -> (f64, f64) {
     let (theta, last) = top_ritz(&alpha, &beta);
     let residual = (beta[alpha.len() - 1] * last).abs();
     let omega = theta.max(0.0).sqrt();
-    (omega, (theta.max(0.0) + residual).sqrt() - omega)
+    ((omega, (theta.max(0.0) + residual).sqrt() - omega), alpha.len())
 }
 
 /// The largest eigenvalue of the tridiagonal Lanczos matrix (diagonal `alpha`, off-diagonal
