@@ -91,6 +91,7 @@ fn jump_run(fmu: &Fmu, jump: f64, at: usize) -> (i32, String, f64, f64, f64) {
     let i = fmu.instantiate("jump", None).unwrap();
     assert_eq!(i.set_integer("input_mode", 2), OK);
     assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.set_real("time_step_safety", JUMP_SAFETY), OK);
     start(&i, 0.0);
     assert_eq!(i.set_real("impactor_velocity", 0.0), OK);
     let h = 1e-6;
@@ -128,6 +129,13 @@ fn jump_run(fmu: &Fmu, jump: f64, at: usize) -> (i32, String, f64, f64, f64) {
 /// v_{n-1/2} . v_{n+1/2}), starts lower by m (dt a_0)^2 / 8: a fraction (w dt)^2 / 4 of the
 /// jump's energy in the contact mode (w dt <= 0.5, so up to 6%), after which it changes by no
 /// more than mid-run (the bounds add). A consistent motion (position following its velocities) is not warned of.
+/// The bounds are for a step of half the stability limit (`time_step_safety` = 0.5, w dt <= 1,
+/// set here): a jump puts its energy into the stiffest modes, where the balance's error grows as
+/// (w dt)^2, so at the default 0.9 the same jumps read up to 3.2x further off (measured: 1 mm
+/// mid-run 2.9% instead of 1.4% of its work, 0.5 mm at t = 0 12% instead of 5.5%).
+/// The step fraction the jump bounds are derived for.
+const JUMP_SAFETY: f64 = 0.5;
+
 #[test]
 fn position_jumps_are_warned_of_and_their_work_balanced() {
     let fmu = fmu();
@@ -154,7 +162,9 @@ fn position_jumps_are_warned_of_and_their_work_balanced() {
     // the work of a jump is the penalty energy k g^2 / 2 over the points under the flat block,
     // which all overlap by the jump: 100x the jump, 10^4x the work, to round-off
     assert!((works[1] / works[0] / 1e4 - 1.0).abs() < 1e-9, "{works:?}");
-    assert_eq!(works[0], works[2]);
+    // and the same at t = 0 as at step 3 of a glass at rest (to round-off: the kernels' forces at
+    // rest are of the order of the positions' rounding)
+    assert!((works[0] / works[2] - 1.0).abs() < 1e-12, "{works:?}");
 
     // a motion whose positions follow its velocities (decelerating: v = -1 + 2000 t, p = -t +
     // 1000 t^2): no warning
@@ -189,6 +199,7 @@ fn an_impactor_starting_inside_the_glass() {
     let i = fmu.instantiate("inside_motion", None).unwrap();
     assert_eq!(i.set_integer("input_mode", 2), OK);
     assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.set_real("time_step_safety", JUMP_SAFETY), OK);
     assert_eq!(i.set_real("impactor_position", -0.5e-3), OK);
     start(&i, 0.0);
     assert_eq!(i.do_step(0.0, 1e-6), WARNING);

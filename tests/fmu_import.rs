@@ -246,19 +246,18 @@ fn load_run_unload_twenty_times() {
 
 #[test]
 fn divergence_is_a_discard_with_terminated_set() {
-    // time_step_safety = 1 with a stiff penalty puts the step above the stability limit (the
-    // stability test measures 0.55 of the limit at 0.5): the run must blow up, and the FMU
-    // must say so instead of returning non-finite outputs.
+    // A force of 1e9 N (the top of the input range) on the cantilever's load line tears the
+    // beam apart within a few steps (no step is above the stability limit any more: the step is
+    // at most the measured limit): the run must blow up, and the FMU must say so instead of
+    // returning non-finite outputs.
     let fmu = fmu();
     let i = fmu.instantiate("d", None).unwrap();
     assert_eq!(i.set_string("scene", "cantilever"), OK);
     assert_eq!(i.set_integer("input_mode", 1), OK);
     assert_eq!(i.set_real("de_radius", 1e-3), OK);
-    assert_eq!(i.set_real("penalty_scale", 10.0), OK);
-    assert_eq!(i.set_real("time_step_safety", 1.0), OK);
     assert_eq!(i.enter_initialization(), OK);
     assert_eq!(i.exit_initialization(), OK);
-    assert_eq!(i.set_real("impactor_force", -147.0), OK);
+    assert_eq!(i.set_real("impactor_force", -1e9), OK);
     let mut discarded = None;
     for k in 0..400 {
         let s = i.do_step(k as f64 * H, H);
