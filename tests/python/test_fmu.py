@@ -243,13 +243,13 @@ def test_fracture_outputs_through_fmpy():
     the elastic run with no crack.
 
     Onset: the library's value for this scene and r is the committed regression value of
-    tests/fracture.rs, 93.57 us (plain steps of dt = 82.15 ns, onset in step 1139). The FMU
-    takes each 10 us communication step in 122 equal internal steps of 81.97 ns instead, 0.22%
-    shorter: a step cut by 20% moves this onset by 0.1 us (tests/fracture.rs), so this one by
-    ~0.001 us, and each run records the onset at the first of its step times at or after the
-    bond's stress reached the strength, up to one step (0.08 us) late, so the two differ by less
-    than one step. Measured: 93.607 us (step 1142), 0.037 us after the library's. Tolerance
-    0.2 us, about two steps (the pin is that of tests/fracture.rs: when the library's onset
+    tests/fracture.rs, 96.84 us (plain steps of dt = 143.46 ns, half the measured stability
+    limit). The FMU takes each 10 us communication step in 70 equal internal steps of 142.86 ns
+    instead, 0.42% shorter: a step cut by 20% moves this onset by 0.03 us (tests/fracture.rs),
+    so this one by ~0.001 us, and each run records the onset at the first of its step times at
+    or after the bond's stress reached the strength, up to one step (0.14 us) late, so the two
+    differ by less than one step. Measured: 96.857 us, 0.017 us after the library's. Tolerance
+    0.2 us, about 1.4 steps (the pin is that of tests/fracture.rs: when the library's onset
     moves, both are updated together).
 
     Balance: within 2% of the impact energy (4.9 J), the bound of tests/fracture.rs through
@@ -267,7 +267,7 @@ def test_fracture_outputs_through_fmpy():
     # the output flips at the first communication point after the onset
     assert r["time"][first - 1] < t_onset <= r["time"][first] + 1e-12
     assert np.all(r["crack_time"][:first] == -1.0)
-    assert abs(t_onset - 93.57e-6) <= 0.2e-6, t_onset
+    assert abs(t_onset - 96.84e-6) <= 0.2e-6, t_onset
     assert r["broken_bonds"][-1] > 0 and r["cracked_plies"][-1] == 1
     e0 = r["energy_balance"][0]
     drift = np.max(np.abs(r["energy_balance"] - e0))
