@@ -31,7 +31,13 @@ fn check(scene: &Scene) {
         scene.name,
         st.omega_estimate
     );
-    assert!(st.omega_estimate <= st.omega_bound, "{}: estimate {:e} above the bound {:e}", scene.name, st.omega_estimate, st.omega_bound);
+    assert!(
+        st.omega_estimate <= st.omega_bound,
+        "{}: estimate {:e} above the bound {:e}",
+        scene.name,
+        st.omega_estimate,
+        st.omega_bound
+    );
     let limit = 2.0 / w180;
     assert!(
         m.dt <= 0.9 * limit * (1.0 + 1e-12),

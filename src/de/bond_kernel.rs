@@ -157,12 +157,7 @@ pub fn lane_bond(block: &Block, l: usize) -> usize {
 
 /// Evaluates one block.
 #[inline(always)]
-pub fn block<const L: usize, const FMA: bool>(
-    blk: &Block,
-    bonds: &Bonds,
-    x: &[Vec3],
-    rot: &[Mat3],
-) -> BlockForces<L> {
+pub fn block<const L: usize, const FMA: bool>(blk: &Block, bonds: &Bonds, x: &[Vec3], rot: &[Mat3]) -> BlockForces<L> {
     type V<const L: usize> = Lanes<L>;
     let first = blk.start as usize;
     let (a0, a1) = (blk.axes[0] as usize, blk.axes[1] as usize);

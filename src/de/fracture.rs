@@ -295,8 +295,9 @@ impl Fracture {
             e.connective = colour_sum(team, &sched.colour_start, partial, &|k| {
                 // SAFETY: chunks of one colour write disjoint DEs, their own bonds' flags and their
                 // own count; colours run one after another
-                let (f, m, pending, flagged) =
-                    unsafe { (Scatter::from_raw(fp), Scatter::from_raw(mp), Scatter::from_raw(pp), Scatter::from_raw(cp)) };
+                let (f, m, pending, flagged) = unsafe {
+                    (Scatter::from_raw(fp), Scatter::from_raw(mp), Scatter::from_raw(pp), Scatter::from_raw(cp))
+                };
                 let (energy, n) = super::bond_kernel::chunk_connective::<ENERGY>(
                     sched, bonds, k, state, critical, x, rot, &f, &m, &pending,
                 );
@@ -311,7 +312,8 @@ impl Fracture {
             for b in sched.bond_start[k] as usize..sched.bond_start[k + 1] as usize {
                 if std::mem::take(&mut self.pending[b]) {
                     let (i, j) = (bonds.i[b] as usize, bonds.j[b] as usize);
-                    let r = bond_forces(&x[i], &x[j], &rot[i], &rot[j], &bonds.half[b], bonds.normal[b], bonds.shear[b]);
+                    let r =
+                        bond_forces(&x[i], &x[j], &rot[i], &rot[j], &bonds.half[b], bonds.normal[b], bonds.shear[b]);
                     let gap = (x[j] + r.arm_j) - (x[i] + r.arm_i);
                     self.begin_cohesive(b, rot[i].transpose() * gap, (x[j] - x[i]).norm(), r.energy, time);
                 }

@@ -93,7 +93,8 @@ impl Schedule {
         let n = nodes.len();
         let n_chunks = n.div_ceil(CHUNK_ELEMENTS).max(1);
         // consecutive element ranges of near-equal size
-        let ranges: Vec<std::ops::Range<usize>> = (0..n_chunks).map(|k| k * n / n_chunks..(k + 1) * n / n_chunks).collect();
+        let ranges: Vec<std::ops::Range<usize>> =
+            (0..n_chunks).map(|k| k * n / n_chunks..(k + 1) * n / n_chunks).collect();
         let colour = crate::solver::colouring::colour_chunks(
             ranges.iter().map(|r| r.clone().flat_map(|e| nodes[e].iter().copied()).collect::<Vec<u32>>()),
         );

@@ -25,10 +25,10 @@
 
 use super::box_kernel::{Schedule, HOURGLASS_PATTERN};
 use super::incompatible_modes::{hourglass_stiffness, hourglass_vectors, NODE_SIGNS};
-use crate::simd::Isa;
-use crate::solver::parallel::{colour_sum, Scatter, SyncPtr, Team};
 use super::material::svk_energy_and_stress;
 use crate::scene::Material;
+use crate::simd::Isa;
+use crate::solver::parallel::{colour_sum, Scatter, SyncPtr, Team};
 use crate::{Mat3, Vec3};
 use nalgebra::{SMatrix, SVector};
 

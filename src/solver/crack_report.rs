@@ -79,7 +79,12 @@ impl Model {
                     .iter()
                     .copied()
                     .min_by(|&a, &b| {
-                        key(a).iter().zip(key(b)).map(|(u, v)| u.total_cmp(&v)).find(|o| o.is_ne()).unwrap_or(std::cmp::Ordering::Equal)
+                        key(a)
+                            .iter()
+                            .zip(key(b))
+                            .map(|(u, v)| u.total_cmp(&v))
+                            .find(|o| o.is_ne())
+                            .unwrap_or(std::cmp::Ordering::Equal)
                     })
                     .expect("a tied bond");
                 report.onset_position = Some(mid(nearest).into());

@@ -219,7 +219,7 @@ fn worker(s: &Shared, spin: std::time::Duration) {
                 break e;
             }
             spins += 1;
-            if spins % 1024 == 0 && spin_start.elapsed() >= spin {
+            if spins.is_multiple_of(1024) && spin_start.elapsed() >= spin {
                 let guard = s.sleep.lock().unwrap_or_else(|e| e.into_inner());
                 s.sleepers.fetch_add(1, Ordering::SeqCst);
                 if s.epoch.load(Ordering::SeqCst) == seen {

@@ -31,8 +31,8 @@
 //! one-point hexahedra lie above them, which is why the step is taken from the measured limit.
 
 use super::Model;
-use std::sync::Arc;
 use crate::{Mat3, Vec3};
+use std::sync::Arc;
 
 /// The stability limit and the terms of Eq. (22), s.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -238,7 +238,8 @@ pub fn lanczos_counted(m: &mut Model, iterations: usize, settle: bool) -> ((f64,
         // the round-off of the positions
         let eps = 1e-6 * cell / zmax;
         for i in 0..nn {
-            let z = Vec3::new(y[3 * i] * scale[3 * i], y[3 * i + 1] * scale[3 * i + 1], y[3 * i + 2] * scale[3 * i + 2]);
+            let z =
+                Vec3::new(y[3 * i] * scale[3 * i], y[3 * i + 1] * scale[3 * i + 1], y[3 * i + 2] * scale[3 * i + 2]);
             m.node_x[i] = saved.0[i] + z * eps;
         }
         for i in 0..nd {
@@ -407,7 +408,11 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
         .map(|t| {
             let x0: [Vec3; 8] = std::array::from_fn(|a| {
                 let s = crate::fe::incompatible_modes::NODE_SIGNS[a];
-                Vec3::new((s[0] + 1.0) * 0.5 * t.size[0], (s[1] + 1.0) * 0.5 * t.size[1], (s[2] + 1.0) * 0.5 * t.size[2])
+                Vec3::new(
+                    (s[0] + 1.0) * 0.5 * t.size[0],
+                    (s[1] + 1.0) * 0.5 * t.size[1],
+                    (s[2] + 1.0) * 0.5 * t.size[2],
+                )
             });
             let h = 1e-7 * t.size[0];
             let mut k = [[0.0; 24]; 24];
@@ -456,8 +461,11 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
     let fp = &m.four_point;
     for l in 0..fp.len() {
         let (d, nd_) = (fp.de[l] as usize, fp.node[l] as usize);
-        let blocks =
-            [(node_dof(nd_, 0), Mat3::identity()), (de_dof(d, 0), -Mat3::identity()), (de_dof(d, 3), skew(&fp.offset[l]))];
+        let blocks = [
+            (node_dof(nd_, 0), Mat3::identity()),
+            (de_dof(d, 0), -Mat3::identity()),
+            (de_dof(d, 3), skew(&fp.offset[l])),
+        ];
         spring_rows(&mut row, &inv_sqrt, &blocks, &(Mat3::identity() * fp.stiffness[l]));
     }
     // surface-centre links: the gap to the mean of four nodes
@@ -490,11 +498,8 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
     };
     let mut impactor_row = 0.0;
     if let Some(imp) = &m.impactor {
-        let factor = if matches!(imp.shape, crate::contact::impactor::ContactShape::Sphere { .. }) {
-            3f64.sqrt()
-        } else {
-            1.0
-        };
+        let factor =
+            if matches!(imp.shape, crate::contact::impactor::ContactShape::Sphere { .. }) { 3f64.sqrt() } else { 1.0 };
         // free mode: the impactor is a degree of freedom of mass M (the largest coupling)
         let im = (1.0 / imp.mass).sqrt();
         for (&nd_, &k) in imp.nodes.iter().zip(&imp.node_stiffness) {
