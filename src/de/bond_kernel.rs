@@ -34,6 +34,9 @@ pub struct Block {
     pub axes: [u8; 2],
     /// Whether the half vector has two non-zero components.
     pub edge: bool,
+    /// Whether the block is full and its lanes' DEs are consecutive (i_l = i_0 + l and
+    /// j_l = j_0 + l): its positions and rotations are then read as contiguous runs.
+    pub contiguous: bool,
 }
 
 /// The bonds in blocks, chunks and colours.
@@ -116,6 +119,11 @@ impl Schedule {
                     count: (e - b) as u8,
                     axes: [axes[0], *axes.last().expect("a bond has a direction")],
                     edge: axes.len() == 2,
+                    contiguous: e - b == lanes
+                        && (b..e).all(|k| {
+                            bonds.i[k] as usize == bonds.i[b] as usize + (k - b)
+                                && bonds.j[k] as usize == bonds.j[b] as usize + (k - b)
+                        }),
                 });
                 b = e;
             }
@@ -178,17 +186,36 @@ pub fn block<const L: usize, const FMA: bool>(blk: &Block, bonds: &Bonds, x: &[V
     let mut ri1 = [V::<L>::ZERO; 3];
     let mut rj0 = [V::<L>::ZERO; 3];
     let mut rj1 = [V::<L>::ZERO; 3];
-    for k in 0..3 {
-        xi[k] = V::gather(|l| load(x[ii[l]].as_slice(), k));
-        xj[k] = V::gather(|l| load(x[jj[l]].as_slice(), k));
-        // the column(s) of the lattice axes of s (column-major storage)
-        ri0[k] = V::gather(|l| load(rot[ii[l]].as_slice(), 3 * a0 + k));
-        rj0[k] = V::gather(|l| load(rot[jj[l]].as_slice(), 3 * a0 + k));
-    }
-    if blk.edge {
+    if blk.contiguous {
+        // consecutive DEs: runs of memory the compiler reads with wide loads and shuffles (the
+        // same values as the lane-by-lane reads below, so the same results)
+        let (xs_i, xs_j) = (&x[ii[0]..ii[0] + L], &x[jj[0]..jj[0] + L]);
+        let (rs_i, rs_j) = (&rot[ii[0]..ii[0] + L], &rot[jj[0]..jj[0] + L]);
         for k in 0..3 {
-            ri1[k] = V::gather(|l| load(rot[ii[l]].as_slice(), 3 * a1 + k));
-            rj1[k] = V::gather(|l| load(rot[jj[l]].as_slice(), 3 * a1 + k));
+            xi[k] = V::gather(|l| xs_i[l][k]);
+            xj[k] = V::gather(|l| xs_j[l][k]);
+            ri0[k] = V::gather(|l| rs_i[l][(k, a0)]);
+            rj0[k] = V::gather(|l| rs_j[l][(k, a0)]);
+        }
+        if blk.edge {
+            for k in 0..3 {
+                ri1[k] = V::gather(|l| rs_i[l][(k, a1)]);
+                rj1[k] = V::gather(|l| rs_j[l][(k, a1)]);
+            }
+        }
+    } else {
+        for k in 0..3 {
+            xi[k] = V::gather(|l| load(x[ii[l]].as_slice(), k));
+            xj[k] = V::gather(|l| load(x[jj[l]].as_slice(), k));
+            // the column(s) of the lattice axes of s (column-major storage)
+            ri0[k] = V::gather(|l| load(rot[ii[l]].as_slice(), 3 * a0 + k));
+            rj0[k] = V::gather(|l| load(rot[jj[l]].as_slice(), 3 * a0 + k));
+        }
+        if blk.edge {
+            for k in 0..3 {
+                ri1[k] = V::gather(|l| load(rot[ii[l]].as_slice(), 3 * a1 + k));
+                rj1[k] = V::gather(|l| load(rot[jj[l]].as_slice(), 3 * a1 + k));
+            }
         }
     }
     // arm R s
