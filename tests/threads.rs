@@ -1,0 +1,73 @@
+//! Results are bit-identical for every thread count: the same model stepped on 1, 2 and 3
+//! threads (the chunks of each colour spread differently over the threads, the partial sums
+//! taken in chunk order) gives the same positions, velocities, rotations, energies and crack
+//! history, through fracture (bonds turning cohesive and broken, fragment contact) and through
+//! the FMU's `threads` parameter. Equality is exact: any order-dependent sum would show at the
+//! last bit within a few steps and grow through the chaotic fracture.
+
+mod common;
+#[path = "../fmu-build/src/importer.rs"]
+mod importer;
+
+use importer::{Fmu, OK};
+use laminated_glass::scene::Scene;
+use laminated_glass::solver::Model;
+
+#[test]
+fn the_model_is_bit_identical_on_one_two_and_three_threads() {
+    let mut s = Scene::preset("three_point_bending_fracture").unwrap();
+    s.de_radius = 1e-3;
+    let run = |threads: usize| {
+        let mut m = Model::new(&s).unwrap();
+        m.set_threads(threads).unwrap();
+        // through the onset (97 us at r = 1 mm) and the crack's growth
+        let n = (120e-6 / m.dt) as usize;
+        for k in 0..n {
+            if k % 50 == 0 {
+                m.step_with_energy();
+            } else {
+                m.step();
+            }
+        }
+        let fr = m.fracture.as_ref().unwrap();
+        assert!(fr.broken_bonds() > 0, "the run must fracture to test anything");
+        (
+            (m.node_x.clone(), m.node_v.clone(), m.de_x.clone(), m.de_v.clone(), m.de_q.clone()),
+            (m.energy.balance(), m.energy.fracture, fr.onset_time.clone(), fr.broken_bonds()),
+        )
+    };
+    let one = run(1);
+    for threads in [2, 3] {
+        let other = run(threads);
+        assert!(one.0 == other.0, "state differs on {threads} threads");
+        assert!(one.1 == other.1, "energies or crack history differ on {threads} threads");
+    }
+}
+
+#[test]
+fn the_fmu_is_bit_identical_for_every_threads_value() {
+    let dir = common::unpacked_fmu();
+    let fmu = Fmu::load(&dir.join("binaries/linux64/LaminatedGlass.so"), &dir.join("modelDescription.xml"))
+        .unwrap_or_else(|e| panic!("{e}: {}", common::BUILD_FMU_FIRST));
+    let run = |threads: i32| {
+        let i = fmu.instantiate("t", None).unwrap();
+        assert_eq!(i.set_string("scene", "three_point_bending_fracture"), OK);
+        assert_eq!(i.set_real("de_radius", 1e-3), OK);
+        assert_eq!(i.set_integer("threads", threads), OK);
+        assert_eq!(i.setup(0.0, None), OK);
+        assert_eq!(i.enter_initialization(), OK);
+        assert_eq!(i.exit_initialization(), OK, "{:?}", i.messages());
+        let mut out = vec![];
+        for k in 0..12 {
+            assert_eq!(i.do_step(k as f64 * 1e-5, 1e-5), OK);
+            out.push((i.get_real("deflection"), i.get_real("contact_force"), i.get_real("energy_balance")));
+        }
+        assert_eq!(i.get_integer("threads"), threads);
+        (out, i.get_integer("broken_bonds"))
+    };
+    let one = run(1);
+    assert!(one.1 > 0, "the run must fracture");
+    for threads in [0, 2, 3] {
+        assert!(run(threads) == one, "threads = {threads} differs from threads = 1");
+    }
+}
