@@ -124,8 +124,8 @@ impl Bonds {
         self.lay_out(isa);
     }
 
-    /// Lays out bonds already in the kernel's order for `isa` (after a saved state is read).
-    pub fn lay_out(&mut self, isa: Isa) {
+    /// Lays out bonds already in the kernel's order for `isa`.
+    fn lay_out(&mut self, isa: Isa) {
         self.schedule = Schedule::new(self, &self.chunks, isa);
     }
 
