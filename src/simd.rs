@@ -155,16 +155,24 @@ impl<const L: usize> Neg for Lanes<L> {
     }
 }
 
-/// `v[i]` read as one plain scalar load. The lane-by-lane loads of the kernels' gathers go
-/// through this so that the compiler builds vectors from scalar loads instead of emitting
-/// hardware gather instructions, which are slower on current x86 cores (and several times slower
-/// on those with the Gather Data Sampling mitigation).
-#[inline(always)]
-pub fn load<T: Copy>(v: &[T], i: usize) -> T {
-    let r = &v[i];
-    // SAFETY: `r` is a valid, aligned reference into `v`.
-    unsafe { std::ptr::read_volatile(r) }
-}
+/// Defines the wider instruction-set variants of a lane kernel `generic::<L, FMA, ENERGY>`:
+/// `avx512` (8 lanes, fused multiply-add) and `avx2` (4 lanes, FMA), each compiled with its
+/// features enabled so that the kernel (`#[inline(always)]`) is compiled inside it (x86-64
+/// only; callers pick one after [`Isa::detect`], and run `generic::<2, false, ENERGY>` for the
+/// baseline).
+macro_rules! isa_variants {
+    ($avx512:ident, $avx2:ident => $generic:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx2,fma")]
+        unsafe fn $avx512<const ENERGY: bool>($($arg: $ty),*) -> $ret {
+            $generic::<8, true, ENERGY>($($arg),*)
+        }
 
-/// Three components of L vectors.
-pub type V3<const L: usize> = [Lanes<L>; 3];
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn $avx2<const ENERGY: bool>($($arg: $ty),*) -> $ret {
+            $generic::<4, true, ENERGY>($($arg),*)
+        }
+    };
+}
+pub(crate) use isa_variants;

@@ -121,11 +121,6 @@ impl Bonds {
         self.half = perm.iter().map(|&b| self.half[b as usize]).collect();
         self.normal = perm.iter().map(|&b| self.normal[b as usize]).collect();
         self.shear = perm.iter().map(|&b| self.shear[b as usize]).collect();
-        self.lay_out(isa);
-    }
-
-    /// Lays out bonds already in the kernel's order for `isa`.
-    fn lay_out(&mut self, isa: Isa) {
         self.schedule = Schedule::new(self, &self.chunks, isa);
     }
 

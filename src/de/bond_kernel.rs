@@ -15,7 +15,7 @@
 
 use super::bond::Bonds;
 use super::fracture::BondState;
-use crate::simd::{load, Isa, Lanes};
+use crate::simd::{isa_variants, Isa, Lanes};
 use crate::solver::parallel::Scatter;
 use crate::{Mat3, Vec3};
 
@@ -175,11 +175,11 @@ pub fn block<const L: usize, const FMA: bool>(blk: &Block, bonds: &Bonds, x: &[V
     let mut bb = [0usize; L];
     for l in 0..L {
         bb[l] = lane_bond(blk, l);
-        ii[l] = load(&bonds.i, bb[l]) as usize;
-        jj[l] = load(&bonds.j, bb[l]) as usize;
+        ii[l] = bonds.i[bb[l]] as usize;
+        jj[l] = bonds.j[bb[l]] as usize;
     }
-    let kn = V::<L>::gather(|l| load(&bonds.normal, bb[l]));
-    let ks = V::<L>::gather(|l| load(&bonds.shear, bb[l]));
+    let kn = V::<L>::gather(|l| bonds.normal[bb[l]]);
+    let ks = V::<L>::gather(|l| bonds.shear[bb[l]]);
     let mut xi = [V::<L>::ZERO; 3];
     let mut xj = [V::<L>::ZERO; 3];
     let mut ri0 = [V::<L>::ZERO; 3];
@@ -205,16 +205,16 @@ pub fn block<const L: usize, const FMA: bool>(blk: &Block, bonds: &Bonds, x: &[V
         }
     } else {
         for k in 0..3 {
-            xi[k] = V::gather(|l| load(x[ii[l]].as_slice(), k));
-            xj[k] = V::gather(|l| load(x[jj[l]].as_slice(), k));
+            xi[k] = V::gather(|l| x[ii[l]][k]);
+            xj[k] = V::gather(|l| x[jj[l]][k]);
             // the column(s) of the lattice axes of s (column-major storage)
-            ri0[k] = V::gather(|l| load(rot[ii[l]].as_slice(), 3 * a0 + k));
-            rj0[k] = V::gather(|l| load(rot[jj[l]].as_slice(), 3 * a0 + k));
+            ri0[k] = V::gather(|l| rot[ii[l]][(k, a0)]);
+            rj0[k] = V::gather(|l| rot[jj[l]][(k, a0)]);
         }
         if blk.edge {
             for k in 0..3 {
-                ri1[k] = V::gather(|l| load(rot[ii[l]].as_slice(), 3 * a1 + k));
-                rj1[k] = V::gather(|l| load(rot[jj[l]].as_slice(), 3 * a1 + k));
+                ri1[k] = V::gather(|l| rot[ii[l]][(k, a1)]);
+                rj1[k] = V::gather(|l| rot[jj[l]][(k, a1)]);
             }
         }
     }
@@ -303,31 +303,14 @@ pub fn chunk_forces<const ENERGY: bool>(
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn elastic_avx512<const ENERGY: bool>(
+isa_variants!(elastic_avx512, elastic_avx2 => elastic(
     blocks: &[Block],
     bonds: &Bonds,
     x: &[Vec3],
     rot: &[Mat3],
     f: &Scatter<Vec3>,
     m: &Scatter<Vec3>,
-) -> f64 {
-    elastic::<8, true, ENERGY>(blocks, bonds, x, rot, f, m)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn elastic_avx2<const ENERGY: bool>(
-    blocks: &[Block],
-    bonds: &Bonds,
-    x: &[Vec3],
-    rot: &[Mat3],
-    f: &Scatter<Vec3>,
-    m: &Scatter<Vec3>,
-) -> f64 {
-    elastic::<4, true, ENERGY>(blocks, bonds, x, rot, f, m)
-}
+) -> f64);
 
 #[inline(always)]
 fn elastic<const L: usize, const FMA: bool, const ENERGY: bool>(
@@ -388,9 +371,7 @@ struct Connective<'a> {
     pending: &'a Scatter<'a, bool>,
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn connective_avx512<const ENERGY: bool>(
+isa_variants!(connective_avx512, connective_avx2 => connective_blocks(
     blocks: &[Block],
     bonds: &Bonds,
     x: &[Vec3],
@@ -398,23 +379,7 @@ unsafe fn connective_avx512<const ENERGY: bool>(
     f: &Scatter<Vec3>,
     m: &Scatter<Vec3>,
     args: Connective,
-) -> (f64, usize) {
-    connective_blocks::<8, true, ENERGY>(blocks, bonds, x, rot, f, m, args)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn connective_avx2<const ENERGY: bool>(
-    blocks: &[Block],
-    bonds: &Bonds,
-    x: &[Vec3],
-    rot: &[Mat3],
-    f: &Scatter<Vec3>,
-    m: &Scatter<Vec3>,
-    args: Connective,
-) -> (f64, usize) {
-    connective_blocks::<4, true, ENERGY>(blocks, bonds, x, rot, f, m, args)
-}
+) -> (f64, usize));
 
 #[inline(always)]
 fn connective_blocks<const L: usize, const FMA: bool, const ENERGY: bool>(

@@ -24,7 +24,7 @@
 //! element) whatever the number of threads, so the sums are bit-identical.
 
 use super::hexahedron::ElementType;
-use crate::simd::{load, Isa, Lanes};
+use crate::simd::{isa_variants, Isa, Lanes};
 use crate::solver::parallel::Scatter;
 use crate::Vec3;
 
@@ -147,44 +147,18 @@ impl Schedule {
             Some(Isa::Avx512) => unsafe { blocks_avx512::<ENERGY>(self, types, blocks, x, f) },
             #[cfg(target_arch = "x86_64")]
             Some(Isa::Avx2) => unsafe { blocks_avx2::<ENERGY>(self, types, blocks, x, f) },
-            _ => blocks_baseline::<ENERGY>(self, types, blocks, x, f),
+            _ => blocks_of::<2, false, ENERGY>(self, types, blocks, x, f),
         }
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx2,fma")]
-unsafe fn blocks_avx512<const ENERGY: bool>(
+isa_variants!(blocks_avx512, blocks_avx2 => blocks_of(
     s: &Schedule,
     types: &[ElementType],
     blocks: std::ops::Range<usize>,
     x: &[Vec3],
     f: &Scatter<Vec3>,
-) -> f64 {
-    blocks_of::<8, true, ENERGY>(s, types, blocks, x, f)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn blocks_avx2<const ENERGY: bool>(
-    s: &Schedule,
-    types: &[ElementType],
-    blocks: std::ops::Range<usize>,
-    x: &[Vec3],
-    f: &Scatter<Vec3>,
-) -> f64 {
-    blocks_of::<4, true, ENERGY>(s, types, blocks, x, f)
-}
-
-fn blocks_baseline<const ENERGY: bool>(
-    s: &Schedule,
-    types: &[ElementType],
-    blocks: std::ops::Range<usize>,
-    x: &[Vec3],
-    f: &Scatter<Vec3>,
-) -> f64 {
-    blocks_of::<2, false, ENERGY>(s, types, blocks, x, f)
-}
+) -> f64);
 
 #[inline(always)]
 fn blocks_of<const L: usize, const FMA: bool, const ENERGY: bool>(
@@ -236,7 +210,7 @@ fn block<const L: usize, const FMA: bool, const ENERGY: bool>(
     let mut y = [[V::<L>::ZERO; 3]; 8];
     for c in 0..8 {
         for l in 0..L {
-            let p = load(x, conn[c][l] as usize);
+            let p = &x[conn[c][l] as usize];
             y[c][0].0[l] = p.x;
             y[c][1].0[l] = p.y;
             y[c][2].0[l] = p.z;

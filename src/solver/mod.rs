@@ -713,23 +713,6 @@ impl Model {
         })
     }
 
-    /// Kinetic energy with the stored (half-step) velocities: (total, of which DE rotation), J.
-    pub fn kinetic_energy_half_step(&self) -> (f64, f64) {
-        let mut k = 0.0;
-        let mut rot = 0.0;
-        for n in 0..self.node_v.len() {
-            k += self.node_mass[n] * self.node_v[n].norm_squared();
-        }
-        for d in 0..self.de_v.len() {
-            k += self.de_mass[d] * self.de_v[d].norm_squared();
-            rot += self.de_inertia[d] * self.de_omega[d].norm_squared();
-        }
-        if let Some(imp) = self.impactor.as_ref().filter(|_| self.drive != Drive::Motion) {
-            k += imp.mass * imp.velocity * imp.velocity;
-        }
-        (0.5 * (k + rot), 0.5 * rot)
-    }
-
     /// Kinetic energy at the current time t_n, J, in the form the central-difference scheme
     /// conserves: K_n = 1/2 sum m v_{n-1/2} . v_{n+1/2}, with v_{n+1/2} = v_{n-1/2} + k_n M^-1 f_n
     /// the next kick (k_n = (dt_{n-1} + dt)/2). With K_n + E(x_n) - W the scheme's invariant is
