@@ -41,6 +41,12 @@ impl Isa {
         }
     }
 
+    /// Every instruction set this host runs, widest first.
+    pub fn available() -> Vec<Isa> {
+        let best = Isa::host_best().lanes();
+        [Isa::Avx512, Isa::Avx2, Isa::Baseline].into_iter().filter(|i| i.lanes() <= best).collect()
+    }
+
     #[cfg(target_arch = "x86_64")]
     fn host_best() -> Isa {
         if std::arch::is_x86_feature_detected!("avx512f") {
@@ -99,6 +105,22 @@ impl<const L: usize> Lanes<L> {
         let mut out = [0.0; L];
         for l in 0..L {
             out[l] = f(l);
+        }
+        Lanes(out)
+    }
+
+    /// Lanes `s[0..L]`: one (unaligned) vector load.
+    #[inline(always)]
+    pub fn load(s: &[f64]) -> Self {
+        Lanes(s[..L].try_into().expect("L values"))
+    }
+
+    /// Lane-wise maximum.
+    #[inline(always)]
+    pub fn max(self, b: Self) -> Self {
+        let mut out = [0.0; L];
+        for l in 0..L {
+            out[l] = self.0[l].max(b.0[l]);
         }
         Lanes(out)
     }

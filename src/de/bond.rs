@@ -13,9 +13,9 @@
 //! moment a_i x g (the r_in x f_in of Eq. 1); the direction change of n adds a small force pair
 //! at the centres.
 
-use super::bond_kernel::{self, Schedule};
+use super::bond_kernel::{self, Chunk, Group, LatticeScratch, Schedule};
 use crate::simd::Isa;
-use crate::solver::parallel::{colour_sum, Scatter, SyncPtr, Team};
+use crate::solver::parallel::Team;
 use crate::{Mat3, Vec3};
 
 /// All bonds of a lattice, struct-of-arrays.
@@ -31,8 +31,10 @@ pub struct Bonds {
     pub normal: Vec<f64>,
     /// Tangential stiffness k_s, N/m.
     pub shear: Vec<f64>,
-    /// Length and colour of each chunk of the kernel's order ([`bond_kernel::order`]).
-    pub chunks: Vec<(u32, u32)>,
+    /// The chunks of the kernel's order ([`bond_kernel::order`]).
+    pub chunks: Vec<Chunk>,
+    /// Its groups of up to 8 bonds of one direction, chunk by chunk.
+    pub groups: Vec<Group>,
     /// The bonds in blocks, chunks and colours for the vectorised kernel (built by
     /// [`Bonds::schedule`]; not part of a saved state).
     #[serde(skip)]
@@ -112,8 +114,9 @@ impl Bonds {
     /// Puts the bonds in the vectorised kernel's order ([`bond_kernel::order`]) and lays them out
     /// for `isa`. Call before anything refers to bonds by index.
     pub fn schedule(&mut self, isa: Isa) {
-        let (perm, chunks) = bond_kernel::order(self);
+        let (perm, chunks, groups) = bond_kernel::order(self);
         self.chunks = chunks;
+        self.groups = groups;
         let take = |v: &[u32]| perm.iter().map(|&b| v[b as usize]).collect::<Vec<u32>>();
         let (i, j) = (take(&self.i), take(&self.j));
         self.i = i;
@@ -121,17 +124,19 @@ impl Bonds {
         self.half = perm.iter().map(|&b| self.half[b as usize]).collect();
         self.normal = perm.iter().map(|&b| self.normal[b as usize]).collect();
         self.shear = perm.iter().map(|&b| self.shear[b as usize]).collect();
-        self.schedule = Schedule::new(self, &self.chunks, isa);
+        self.schedule = Schedule::new(self, isa);
     }
 
     /// Adds all bond forces and moments (the vectorised kernel, chunk by chunk); returns the
-    /// energy if `ENERGY`.
+    /// energy if `ENERGY`. Allocates its scratch: steppers call [`Bonds::accumulate_on`].
     pub fn accumulate<const ENERGY: bool>(&self, x: &[Vec3], rot: &[Mat3], f: &mut [Vec3], m: &mut [Vec3]) -> f64 {
-        self.accumulate_on::<ENERGY>(None, x, rot, f, m, &mut [])
+        self.accumulate_on::<ENERGY>(None, x, rot, f, m, &mut [], &mut LatticeScratch::default())
     }
 
     /// [`Bonds::accumulate`] on a team (the chunks of each colour concurrently), `partial`
-    /// holding at least one value per chunk. The same result for every team.
+    /// holding at least one value per chunk, `scratch` the kernel's copies of the DE state (sized
+    /// here if it is not). The same result for every team.
+    #[allow(clippy::too_many_arguments)]
     pub fn accumulate_on<const ENERGY: bool>(
         &self,
         team: Option<&Team>,
@@ -140,14 +145,9 @@ impl Bonds {
         f: &mut [Vec3],
         m: &mut [Vec3],
         partial: &mut [f64],
+        scratch: &mut LatticeScratch,
     ) -> f64 {
-        assert!(self.schedule.isa.is_some() || self.is_empty(), "Bonds::schedule not called");
-        let (fp, mp) = (SyncPtr::new(f), SyncPtr::new(m));
-        colour_sum(team, &self.schedule.colour_start, partial, &|k| {
-            // SAFETY: chunks of one colour write disjoint DEs; colours run one after another
-            let (f, m) = unsafe { (Scatter::from_raw(fp), Scatter::from_raw(mp)) };
-            bond_kernel::chunk_forces::<ENERGY>(&self.schedule, self, k, x, rot, &f, &m)
-        })
+        bond_kernel::accumulate::<ENERGY>(self, team, x, rot, f, m, partial, scratch)
     }
 
     /// [`Bonds::accumulate`] bond by bond with [`bond_forces`]: the reference the vectorised

@@ -1,51 +1,118 @@
 //! The lattice bonds' forces and moments, vectorised across bonds.
 //!
-//! The same bond as [`super::bond::bond_forces`], computed with the structure of the cubic
-//! lattice: a bond's half vector s is a lattice direction (one axis for the 6 face neighbours,
-//! two for the 12 edge neighbours), so the lever arm R s is one column of the DE's rotation, or
-//! the sum of two, scaled by r: 3 or 6 of the 9 entries of each rotation are read, and a block of
-//! bonds of one direction shares the scales.
+//! The same bond as [`super::bond::bond_forces`] (Eq. 1), computed with the structure of the
+//! cubic lattice: a bond's half vector s is a lattice direction (one axis for the 6 face
+//! neighbours, two for the 12 edge neighbours), so the lever arm R s is one column of the DE's
+//! rotation, or the sum of two, scaled by r: 3 or 6 of the 9 entries of each rotation are read,
+//! and a block of bonds of one direction shares the scales.
 //!
-//! # Schedule
-//! [`order`] sorts the bonds once, when the lattice is built: into chunks of consecutive bonds
-//! (DEs are numbered with x slowest, so a chunk is a slab of the lattice), and within a chunk by
-//! direction. A block is up to L consecutive bonds of one direction; its padding lanes repeat its
-//! last bond and are never scattered. Chunks that write no common DE share a colour; see
-//! [`crate::solver::colouring`] for why the sums are then the same for every thread count.
+//! # Layout
+//! The kernel reads positions and rotations, and adds forces and moments, in struct-of-arrays
+//! copies of the DE state ([`LatticeScratch`], filled before and added back after the bonds).
+//! DEs are numbered with x slowest, then y, then z, so the bonds of one direction join DE i to
+//! DE i + o with the same offset o over a whole slab of the lattice: a *strided* block, whose
+//! lane l joins DE i0 + l to DE i0 + l + o, reads each component with one vector load and adds
+//! each result with one vector read-modify-write. A lane of a strided block with no bond (the
+//! lattice's edge, a ply boundary) has zero stiffness and so adds exactly nothing. Bonds left
+//! over (an irregular DE zone) go into *gathered* blocks of up to L arbitrary bonds of one
+//! direction, read lane by lane and added bond by bond.
+//!
+//! # Order
+//! [`order`] sorts the bonds once, when the lattice is built, the same way on every host: into
+//! chunks of consecutive bonds (a slab of the lattice), within a chunk by direction, offset and
+//! DE, and cuts each (direction, offset) run into groups of 8 lanes (the widest instruction
+//! set's): a group holding at least [`MIN_STRIDED`] bonds is strided, the other bonds of the
+//! direction fill gathered groups. [`Schedule::new`] splits each group into blocks of the host's
+//! L lanes. Chunks that write no common DE (counting every lane of a strided group) share a
+//! colour; see [`crate::solver::colouring`] for why the sums are then the same for every thread
+//! count.
 
 use super::bond::Bonds;
 use super::fracture::BondState;
 use crate::simd::{isa_variants, Isa, Lanes};
-use crate::solver::parallel::Scatter;
+use crate::solver::parallel::{Scatter, SyncPtr, Team};
 use crate::{Mat3, Vec3};
 
 /// Target number of bonds per chunk.
 const CHUNK_BONDS: usize = 2048;
 
-/// Up to L consecutive bonds of one lattice direction.
+/// Lanes of a group: the widest instruction set's, so that the bond order and the colouring do
+/// not depend on the host.
+pub const GROUP_LANES: usize = 8;
+
+/// A run of 8 consecutive DEs makes a strided group when at least this many of its lanes hold a
+/// bond of the direction (half the lanes: the vector reads and writes then cost less than
+/// reading and adding the bonds one by one).
+pub const MIN_STRIDED: usize = 4;
+
+/// Entries of the struct-of-arrays copies past the last DE: the lanes of a strided group reach
+/// at most 7 past the last DE of a bond.
+pub const PAD: usize = GROUP_LANES;
+
+/// Up to 8 bonds of one lattice direction (host-independent; see [`order`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Block {
+pub struct Group {
     /// First bond.
     pub start: u32,
-    /// Bonds in the block (<= L).
+    /// Bonds in the group (<= 8).
     pub count: u8,
+    /// Strided: the lanes with a bond (bit l: DE i0 + l to DE i0 + l + offset, the group's bonds
+    /// in lane order); 0 for a gathered group.
+    pub mask: u8,
+    /// Strided: DE of lane 0.
+    pub i0: u32,
+    /// Strided: j - i of every lane.
+    pub offset: u32,
+}
+
+/// A chunk of the kernel's order.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Chunk {
+    /// Bonds.
+    pub bonds: u32,
+    /// Groups.
+    pub groups: u32,
+    /// Colour.
+    pub colour: u32,
+}
+
+/// L lanes of a group: up to L bonds of one lattice direction.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Block {
+    /// Strided: DE of lane 0 (lane l joins i0 + l to i0 + l + offset).
+    pub i0: u32,
+    /// Strided: j - i.
+    pub offset: u32,
+    /// Lanes with a bond.
+    pub mask: u8,
+    /// Whether the lanes are strided (else gathered, the bonds in lanes 0..count).
+    pub strided: bool,
+    /// Whether the half vector has two non-zero components.
+    pub edge: bool,
     /// Axes of the half vector's non-zero components (the second repeats the first for a face
     /// bond).
     pub axes: [u8; 2],
-    /// Whether the half vector has two non-zero components.
-    pub edge: bool,
-    /// Whether the block is full and its lanes' DEs are consecutive (i_l = i_0 + l and
-    /// j_l = j_0 + l): its positions and rotations are then read as contiguous runs.
-    pub contiguous: bool,
+    /// The half vector's components along `axes`, m.
+    pub half: [f64; 2],
 }
 
-/// The bonds in blocks, chunks and colours.
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+/// The bonds in blocks, chunks and colours, and their per-lane data.
+#[derive(Clone, Debug, Default)]
 pub struct Schedule {
     /// Instruction set (and so lanes L).
     pub isa: Option<Isa>,
     /// Blocks, chunk by chunk.
     pub blocks: Vec<Block>,
+    /// Bond of each lane (block b's lanes at `b L..(b + 1) L`; `u32::MAX`: none).
+    pub lane_bond: Vec<u32>,
+    /// DEs i and j of each lane (a lane with no bond repeats a neighbour's).
+    pub lane_i: Vec<u32>,
+    /// See `lane_i`.
+    pub lane_j: Vec<u32>,
+    /// Normal stiffness of each lane (0 where no bond), N/m.
+    pub lane_kn: Vec<f64>,
+    /// Tangential stiffness of each lane (0 where no bond), N/m.
+    pub lane_ks: Vec<f64>,
     /// Blocks of chunk k: `chunk_start[k]..chunk_start[k + 1]`.
     pub chunk_start: Vec<u32>,
     /// Chunks of colour c: `colour_start[c]..colour_start[c + 1]`.
@@ -66,70 +133,156 @@ fn direction(half: &Vec3) -> [i8; 3] {
     std::array::from_fn(|k| if half[k].abs() < 1e-6 * scale { 0 } else { half[k].signum() as i8 })
 }
 
+/// The bonds of one chunk (bonds in lattice order) in kernel order, and its groups (starts
+/// relative to the chunk).
+fn chunk_groups(bonds: &Bonds, range: std::ops::Range<usize>) -> (Vec<u32>, Vec<Group>) {
+    let key = |b: u32| {
+        let b = b as usize;
+        (direction(&bonds.half[b]), bonds.j[b] as i64 - bonds.i[b] as i64, bonds.i[b])
+    };
+    let mut idx: Vec<u32> = range.map(|b| b as u32).collect();
+    idx.sort_by_key(|&b| key(b));
+    let (mut out, mut groups) = (Vec::with_capacity(idx.len()), vec![]);
+    let mut a = 0;
+    while a < idx.len() {
+        let dir = key(idx[a]).0;
+        let e = a + idx[a..].iter().take_while(|&&b| key(b).0 == dir).count();
+        let mut left = vec![];
+        let mut p = a;
+        while p < e {
+            let (_, offset, i0) = key(idx[p]);
+            let q = p + idx[p..e]
+                .iter()
+                .take_while(|&&b| {
+                    let (_, o, i) = key(b);
+                    o == offset && i < i0 + GROUP_LANES as u32
+                })
+                .count();
+            if q - p >= MIN_STRIDED && offset > 0 {
+                // one bond per DE and direction: the lanes i - i0 are distinct
+                let mask = idx[p..q].iter().fold(0u8, |m, &b| m | 1 << (bonds.i[b as usize] - i0));
+                groups.push(Group { start: out.len() as u32, count: (q - p) as u8, mask, i0, offset: offset as u32 });
+                out.extend_from_slice(&idx[p..q]);
+            } else {
+                left.extend_from_slice(&idx[p..q]);
+            }
+            p = q;
+        }
+        for g in left.chunks(GROUP_LANES) {
+            groups.push(Group { start: out.len() as u32, count: g.len() as u8, ..Default::default() });
+            out.extend_from_slice(g);
+        }
+        a = e;
+    }
+    (out, groups)
+}
+
+/// The DEs a chunk's groups write: every lane of a strided group, the bonds' DEs otherwise.
+fn footprint(bonds: &Bonds, order: &[u32], groups: &[Group]) -> Vec<u32> {
+    let mut des = vec![];
+    for g in groups {
+        if g.mask != 0 {
+            des.extend((0..GROUP_LANES as u32).flat_map(|l| [g.i0 + l, g.i0 + g.offset + l]));
+        } else {
+            let bs = &order[g.start as usize..g.start as usize + g.count as usize];
+            des.extend(bs.iter().flat_map(|&b| [bonds.i[b as usize], bonds.j[b as usize]]));
+        }
+    }
+    des
+}
+
 /// The permutation (new position -> old bond) that sorts bonds built in lattice order into the
-/// kernel's order: chunks of consecutive bonds, each sorted by direction, stored colour by
-/// colour; and the (length, colour) of each chunk in the new order.
-pub fn order(bonds: &Bonds) -> (Vec<u32>, Vec<(u32, u32)>) {
-    let ranges = chunk_ranges(bonds.len());
-    let colour = crate::solver::colouring::colour_chunks(
-        ranges.iter().map(|r| r.clone().flat_map(|b| [bonds.i[b], bonds.j[b]]).collect::<Vec<u32>>()),
-    );
+/// kernel's order, stored colour by colour; its chunks and its groups (bond starts in the new
+/// order).
+pub fn order(bonds: &Bonds) -> (Vec<u32>, Vec<Chunk>, Vec<Group>) {
+    let local: Vec<(Vec<u32>, Vec<Group>)> =
+        chunk_ranges(bonds.len()).into_iter().map(|r| chunk_groups(bonds, r)).collect();
+    let colour = crate::solver::colouring::colour_chunks(local.iter().map(|(o, g)| footprint(bonds, o, g)));
     let n_colours = colour.iter().copied().max().map_or(0, |c| c + 1);
-    let mut perm = Vec::with_capacity(bonds.len());
-    let mut chunks = vec![];
+    let (mut perm, mut chunks, mut groups) = (Vec::with_capacity(bonds.len()), vec![], vec![]);
     for c in 0..n_colours {
-        for (k, range) in ranges.iter().enumerate() {
+        for (k, (o, g)) in local.iter().enumerate() {
             if colour[k] == c {
-                let mut chunk: Vec<u32> = range.clone().map(|b| b as u32).collect();
-                chunk.sort_by_key(|&b| direction(&bonds.half[b as usize]));
-                perm.extend(chunk);
-                chunks.push((range.len() as u32, c as u32));
+                let base = perm.len() as u32;
+                perm.extend_from_slice(o);
+                groups.extend(g.iter().map(|g| Group { start: g.start + base, ..*g }));
+                chunks.push(Chunk { bonds: o.len() as u32, groups: g.len() as u32, colour: c as u32 });
             }
         }
     }
-    (perm, chunks)
+    (perm, chunks, groups)
 }
 
 impl Schedule {
-    /// The blocks of bonds already in [`order`], whose chunks (length, colour) it returned.
-    pub fn new(bonds: &Bonds, chunks: &[(u32, u32)], isa: Isa) -> Schedule {
+    /// The blocks of `isa`'s lanes of bonds already in [`order`] (with its chunks and groups).
+    pub fn new(bonds: &Bonds, isa: Isa) -> Schedule {
         let lanes = isa.lanes();
         let mut s = Schedule { isa: Some(isa), ..Default::default() };
         s.chunk_start.push(0);
         s.bond_start.push(0);
         s.colour_start.push(0);
-        let mut start = 0usize;
-        for (k, &(len, colour)) in chunks.iter().enumerate() {
-            let range = start..start + len as usize;
-            start = range.end;
-            debug_assert!(
-                range.clone().is_sorted_by_key(|b| direction(&bonds.half[b])),
-                "bonds not in bond_kernel::order"
-            );
-            let mut b = range.start;
-            while b < range.end {
-                let dir = direction(&bonds.half[b]);
-                let mut e = b + 1;
-                while e < range.end && e - b < lanes && direction(&bonds.half[e]) == dir {
-                    e += 1;
-                }
+        let (mut group, mut bond) = (0usize, 0u32);
+        for (k, chunk) in bonds.chunks.iter().enumerate() {
+            for g in &bonds.groups[group..group + chunk.groups as usize] {
+                let dir = direction(&bonds.half[g.start as usize]);
                 let axes: Vec<u8> = (0..3u8).filter(|&k| dir[k as usize] != 0).collect();
-                s.blocks.push(Block {
-                    start: b as u32,
-                    count: (e - b) as u8,
-                    axes: [axes[0], *axes.last().expect("a bond has a direction")],
-                    edge: axes.len() == 2,
-                    contiguous: e - b == lanes
-                        && (b..e).all(|k| {
-                            bonds.i[k] as usize == bonds.i[b] as usize + (k - b)
-                                && bonds.j[k] as usize == bonds.j[b] as usize + (k - b)
-                        }),
-                });
-                b = e;
+                let (a0, a1) = (axes[0], *axes.last().expect("a bond has a direction"));
+                let h = bonds.half[g.start as usize];
+                for sub in 0..GROUP_LANES / lanes {
+                    let first = sub * lanes;
+                    let (mask, bond0) = if g.mask != 0 {
+                        let below = (1u32 << first) - 1;
+                        (
+                            ((g.mask as u32 >> first) & ((1 << lanes) - 1)) as u8,
+                            g.start + (g.mask as u32 & below).count_ones(),
+                        )
+                    } else {
+                        let n = (g.count as usize).saturating_sub(first).min(lanes);
+                        (((1u32 << n) - 1) as u8, g.start + first as u32)
+                    };
+                    if mask == 0 {
+                        continue;
+                    }
+                    let i0 = g.i0 + first as u32;
+                    let mut rank = 0;
+                    for l in 0..lanes {
+                        let b = if mask >> l & 1 == 1 {
+                            rank += 1;
+                            Some((bond0 + rank - 1) as usize)
+                        } else {
+                            None
+                        };
+                        let (i, j) = match (b, g.mask != 0) {
+                            (_, true) => (i0 + l as u32, i0 + l as u32 + g.offset),
+                            (Some(b), false) => (bonds.i[b], bonds.j[b]),
+                            (None, false) => {
+                                let last = "lane 0 of a gathered block has a bond";
+                                (*s.lane_i.last().expect(last), *s.lane_j.last().expect(last))
+                            }
+                        };
+                        debug_assert!(b.is_none_or(|b| (bonds.i[b], bonds.j[b]) == (i, j)));
+                        s.lane_bond.push(b.map_or(u32::MAX, |b| b as u32));
+                        s.lane_i.push(i);
+                        s.lane_j.push(j);
+                        s.lane_kn.push(b.map_or(0.0, |b| bonds.normal[b]));
+                        s.lane_ks.push(b.map_or(0.0, |b| bonds.shear[b]));
+                    }
+                    s.blocks.push(Block {
+                        i0,
+                        offset: g.offset,
+                        mask,
+                        strided: g.mask != 0,
+                        edge: axes.len() == 2,
+                        axes: [a0, a1],
+                        half: [h[a0 as usize], h[a1 as usize]],
+                    });
+                }
             }
+            group += chunk.groups as usize;
+            bond += chunk.bonds;
             s.chunk_start.push(s.blocks.len() as u32);
-            s.bond_start.push(range.end as u32);
-            if chunks.get(k + 1).is_none_or(|next| next.1 != colour) {
+            s.bond_start.push(bond);
+            if bonds.chunks.get(k + 1).is_none_or(|next| next.colour != chunk.colour) {
                 s.colour_start.push((s.chunk_start.len() - 1) as u32);
             }
         }
@@ -142,92 +295,260 @@ impl Schedule {
     }
 }
 
+/// Struct-of-arrays copies of the DE state for the kernel: 3 position components, the 9 entries
+/// of the rotation (column-major), 3 force and 3 moment components, each `n + PAD` long (the
+/// padding: zero positions, rotations and stiffness-free lanes only). Scratch of a stepper: a
+/// clone is empty (and sized again at its first use).
+#[derive(Debug, Default)]
+pub struct LatticeScratch {
+    data: Vec<f64>,
+    stride: usize,
+}
+
+impl Clone for LatticeScratch {
+    fn clone(&self) -> Self {
+        LatticeScratch::default()
+    }
+}
+
+/// First component of each quantity in [`LatticeScratch`].
+const X: usize = 0;
+const R: usize = 3;
+const F: usize = 12;
+const M: usize = 15;
+const COMPONENTS: usize = 18;
+
+/// DEs packed or unpacked per task.
+const PACK_CHUNK: usize = 2048;
+
+impl LatticeScratch {
+    /// Scratch for `n` DEs.
+    pub fn new(n: usize) -> LatticeScratch {
+        LatticeScratch { data: vec![0.0; COMPONENTS * (n + PAD)], stride: n + PAD }
+    }
+
+    /// DEs it holds.
+    pub fn len(&self) -> usize {
+        self.stride.saturating_sub(PAD)
+    }
+
+    /// `true` if it holds none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Sized for `n` DEs (allocates only if it was not).
+    pub fn fit(&mut self, n: usize) {
+        if self.stride != n + PAD || self.data.len() != COMPONENTS * self.stride {
+            *self = LatticeScratch::new(n);
+        }
+    }
+
+    /// Copies positions and rotations in and zeroes forces and moments, DE range by DE range on
+    /// `team`.
+    fn pack(&mut self, isa: Isa, team: Option<&Team>, x: &[Vec3], rot: &[Mat3]) {
+        let (n, s) = (x.len(), self.stride);
+        assert!(n == self.len() && rot.len() == n, "LatticeScratch sized for {} DEs, not {n}", self.len());
+        let p = SyncPtr::new(&mut self.data);
+        for_ranges(team, n, &|range| {
+            let d = Columns { p, stride: s, range: range.clone() };
+            let (x, rot) = (&x[range.clone()], &rot[range.clone()]);
+            match isa {
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: an instruction set the host has
+                Isa::Avx512 => unsafe { pack_avx512::<false>(x, rot, &d) },
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: as above
+                Isa::Avx2 => unsafe { pack_avx2::<false>(x, rot, &d) },
+                _ => pack_range::<2, false, false>(x, rot, &d),
+            }
+        });
+    }
+
+    /// Adds the forces and moments accumulated here to `f` and `m`.
+    fn unpack(&self, isa: Isa, team: Option<&Team>, f: &mut [Vec3], m: &mut [Vec3]) {
+        let (n, s) = (f.len(), self.stride);
+        assert!(n == self.len() && m.len() == n);
+        let (fp, mp) = (SyncPtr::new(f), SyncPtr::new(m));
+        for_ranges(team, n, &|range| {
+            // SAFETY: each range writes its own DEs
+            let (f, m) = unsafe { (fp.slice_mut(range.start, range.len()), mp.slice_mut(range.start, range.len())) };
+            let d: [&[f64]; 6] =
+                std::array::from_fn(|c| &self.data[(F + c) * s + range.start..(F + c) * s + range.end]);
+            match isa {
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: an instruction set the host has
+                Isa::Avx512 => unsafe { unpack_avx512::<false>(f, m, &d) },
+                #[cfg(target_arch = "x86_64")]
+                // SAFETY: as above
+                Isa::Avx2 => unsafe { unpack_avx2::<false>(f, m, &d) },
+                _ => unpack_range::<2, false, false>(f, m, &d),
+            }
+        });
+    }
+
+    /// The read-only positions and rotations, and write access to forces and moments.
+    fn split(&mut self) -> (Pose<'_>, SyncPtr<f64>) {
+        let s = self.stride;
+        let (read, write) = self.data.split_at_mut(F * s);
+        (Pose { data: read, stride: s }, SyncPtr::new(write))
+    }
+}
+
+/// The entries of a range of DEs in every component of a scratch: one task's share.
+struct Columns {
+    p: SyncPtr<f64>,
+    stride: usize,
+    range: std::ops::Range<usize>,
+}
+
+impl Columns {
+    /// Component `c` of the range.
+    ///
+    /// # Safety
+    /// No other task touches the range, and the caller holds one slice of a component at a time.
+    #[allow(clippy::mut_from_ref)]
+    unsafe fn get(&self, c: usize) -> &mut [f64] {
+        assert!(c < COMPONENTS);
+        // SAFETY: by the contract; in bounds (checked by `slice_mut`)
+        unsafe { self.p.slice_mut(c * self.stride + self.range.start, self.range.len()) }
+    }
+}
+
+isa_variants!(pack_avx512, pack_avx2 => pack_range(x: &[Vec3], rot: &[Mat3], d: &Columns) -> ());
+
+/// Component by component, the DEs of `d`'s range (`x.len()` of them) into the scratch.
+#[inline(always)]
+fn pack_range<const L: usize, const FMA: bool, const ENERGY: bool>(x: &[Vec3], rot: &[Mat3], d: &Columns) {
+    // SAFETY (every `get`): the task's own range, one component at a time
+    for k in 0..3 {
+        for (o, v) in unsafe { d.get(X + k) }.iter_mut().zip(x) {
+            *o = v[k];
+        }
+    }
+    for e in 0..9 {
+        for (o, r) in unsafe { d.get(R + e) }.iter_mut().zip(rot) {
+            *o = r.as_slice()[e];
+        }
+    }
+    for c in F..COMPONENTS {
+        unsafe { d.get(c) }.fill(0.0);
+    }
+}
+
+isa_variants!(unpack_avx512, unpack_avx2 => unpack_range(f: &mut [Vec3], m: &mut [Vec3], d: &[&[f64]; 6]) -> ());
+
+/// f += the forces `d[0..3]`, m += the moments `d[3..6]` (component by component, of the DEs
+/// of `f`).
+#[inline(always)]
+fn unpack_range<const L: usize, const FMA: bool, const ENERGY: bool>(f: &mut [Vec3], m: &mut [Vec3], d: &[&[f64]; 6]) {
+    let (f0, f1, f2) = (d[0], d[1], d[2]);
+    for (i, v) in f.iter_mut().enumerate() {
+        *v += Vec3::new(f0[i], f1[i], f2[i]);
+    }
+    let (m0, m1, m2) = (d[3], d[4], d[5]);
+    for (i, v) in m.iter_mut().enumerate() {
+        *v += Vec3::new(m0[i], m1[i], m2[i]);
+    }
+}
+
+/// `f(range)` for the ranges of `PACK_CHUNK` DEs of `0..n`, on `team` or here.
+fn for_ranges(team: Option<&Team>, n: usize, f: &(dyn Fn(std::ops::Range<usize>) + Sync)) {
+    let ranges = n.div_ceil(PACK_CHUNK);
+    let run = |k: usize| f(k * PACK_CHUNK..((k + 1) * PACK_CHUNK).min(n));
+    match team.filter(|t| t.threads() > 1) {
+        Some(t) => t.for_each(ranges, &run),
+        None => (0..ranges).for_each(run),
+    }
+}
+
+/// Positions and rotations in struct-of-arrays.
+#[derive(Clone, Copy)]
+struct Pose<'a> {
+    data: &'a [f64],
+    stride: usize,
+}
+
+impl Pose<'_> {
+    /// Lanes of component `c` of DEs `i..i + L`.
+    ///
+    /// # Safety
+    /// `c < F` and `i + L <= stride`.
+    #[inline(always)]
+    unsafe fn load<const L: usize>(&self, c: usize, i: usize) -> Lanes<L> {
+        debug_assert!(c < F && i + L <= self.stride);
+        // SAFETY: in bounds by the contract (data holds F components of `stride` entries)
+        unsafe { Lanes((self.data.as_ptr().add(c * self.stride + i) as *const [f64; L]).read_unaligned()) }
+    }
+}
+
+type V<const L: usize> = Lanes<L>;
+
 /// What one block of bonds produces.
 #[derive(Clone, Copy)]
-pub struct BlockForces<const L: usize> {
+struct BlockForces<const L: usize> {
     /// Total force on i (attached-point force plus the centre pair); -this on j, N.
-    pub force: [Lanes<L>; 3],
+    force: [Lanes<L>; 3],
     /// Moment on i, N m.
-    pub moment_i: [Lanes<L>; 3],
+    moment_i: [Lanes<L>; 3],
     /// Moment on j, N m.
-    pub moment_j: [Lanes<L>; 3],
+    moment_j: [Lanes<L>; 3],
     /// Energy, J.
-    pub energy: Lanes<L>,
+    energy: Lanes<L>,
     /// Normal stretch delta . n, m.
-    pub stretch: Lanes<L>,
+    stretch: Lanes<L>,
 }
 
-/// Bond index of lane `l` of a block (padding repeats the last).
+/// Evaluates block `b` with stiffnesses `kn`, `ks` (a lane's are zero where it has no bond).
 #[inline(always)]
-pub fn lane_bond(block: &Block, l: usize) -> usize {
-    block.start as usize + l.min(block.count as usize - 1)
-}
-
-/// Evaluates one block.
-#[inline(always)]
-pub fn block<const L: usize, const FMA: bool>(blk: &Block, bonds: &Bonds, x: &[Vec3], rot: &[Mat3]) -> BlockForces<L> {
-    type V<const L: usize> = Lanes<L>;
-    let first = blk.start as usize;
+fn evaluate<const L: usize, const FMA: bool, const EDGE: bool, const STRIDED: bool>(
+    s: &Schedule,
+    b: usize,
+    pose: Pose,
+    kn: V<L>,
+    ks: V<L>,
+) -> BlockForces<L> {
+    let blk = &s.blocks[b];
     let (a0, a1) = (blk.axes[0] as usize, blk.axes[1] as usize);
-    let (h0, h1) = (bonds.half[first][a0], bonds.half[first][a1]);
-    let mut ii = [0usize; L];
-    let mut jj = [0usize; L];
-    let mut bb = [0usize; L];
-    for l in 0..L {
-        bb[l] = lane_bond(blk, l);
-        ii[l] = bonds.i[bb[l]] as usize;
-        jj[l] = bonds.j[bb[l]] as usize;
-    }
-    let kn = V::<L>::gather(|l| bonds.normal[bb[l]]);
-    let ks = V::<L>::gather(|l| bonds.shear[bb[l]]);
+    let [h0, h1] = blk.half;
     let mut xi = [V::<L>::ZERO; 3];
     let mut xj = [V::<L>::ZERO; 3];
-    let mut ri0 = [V::<L>::ZERO; 3];
-    let mut ri1 = [V::<L>::ZERO; 3];
-    let mut rj0 = [V::<L>::ZERO; 3];
-    let mut rj1 = [V::<L>::ZERO; 3];
-    if blk.contiguous {
-        // consecutive DEs: runs of memory the compiler reads with wide loads and shuffles (the
-        // same values as the lane-by-lane reads below, so the same results)
-        let (xs_i, xs_j) = (&x[ii[0]..ii[0] + L], &x[jj[0]..jj[0] + L]);
-        let (rs_i, rs_j) = (&rot[ii[0]..ii[0] + L], &rot[jj[0]..jj[0] + L]);
+    let mut ai = [V::<L>::ZERO; 3];
+    let mut aj = [V::<L>::ZERO; 3];
+    if STRIDED {
+        let (i0, j0) = (blk.i0 as usize, blk.i0 as usize + blk.offset as usize);
+        assert!(j0 + L <= pose.stride && a0 < 3 && a1 < 3, "block {b} outside the scratch");
+        // SAFETY (every load): components < F, DEs i0 < j0 and j0 + L <= stride, checked above
         for k in 0..3 {
-            xi[k] = V::gather(|l| xs_i[l][k]);
-            xj[k] = V::gather(|l| xs_j[l][k]);
-            ri0[k] = V::gather(|l| rs_i[l][(k, a0)]);
-            rj0[k] = V::gather(|l| rs_j[l][(k, a0)]);
-        }
-        if blk.edge {
-            for k in 0..3 {
-                ri1[k] = V::gather(|l| rs_i[l][(k, a1)]);
-                rj1[k] = V::gather(|l| rs_j[l][(k, a1)]);
+            xi[k] = unsafe { pose.load(X + k, i0) };
+            xj[k] = unsafe { pose.load(X + k, j0) };
+            // the column(s) of the lattice axes of s: the arm R s
+            let (ri0, rj0) = unsafe { (pose.load::<L>(R + 3 * a0 + k, i0), pose.load::<L>(R + 3 * a0 + k, j0)) };
+            if EDGE {
+                let (ri1, rj1) = unsafe { (pose.load::<L>(R + 3 * a1 + k, i0), pose.load::<L>(R + 3 * a1 + k, j0)) };
+                ai[k] = ri0.mul_add::<FMA>(V::splat(h0), ri1 * h1);
+                aj[k] = rj0.mul_add::<FMA>(V::splat(-h0), rj1 * (-h1));
+            } else {
+                ai[k] = ri0 * h0;
+                aj[k] = rj0 * (-h0);
             }
         }
     } else {
+        let ii = &s.lane_i[b * L..b * L + L];
+        let jj = &s.lane_j[b * L..b * L + L];
+        let get = |c: usize, i: u32| pose.data[c * pose.stride + i as usize];
         for k in 0..3 {
-            xi[k] = V::gather(|l| x[ii[l]][k]);
-            xj[k] = V::gather(|l| x[jj[l]][k]);
-            // the column(s) of the lattice axes of s (column-major storage)
-            ri0[k] = V::gather(|l| rot[ii[l]][(k, a0)]);
-            rj0[k] = V::gather(|l| rot[jj[l]][(k, a0)]);
-        }
-        if blk.edge {
-            for k in 0..3 {
-                ri1[k] = V::gather(|l| rot[ii[l]][(k, a1)]);
-                rj1[k] = V::gather(|l| rot[jj[l]][(k, a1)]);
+            xi[k] = V::gather(|l| get(X + k, ii[l]));
+            xj[k] = V::gather(|l| get(X + k, jj[l]));
+            let (ri0, rj0) = (V::gather(|l| get(R + 3 * a0 + k, ii[l])), V::gather(|l| get(R + 3 * a0 + k, jj[l])));
+            if EDGE {
+                let (ri1, rj1) = (V::gather(|l| get(R + 3 * a1 + k, ii[l])), V::gather(|l| get(R + 3 * a1 + k, jj[l])));
+                ai[k] = ri0.mul_add::<FMA>(V::splat(h0), ri1 * h1);
+                aj[k] = rj0.mul_add::<FMA>(V::splat(-h0), rj1 * (-h1));
+            } else {
+                ai[k] = ri0 * h0;
+                aj[k] = rj0 * (-h0);
             }
-        }
-    }
-    // arm R s
-    let mut ai = [V::<L>::ZERO; 3];
-    let mut aj = [V::<L>::ZERO; 3];
-    for k in 0..3 {
-        if blk.edge {
-            ai[k] = ri0[k].mul_add::<FMA>(V::splat(h0), ri1[k] * h1);
-            aj[k] = rj0[k].mul_add::<FMA>(V::splat(-h0), rj1[k] * (-h1));
-        } else {
-            ai[k] = ri0[k] * h0;
-            aj[k] = rj0[k] * (-h0);
         }
     }
     let mut d = [V::<L>::ZERO; 3];
@@ -236,7 +557,9 @@ pub fn block<const L: usize, const FMA: bool>(blk: &Block, bonds: &Bonds, x: &[V
         d[k] = xj[k] - xi[k];
         delta[k] = d[k] + aj[k] - ai[k];
     }
-    let len2 = d[2].mul_add::<FMA>(d[2], d[1].mul_add::<FMA>(d[1], d[0] * d[0]));
+    // a lane with no bond may join two coincident points (padding): its zero stiffness then
+    // still gives zero, not 0 / 0
+    let len2 = d[2].mul_add::<FMA>(d[2], d[1].mul_add::<FMA>(d[1], d[0] * d[0])).max(V::splat(f64::MIN_POSITIVE));
     let inv = V::<L>::splat(1.0) / len2.sqrt();
     let mut n = [V::<L>::ZERO; 3];
     for k in 0..3 {
@@ -273,95 +596,93 @@ fn cross<const L: usize, const FMA: bool>(a: &[Lanes<L>; 3], b: &[Lanes<L>; 3]) 
     ]
 }
 
-/// Adds lane `l` of a block's result to DEs i and j.
+/// Adds a block's results: strided, every lane with vector read-modify-writes (a lane with no
+/// bond adds zeros); gathered, the lanes of `mask` one by one.
 #[inline(always)]
-pub fn scatter<const L: usize>(r: &BlockForces<L>, l: usize, i: usize, j: usize, f: &Scatter<Vec3>, m: &Scatter<Vec3>) {
-    let total = Vec3::new(r.force[0].0[l], r.force[1].0[l], r.force[2].0[l]);
-    f.add(i, total);
-    f.sub(j, total);
-    m.add(i, Vec3::new(r.moment_i[0].0[l], r.moment_i[1].0[l], r.moment_i[2].0[l]));
-    m.add(j, Vec3::new(r.moment_j[0].0[l], r.moment_j[1].0[l], r.moment_j[2].0[l]));
-}
-
-/// Elastic bonds of chunk `k`: adds forces and moments; returns the energy if `ENERGY`.
-pub fn chunk_forces<const ENERGY: bool>(
+fn add<const L: usize, const STRIDED: bool>(
     s: &Schedule,
-    bonds: &Bonds,
-    k: usize,
-    x: &[Vec3],
-    rot: &[Mat3],
-    f: &Scatter<Vec3>,
-    m: &Scatter<Vec3>,
-) -> f64 {
-    let blocks = &s.blocks[s.chunk_start[k] as usize..s.chunk_start[k + 1] as usize];
-    match s.isa {
-        #[cfg(target_arch = "x86_64")]
-        Some(Isa::Avx512) => unsafe { elastic_avx512::<ENERGY>(blocks, bonds, x, rot, f, m) },
-        #[cfg(target_arch = "x86_64")]
-        Some(Isa::Avx2) => unsafe { elastic_avx2::<ENERGY>(blocks, bonds, x, rot, f, m) },
-        _ => elastic::<2, false, ENERGY>(blocks, bonds, x, rot, f, m),
+    b: usize,
+    r: &BlockForces<L>,
+    out: &Scatter<f64>,
+    stride: usize,
+    mask: u8,
+) {
+    // `out` starts at the forces: force k at k stride, moment k at (3 + k) stride
+    let fo = |k: usize| k * stride;
+    let mo = |k: usize| (M - F + k) * stride;
+    if STRIDED {
+        let blk = &s.blocks[b];
+        let (i0, j0) = (blk.i0 as usize, blk.i0 as usize + blk.offset as usize);
+        assert!(j0 + L <= stride && out.len() >= 6 * stride, "block {b} outside the scratch");
+        // SAFETY (every access): components < 6 and DEs up to j0 + L <= stride, checked above
+        for k in 0..3 {
+            unsafe {
+                out.add_lanes_unchecked(fo(k) + i0, r.force[k]);
+                out.add_lanes_unchecked(mo(k) + i0, r.moment_i[k]);
+                out.sub_lanes_unchecked(fo(k) + j0, r.force[k]);
+                out.add_lanes_unchecked(mo(k) + j0, r.moment_j[k]);
+            }
+        }
+    } else {
+        for l in 0..L {
+            if mask >> l & 1 == 0 {
+                continue;
+            }
+            let (i, j) = (s.lane_i[b * L + l] as usize, s.lane_j[b * L + l] as usize);
+            for k in 0..3 {
+                out.add(fo(k) + i, r.force[k].0[l]);
+                out.sub(fo(k) + j, r.force[k].0[l]);
+                out.add(mo(k) + i, r.moment_i[k].0[l]);
+                out.add(mo(k) + j, r.moment_j[k].0[l]);
+            }
+        }
     }
 }
 
-isa_variants!(elastic_avx512, elastic_avx2 => elastic(
-    blocks: &[Block],
-    bonds: &Bonds,
-    x: &[Vec3],
-    rot: &[Mat3],
-    f: &Scatter<Vec3>,
-    m: &Scatter<Vec3>,
-) -> f64);
+/// The kernel's four variants of a block: (edge, strided).
+macro_rules! by_kind {
+    ($blk:expr, $f:ident::<$l:ident, $fma:ident>($($arg:expr),*)) => {
+        match ($blk.edge, $blk.strided) {
+            (true, true) => $f::<$l, $fma, true, true>($($arg),*),
+            (true, false) => $f::<$l, $fma, true, false>($($arg),*),
+            (false, true) => $f::<$l, $fma, false, true>($($arg),*),
+            (false, false) => $f::<$l, $fma, false, false>($($arg),*),
+        }
+    };
+}
+
+/// Elastic bonds of chunk `k`: adds forces and moments to `out`; returns the energy.
+#[inline(always)]
+fn elastic_block<const L: usize, const FMA: bool, const EDGE: bool, const STRIDED: bool>(
+    s: &Schedule,
+    b: usize,
+    pose: Pose,
+    out: &Scatter<f64>,
+) -> f64 {
+    let kn = V::load(&s.lane_kn[b * L..]);
+    let ks = V::load(&s.lane_ks[b * L..]);
+    let r = evaluate::<L, FMA, EDGE, STRIDED>(s, b, pose, kn, ks);
+    add::<L, STRIDED>(s, b, &r, out, pose.stride, s.blocks[b].mask);
+    r.energy.sum(L)
+}
+
+isa_variants!(elastic_avx512, elastic_avx2 => elastic(s: &Schedule, k: usize, pose: Pose, out: &Scatter<f64>) -> f64);
 
 #[inline(always)]
 fn elastic<const L: usize, const FMA: bool, const ENERGY: bool>(
-    blocks: &[Block],
-    bonds: &Bonds,
-    x: &[Vec3],
-    rot: &[Mat3],
-    f: &Scatter<Vec3>,
-    m: &Scatter<Vec3>,
+    s: &Schedule,
+    k: usize,
+    pose: Pose,
+    out: &Scatter<f64>,
 ) -> f64 {
     let mut energy = 0.0;
-    for blk in blocks {
-        let r = block::<L, FMA>(blk, bonds, x, rot);
-        let used = blk.count as usize;
-        for l in 0..used {
-            let b = blk.start as usize + l;
-            scatter(&r, l, bonds.i[b] as usize, bonds.j[b] as usize, f, m);
-        }
+    for b in s.chunk_start[k] as usize..s.chunk_start[k + 1] as usize {
+        let e = by_kind!(s.blocks[b], elastic_block::<L, FMA>(s, b, pose, out));
         if ENERGY {
-            energy += r.energy.sum(used);
+            energy += e;
         }
     }
     energy
-}
-
-/// The connective bonds of chunk `k` under fracture: like [`chunk_forces`] for the bonds in the
-/// connective state, except that a bond whose stretch reaches its `critical` stretch applies no
-/// force and is flagged in `pending` (indexed by bond); returns the
-/// energy of the bonds applied (if `ENERGY`) and the number flagged.
-#[allow(clippy::too_many_arguments)]
-pub fn chunk_connective<const ENERGY: bool>(
-    s: &Schedule,
-    bonds: &Bonds,
-    k: usize,
-    state: &[BondState],
-    critical: &[f64],
-    x: &[Vec3],
-    rot: &[Mat3],
-    f: &Scatter<Vec3>,
-    m: &Scatter<Vec3>,
-    pending: &Scatter<bool>,
-) -> (f64, usize) {
-    let blocks = &s.blocks[s.chunk_start[k] as usize..s.chunk_start[k + 1] as usize];
-    let args = Connective { state, critical, pending };
-    match s.isa {
-        #[cfg(target_arch = "x86_64")]
-        Some(Isa::Avx512) => unsafe { connective_avx512::<ENERGY>(blocks, bonds, x, rot, f, m, args) },
-        #[cfg(target_arch = "x86_64")]
-        Some(Isa::Avx2) => unsafe { connective_avx2::<ENERGY>(blocks, bonds, x, rot, f, m, args) },
-        _ => connective_blocks::<2, false, ENERGY>(blocks, bonds, x, rot, f, m, args),
-    }
 }
 
 /// The fracture state the connective kernel reads and the onsets it flags.
@@ -371,51 +692,168 @@ struct Connective<'a> {
     pending: &'a Scatter<'a, bool>,
 }
 
+/// A block's connective bonds under fracture; returns (energy, onsets flagged).
+#[inline(always)]
+fn connective_block<const L: usize, const FMA: bool, const EDGE: bool, const STRIDED: bool>(
+    s: &Schedule,
+    b: usize,
+    pose: Pose,
+    out: &Scatter<f64>,
+    args: &Connective,
+) -> (f64, usize) {
+    let lanes = &s.lane_bond[b * L..b * L + L];
+    let mut live = 0u8;
+    for (l, &bond) in lanes.iter().enumerate() {
+        if bond != u32::MAX && args.state[bond as usize] == BondState::Connective {
+            live |= 1 << l;
+        }
+    }
+    if live == 0 {
+        return (0.0, 0);
+    }
+    let on = |l: usize, v: f64| if live >> l & 1 == 1 { v } else { 0.0 };
+    let kn = V::gather(|l| on(l, s.lane_kn[b * L + l]));
+    let ks = V::gather(|l| on(l, s.lane_ks[b * L + l]));
+    let mut r = evaluate::<L, FMA, EDGE, STRIDED>(s, b, pose, kn, ks);
+    let mut flagged = 0;
+    for l in 0..L {
+        if live >> l & 1 == 1 && r.stretch.0[l] >= args.critical[lanes[l] as usize] {
+            // the onset: no force this evaluation
+            args.pending.set(lanes[l] as usize, true);
+            flagged += 1;
+            live &= !(1 << l);
+            for k in 0..3 {
+                r.force[k].0[l] = 0.0;
+                r.moment_i[k].0[l] = 0.0;
+                r.moment_j[k].0[l] = 0.0;
+            }
+            r.energy.0[l] = 0.0;
+        }
+    }
+    add::<L, STRIDED>(s, b, &r, out, pose.stride, live);
+    (r.energy.sum(L), flagged)
+}
+
 isa_variants!(connective_avx512, connective_avx2 => connective_blocks(
-    blocks: &[Block],
-    bonds: &Bonds,
-    x: &[Vec3],
-    rot: &[Mat3],
-    f: &Scatter<Vec3>,
-    m: &Scatter<Vec3>,
-    args: Connective,
+    s: &Schedule,
+    k: usize,
+    pose: Pose,
+    out: &Scatter<f64>,
+    args: &Connective,
 ) -> (f64, usize));
 
 #[inline(always)]
 fn connective_blocks<const L: usize, const FMA: bool, const ENERGY: bool>(
-    blocks: &[Block],
-    bonds: &Bonds,
-    x: &[Vec3],
-    rot: &[Mat3],
-    f: &Scatter<Vec3>,
-    m: &Scatter<Vec3>,
-    args: Connective,
+    s: &Schedule,
+    k: usize,
+    pose: Pose,
+    out: &Scatter<f64>,
+    args: &Connective,
 ) -> (f64, usize) {
-    let mut energy = 0.0;
-    let mut flagged = 0;
-    for blk in blocks {
-        let start = blk.start as usize;
-        let used = blk.count as usize;
-        let states = &args.state[start..start + used];
-        if !states.contains(&BondState::Connective) {
-            continue;
+    let (mut energy, mut flagged) = (0.0, 0);
+    for b in s.chunk_start[k] as usize..s.chunk_start[k + 1] as usize {
+        let (e, n) = by_kind!(s.blocks[b], connective_block::<L, FMA>(s, b, pose, out, args));
+        if ENERGY {
+            energy += e;
         }
-        let r = block::<L, FMA>(blk, bonds, x, rot);
-        for l in 0..used {
-            let b = start + l;
-            if states[l] != BondState::Connective {
-                continue;
-            }
-            if r.stretch.0[l] >= args.critical[b] {
-                args.pending.set(b, true);
-                flagged += 1;
-                continue;
-            }
-            scatter(&r, l, bonds.i[b] as usize, bonds.j[b] as usize, f, m);
-            if ENERGY {
-                energy += r.energy.0[l];
-            }
-        }
+        flagged += n;
     }
     (energy, flagged)
+}
+
+/// Runs the bonds of every chunk through `chunk(k, pose, out)` (colour after colour, the chunks
+/// of a colour concurrently on `team`) between packing `x`, `rot` into `scratch` and adding its
+/// forces and moments to `f`, `m`; returns the sum of the chunks' values in chunk order.
+#[allow(clippy::too_many_arguments)]
+fn run(
+    s: &Schedule,
+    team: Option<&Team>,
+    x: &[Vec3],
+    rot: &[Mat3],
+    f: &mut [Vec3],
+    m: &mut [Vec3],
+    partial: &mut [f64],
+    scratch: &mut LatticeScratch,
+    chunk: &(dyn Fn(usize, Pose, &Scatter<f64>) -> f64 + Sync),
+) -> f64 {
+    if s.blocks.is_empty() {
+        return 0.0;
+    }
+    let isa = s.isa.unwrap_or(Isa::Baseline);
+    scratch.fit(x.len());
+    scratch.pack(isa, team, x, rot);
+    let (pose, out) = scratch.split();
+    let sum = crate::solver::parallel::colour_sum(team, &s.colour_start, partial, &|k| {
+        // SAFETY: chunks of one colour write disjoint DEs (every lane of their strided blocks);
+        // colours run one after another
+        let out = unsafe { Scatter::from_raw(out) };
+        chunk(k, pose, &out)
+    });
+    scratch.unpack(isa, team, f, m);
+    sum
+}
+
+/// Adds the forces and moments of all (elastic) bonds; returns the energy if `ENERGY`.
+#[allow(clippy::too_many_arguments)]
+pub fn accumulate<const ENERGY: bool>(
+    bonds: &Bonds,
+    team: Option<&Team>,
+    x: &[Vec3],
+    rot: &[Mat3],
+    f: &mut [Vec3],
+    m: &mut [Vec3],
+    partial: &mut [f64],
+    scratch: &mut LatticeScratch,
+) -> f64 {
+    let s = &bonds.schedule;
+    assert!(s.isa.is_some() || bonds.is_empty(), "Bonds::schedule not called");
+    run(s, team, x, rot, f, m, partial, scratch, &|k, pose, out| match s.isa {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: the schedule's instruction set is one the host has (`Isa::detect`)
+        Some(Isa::Avx512) => unsafe { elastic_avx512::<ENERGY>(s, k, pose, out) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above
+        Some(Isa::Avx2) => unsafe { elastic_avx2::<ENERGY>(s, k, pose, out) },
+        _ => elastic::<2, false, ENERGY>(s, k, pose, out),
+    })
+}
+
+/// The connective bonds under fracture: like [`accumulate`] for the bonds in the connective
+/// state, except that a bond whose stretch reaches its `critical` stretch applies no force and
+/// is flagged in `pending` (indexed by bond), and `flagged[k]` counts chunk k's; returns the
+/// energy of the bonds applied if `ENERGY`.
+#[allow(clippy::too_many_arguments)]
+pub fn accumulate_connective<const ENERGY: bool>(
+    bonds: &Bonds,
+    team: Option<&Team>,
+    state: &[BondState],
+    critical: &[f64],
+    x: &[Vec3],
+    rot: &[Mat3],
+    f: &mut [Vec3],
+    m: &mut [Vec3],
+    pending: &mut [bool],
+    flagged: &mut [u32],
+    partial: &mut [f64],
+    scratch: &mut LatticeScratch,
+) -> f64 {
+    let s = &bonds.schedule;
+    assert!(s.isa.is_some() || bonds.is_empty(), "Bonds::schedule not called");
+    let (pp, cp) = (SyncPtr::new(pending), SyncPtr::new(flagged));
+    run(s, team, x, rot, f, m, partial, scratch, &|k, pose, out| {
+        // SAFETY: a chunk flags its own bonds and counts into its own entry
+        let (pending, flagged) = unsafe { (Scatter::from_raw(pp), Scatter::from_raw(cp)) };
+        let args = Connective { state, critical, pending: &pending };
+        let (energy, n) = match s.isa {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: the schedule's instruction set is one the host has (`Isa::detect`)
+            Some(Isa::Avx512) => unsafe { connective_avx512::<ENERGY>(s, k, pose, out, &args) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above
+            Some(Isa::Avx2) => unsafe { connective_avx2::<ENERGY>(s, k, pose, out, &args) },
+            _ => connective_blocks::<2, false, ENERGY>(s, k, pose, out, &args),
+        };
+        flagged.set(k, n as u32);
+        energy
+    })
 }

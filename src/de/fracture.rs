@@ -36,10 +36,11 @@
 //! the bond takes from the DEs.
 
 use super::bond::bond_forces;
+use super::bond_kernel::LatticeScratch;
 use super::cohesive::CohesiveLaw;
 use super::fragment_contact::contact_force;
 use super::Bonds;
-use crate::solver::parallel::{colour_sum, Scatter, SyncPtr, Team};
+use crate::solver::parallel::Team;
 use crate::{Mat3, Vec3};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -263,7 +264,7 @@ impl Fracture {
         m: &mut [Vec3],
         time: f64,
     ) -> FractureEnergy {
-        self.accumulate_on::<ENERGY>(None, bonds, x, rot, f, m, time, &mut [])
+        self.accumulate_on::<ENERGY>(None, bonds, x, rot, f, m, time, &mut [], &mut LatticeScratch::default())
     }
 
     /// [`Fracture::accumulate`] with the connective bonds on a team (the chunks of each colour
@@ -281,6 +282,7 @@ impl Fracture {
         m: &mut [Vec3],
         time: f64,
         partial: &mut [f64],
+        scratch: &mut LatticeScratch,
     ) -> FractureEnergy {
         let mut e = FractureEnergy::default();
         let sched = &bonds.schedule;
@@ -288,23 +290,20 @@ impl Fracture {
         // connective bonds: the vectorised elastic kernel of `Bonds::accumulate`, flagging the
         // bonds that reach their onset stretch (and counting them per chunk); those start their
         // cohesive state afterwards, in bond order, with no force this evaluation
-        {
-            let (fp, mp) = (SyncPtr::new(f), SyncPtr::new(m));
-            let (pp, cp) = (SyncPtr::new(&mut self.pending), SyncPtr::new(&mut self.flagged));
-            let (state, critical) = (&self.state, &self.critical_stretch);
-            e.connective = colour_sum(team, &sched.colour_start, partial, &|k| {
-                // SAFETY: chunks of one colour write disjoint DEs, their own bonds' flags and their
-                // own count; colours run one after another
-                let (f, m, pending, flagged) = unsafe {
-                    (Scatter::from_raw(fp), Scatter::from_raw(mp), Scatter::from_raw(pp), Scatter::from_raw(cp))
-                };
-                let (energy, n) = super::bond_kernel::chunk_connective::<ENERGY>(
-                    sched, bonds, k, state, critical, x, rot, &f, &m, &pending,
-                );
-                flagged.set(k, n as u32);
-                energy
-            });
-        }
+        e.connective = super::bond_kernel::accumulate_connective::<ENERGY>(
+            bonds,
+            team,
+            &self.state,
+            &self.critical_stretch,
+            x,
+            rot,
+            f,
+            m,
+            &mut self.pending,
+            &mut self.flagged,
+            partial,
+            scratch,
+        );
         for k in 0..sched.chunks() {
             if std::mem::take(&mut self.flagged[k]) == 0 {
                 continue;

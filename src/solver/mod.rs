@@ -22,6 +22,7 @@ pub mod time_step;
 use crate::contact::{RigidImpactor, SupportContacts};
 use crate::coupling::four_point::FourPointLinks;
 use crate::coupling::surface_center::SurfaceCenterLinks;
+use crate::de::bond_kernel::LatticeScratch;
 use crate::de::fragment_contact::contact_force;
 use crate::de::stress::StressSum;
 use crate::de::{rotation, BondState, Bonds, Fracture};
@@ -154,6 +155,10 @@ pub struct Model {
     /// Per-chunk partial sums of the parallel kernels (scratch).
     #[serde(skip)]
     partial: Vec<f64>,
+    /// The bond kernel's struct-of-arrays copies of the DE state (scratch; a clone's is empty
+    /// until its first step).
+    #[serde(skip)]
+    lattice: LatticeScratch,
     /// Motion mode: how far the impactor's position input moved it at the start of the last
     /// communication step beyond where the previous inputs had it (m; 0 for a motion whose
     /// positions follow its velocities), and the work of that jump on the glass, J (in
@@ -283,6 +288,7 @@ impl Model {
             position_jump: (0.0, 0.0),
             team: parallel::Threads::default(),
             partial: vec![],
+            lattice: LatticeScratch::default(),
             scene,
         };
         model.size_scratch();
@@ -352,6 +358,7 @@ impl Model {
     fn size_scratch(&mut self) {
         let n = self.hexes.schedule.chunks().max(self.bonds.schedule.chunks()).max(self.integration_chunks());
         self.partial = vec![0.0; n];
+        self.lattice.fit(self.de_x.len());
     }
 
     /// Steps this model on `threads` threads (0: as many as the host has cores; 1: the caller's
@@ -503,6 +510,7 @@ impl Model {
                     &mut self.de_f,
                     &mut self.de_m,
                     &mut self.partial,
+                    &mut self.lattice,
                 )
             }
             Some(fr) => {
@@ -515,6 +523,7 @@ impl Model {
                     &mut self.de_m,
                     self.time,
                     &mut self.partial,
+                    &mut self.lattice,
                 );
                 e.bonds = fe.connective;
                 e.cohesive = fe.cohesive;

@@ -20,6 +20,7 @@
 //! summed afterwards in item order; chunks of one colour touch disjoint entities), so results
 //! are bit-identical for every thread count.
 
+use crate::simd::Lanes;
 use std::marker::PhantomData;
 use std::ops::{AddAssign, SubAssign};
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
@@ -314,6 +315,18 @@ impl<T> SyncPtr<T> {
     pub fn new(s: &mut [T]) -> SyncPtr<T> {
         SyncPtr { ptr: s.as_mut_ptr(), len: s.len() }
     }
+
+    /// Elements `start..start + len` of the array.
+    ///
+    /// # Safety
+    /// The array must outlive the result, and no one else may access these elements while it
+    /// lives.
+    #[allow(clippy::mut_from_ref)]
+    pub unsafe fn slice_mut<'a>(&self, start: usize, len: usize) -> &'a mut [T] {
+        assert!(start + len <= self.len, "elements {start}..{} out of {}", start + len, self.len);
+        // SAFETY: in bounds; exclusive by the contract.
+        unsafe { std::slice::from_raw_parts_mut(self.ptr.add(start), len) }
+    }
 }
 
 /// Write access to elements of an array by index through a shared reference: the kernels'
@@ -376,6 +389,46 @@ impl<'a, T: Copy> Scatter<'a, T> {
         assert!(i < self.len, "scatter index {i} out of {}", self.len);
         // SAFETY: as for `add`.
         unsafe { *self.ptr.add(i) = v }
+    }
+}
+
+impl Scatter<'_, f64> {
+    /// Elements it addresses.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// `true` if none.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// a[i..i + L] += v: one vector read-modify-write.
+    ///
+    /// # Safety
+    /// `i + L <= len`.
+    #[inline(always)]
+    pub unsafe fn add_lanes_unchecked<const L: usize>(&self, i: usize, v: Lanes<L>) {
+        debug_assert!(i + L <= self.len);
+        // SAFETY: in bounds by the contract; exclusive per element by the constructors'.
+        unsafe {
+            let p = self.ptr.add(i) as *mut [f64; L];
+            p.write_unaligned((Lanes(p.read_unaligned()) + v).0);
+        }
+    }
+
+    /// a[i..i + L] -= v.
+    ///
+    /// # Safety
+    /// `i + L <= len`.
+    #[inline(always)]
+    pub unsafe fn sub_lanes_unchecked<const L: usize>(&self, i: usize, v: Lanes<L>) {
+        debug_assert!(i + L <= self.len);
+        // SAFETY: as for `add_lanes_unchecked`.
+        unsafe {
+            let p = self.ptr.add(i) as *mut [f64; L];
+            p.write_unaligned((Lanes(p.read_unaligned()) - v).0);
+        }
     }
 }
 
