@@ -79,6 +79,8 @@ pub struct Schedule {
     pub kind: Vec<u16>,
     /// Lanes holding an element in each block (the rest pad).
     pub used: Vec<u8>,
+    /// Nodes the blocks address: every entry of `conn` is below this.
+    pub nodes: usize,
     /// Blocks of chunk k: `chunk_start[k]..chunk_start[k + 1]`.
     pub chunk_start: Vec<u32>,
     /// Chunks of colour c: `colour_start[c]..colour_start[c + 1]` (chunks are stored colour by
@@ -116,6 +118,7 @@ impl Schedule {
                             }
                         }
                         s.kind.push(kind[block[0]]);
+                        s.nodes = s.nodes.max(block.iter().flat_map(|&e| nodes[e]).max().map_or(0, |n| n as usize + 1));
                         s.used.push(block.len() as u8);
                     }
                 }
@@ -142,6 +145,8 @@ impl Schedule {
         f: &Scatter<Vec3>,
     ) -> f64 {
         let blocks = self.chunk_start[k] as usize..self.chunk_start[k + 1] as usize;
+        // the blocks' reads and writes go unchecked (`block`, `blocks_of`)
+        assert!(x.len() >= self.nodes && f.len() >= self.nodes, "{} nodes for a mesh of {}", x.len(), self.nodes);
         match self.isa {
             #[cfg(target_arch = "x86_64")]
             Some(Isa::Avx512) => unsafe { blocks_avx512::<ENERGY>(self, types, blocks, x, f) },
@@ -176,7 +181,8 @@ fn blocks_of<const L: usize, const FMA: bool, const ENERGY: bool>(
         for l in 0..used {
             for c in 0..8 {
                 let n = conn[c][l] as usize;
-                f.add(n, Vec3::new(e.forces[c][0].0[l], e.forces[c][1].0[l], e.forces[c][2].0[l]));
+                // SAFETY: n < s.nodes <= f.len() (checked in `chunk_forces`)
+                unsafe { f.add_unchecked(n, Vec3::new(e.forces[c][0].0[l], e.forces[c][1].0[l], e.forces[c][2].0[l])) };
             }
         }
         if ENERGY {
@@ -210,7 +216,8 @@ fn block<const L: usize, const FMA: bool, const ENERGY: bool>(
     let mut y = [[V::<L>::ZERO; 3]; 8];
     for c in 0..8 {
         for l in 0..L {
-            let p = &x[conn[c][l] as usize];
+            // SAFETY: conn < Schedule::nodes <= x.len() (checked in `chunk_forces`)
+            let p = unsafe { x.get_unchecked(conn[c][l] as usize) };
             y[c][0].0[l] = p.x;
             y[c][1].0[l] = p.y;
             y[c][2].0[l] = p.z;

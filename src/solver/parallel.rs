@@ -353,6 +353,16 @@ impl<'a, T: Copy> Scatter<'a, T> {
         Scatter { ptr: p.ptr, len: p.len, _borrow: PhantomData }
     }
 
+    /// Elements it addresses.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// `true` if none.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
     /// a[i] += v.
     #[inline(always)]
     pub fn add(&self, i: usize, v: T)
@@ -361,6 +371,20 @@ impl<'a, T: Copy> Scatter<'a, T> {
     {
         assert!(i < self.len, "scatter index {i} out of {}", self.len);
         // SAFETY: in bounds; exclusive per element by the constructors' contracts.
+        unsafe { *self.ptr.add(i) += v }
+    }
+
+    /// a[i] += v, unchecked.
+    ///
+    /// # Safety
+    /// `i < len`.
+    #[inline(always)]
+    pub unsafe fn add_unchecked(&self, i: usize, v: T)
+    where
+        T: AddAssign,
+    {
+        debug_assert!(i < self.len);
+        // SAFETY: in bounds by the contract; exclusive per element by the constructors'.
         unsafe { *self.ptr.add(i) += v }
     }
 
@@ -393,16 +417,6 @@ impl<'a, T: Copy> Scatter<'a, T> {
 }
 
 impl Scatter<'_, f64> {
-    /// Elements it addresses.
-    pub fn len(&self) -> usize {
-        self.len
-    }
-
-    /// `true` if none.
-    pub fn is_empty(&self) -> bool {
-        self.len == 0
-    }
-
     /// a[i..i + L] += v: one vector read-modify-write.
     ///
     /// # Safety
