@@ -126,6 +126,8 @@ impl Schedule {
             }
             s.colour_start.push((s.chunk_start.len() - 1) as u32);
         }
+        // the hardware gather's 32-bit offsets (`gather8`)
+        assert!(s.nodes <= i32::MAX as usize / 3, "{} nodes: too many for the FE kernel", s.nodes);
         s
     }
 
@@ -199,6 +201,33 @@ fn block_rows<const L: usize>(conn: &[u32]) -> &[[u32; L]; 8] {
     rows.try_into().expect("a block has 8 rows of L node indices")
 }
 
+/// The positions of a block's 8 corners in 8 lanes with AVX-512's gather (one instruction per
+/// corner and component; measured 20-23 ns per element-step against 23-29 for the lane-by-lane
+/// reads, same values).
+///
+/// # Safety
+/// The host has AVX-512F, and every index of `conn` is below `x.len()`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx2,fma")]
+#[inline]
+unsafe fn gather8(x: &[Vec3], conn: &[[u32; 8]; 8], y: &mut [[Lanes<8>; 3]; 8]) {
+    use std::arch::x86_64::*;
+    // component k of node n at f64 offset 3 n + k (Vec3 is three f64), 3 n < 2^31
+    // (`Schedule::new`)
+    let base = x.as_ptr() as *const f64;
+    for c in 0..8 {
+        // SAFETY: in bounds by the contract; unaligned loads and stores
+        unsafe {
+            let idx = _mm256_loadu_si256(conn[c].as_ptr() as *const __m256i);
+            let idx3 = _mm256_add_epi32(idx, _mm256_add_epi32(idx, idx));
+            for k in 0..3 {
+                let v = _mm512_i32gather_pd::<8>(idx3, base.add(k));
+                _mm512_storeu_pd(y[c][k].0.as_mut_ptr(), v);
+            }
+        }
+    }
+}
+
 /// Nodal forces (corner order) and strain energies of one block.
 struct BlockForces<const L: usize> {
     forces: [[Lanes<L>; 3]; 8],
@@ -214,13 +243,30 @@ fn block<const L: usize, const FMA: bool, const ENERGY: bool>(
 ) -> BlockForces<L> {
     type V<const L: usize> = Lanes<L>;
     let mut y = [[V::<L>::ZERO; 3]; 8];
-    for c in 0..8 {
-        for l in 0..L {
-            // SAFETY: conn < Schedule::nodes <= x.len() (checked in `chunk_forces`)
-            let p = unsafe { x.get_unchecked(conn[c][l] as usize) };
-            y[c][0].0[l] = p.x;
-            y[c][1].0[l] = p.y;
-            y[c][2].0[l] = p.z;
+    #[cfg(target_arch = "x86_64")]
+    let hardware = L == 8 && FMA;
+    #[cfg(not(target_arch = "x86_64"))]
+    let hardware = false;
+    if hardware {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: 8 lanes with FMA is the AVX-512 variant alone (`isa_variants`), so the host has
+        // AVX-512F; for L = 8 the casts are to the same types; conn < x.len() (`chunk_forces`)
+        unsafe {
+            gather8(
+                x,
+                &*(conn as *const [[u32; L]; 8] as *const [[u32; 8]; 8]),
+                &mut *(&mut y as *mut [[V<L>; 3]; 8] as *mut [[Lanes<8>; 3]; 8]),
+            )
+        };
+    } else {
+        for c in 0..8 {
+            for l in 0..L {
+                // SAFETY: conn < Schedule::nodes <= x.len() (checked in `chunk_forces`)
+                let p = unsafe { x.get_unchecked(conn[c][l] as usize) };
+                y[c][0].0[l] = p.x;
+                y[c][1].0[l] = p.y;
+                y[c][2].0[l] = p.z;
+            }
         }
     }
     // y[S] = sum_c prod_{k in S} s_k(c) x_c
