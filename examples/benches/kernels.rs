@@ -8,6 +8,7 @@
 //! Criterion reports the throughput in items per second; ns per item = 1e9 / throughput.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use laminated_glass::de::bond_kernel::LatticeScratch;
 use laminated_glass::scene::Scene;
 use laminated_glass::solver::Model;
 use std::hint::black_box;
@@ -35,8 +36,20 @@ fn kernels(c: &mut Criterion) {
         b.iter(|| black_box(m.hexes.accumulate_reference::<false>(black_box(&m.node_x), &mut m.node_f)))
     });
     g.throughput(Throughput::Elements(m.bonds.len() as u64));
+    // the kernel with its struct-of-arrays copies in and out (the stepper's scratch, kept)
+    let mut scratch = LatticeScratch::default();
     g.bench_function("de_bond_step", |b| {
-        b.iter(|| black_box(m.bonds.accumulate::<false>(black_box(&m.de_x), &m.de_rot, &mut m.de_f, &mut m.de_m)))
+        b.iter(|| {
+            black_box(m.bonds.accumulate_on::<false>(
+                None,
+                black_box(&m.de_x),
+                &m.de_rot,
+                &mut m.de_f,
+                &mut m.de_m,
+                &mut [],
+                &mut scratch,
+            ))
+        })
     });
     g.bench_function("de_bond_step_scalar_reference", |b| {
         b.iter(|| {
