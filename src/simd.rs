@@ -125,6 +125,25 @@ impl<const L: usize> Lanes<L> {
         Lanes(out)
     }
 
+    /// 1 / sqrt of each lane: with AVX-512 (8 lanes and FMA, the AVX-512 variant only) the
+    /// 14-bit estimate `vrsqrt14pd` refined by two Newton steps y (3 - x y^2) / 2 (14 -> 28 -> 56
+    /// bits: within an ulp or two of 1 / sqrt, at a fraction of the cost of a square root and a
+    /// division), elsewhere 1 / sqrt.
+    #[inline(always)]
+    pub fn rsqrt<const FMA: bool>(self) -> Self {
+        #[cfg(target_arch = "x86_64")]
+        if L == 8 && FMA {
+            // SAFETY: 8 lanes with FMA is the AVX-512 variant alone (`isa_variants`), so the host
+            // has AVX-512F; for L = 8, [f64; L] is [f64; 8]
+            let y0 = unsafe { rsqrt14(&*(&self.0 as *const [f64; L] as *const [f64; 8])) };
+            let y0 = Lanes::<L>(y0[..L].try_into().expect("8 lanes"));
+            let half = self * 0.5;
+            let step = |y: Self| y * (half * y).mul_add::<FMA>(-y, Lanes::splat(1.5));
+            return step(step(y0));
+        }
+        Lanes::splat(1.0) / self.sqrt()
+    }
+
     /// Square root of each lane.
     #[inline(always)]
     pub fn sqrt(self) -> Self {
@@ -136,6 +155,21 @@ impl<const L: usize> Lanes<L> {
     pub fn sum(self, used: usize) -> f64 {
         self.0[..used].iter().sum()
     }
+}
+
+/// `vrsqrt14pd`: 1 / sqrt of 8 lanes to 14 bits.
+///
+/// # Safety
+/// The host has AVX-512F.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+#[inline]
+unsafe fn rsqrt14(x: &[f64; 8]) -> [f64; 8] {
+    use std::arch::x86_64::*;
+    let mut out = [0.0; 8];
+    // SAFETY: unaligned loads and stores of 8 f64
+    unsafe { _mm512_storeu_pd(out.as_mut_ptr(), _mm512_rsqrt14_pd(_mm512_loadu_pd(x.as_ptr()))) };
+    out
 }
 
 macro_rules! lane_op {

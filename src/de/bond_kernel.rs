@@ -406,7 +406,8 @@ impl Columns {
     /// Component `c` of the range.
     ///
     /// # Safety
-    /// No other task touches the range, and the caller holds one slice of a component at a time.
+    /// No other task touches the range, and the caller holds at most one slice of each
+    /// component at a time.
     #[allow(clippy::mut_from_ref)]
     unsafe fn get(&self, c: usize) -> &mut [f64] {
         assert!(c < COMPONENTS);
@@ -420,16 +421,16 @@ isa_variants!(pack_avx512, pack_avx2 => pack_range(x: &[Vec3], rot: &[Mat3], d: 
 /// Component by component, the DEs of `d`'s range (`x.len()` of them) into the scratch.
 #[inline(always)]
 fn pack_range<const L: usize, const FMA: bool, const ENERGY: bool>(x: &[Vec3], rot: &[Mat3], d: &Columns) {
-    // SAFETY (every `get`): the task's own range, one component at a time
-    for k in 0..3 {
-        for (o, v) in unsafe { d.get(X + k) }.iter_mut().zip(x) {
-            *o = v[k];
-        }
-    }
-    for e in 0..9 {
-        for (o, r) in unsafe { d.get(R + e) }.iter_mut().zip(rot) {
-            *o = r.as_slice()[e];
-        }
+    // SAFETY (every `get`): the task's own range, a distinct component each
+    let cols: [&mut [f64]; 12] = std::array::from_fn(|c| unsafe { d.get(X + c) });
+    let [x0, x1, x2, r0, r1, r2, r3, r4, r5, r6, r7, r8] = cols;
+    // one pass over the DEs (their rotations are 72 bytes each: a pass per entry would read
+    // them all nine times)
+    for (i, (p, r)) in x.iter().zip(rot).enumerate() {
+        let r = r.as_slice();
+        (x0[i], x1[i], x2[i]) = (p.x, p.y, p.z);
+        (r0[i], r1[i], r2[i], r3[i], r4[i], r5[i]) = (r[0], r[1], r[2], r[3], r[4], r[5]);
+        (r6[i], r7[i], r8[i]) = (r[6], r[7], r[8]);
     }
     for c in F..COMPONENTS {
         unsafe { d.get(c) }.fill(0.0);
@@ -560,7 +561,7 @@ fn evaluate<const L: usize, const FMA: bool, const EDGE: bool, const STRIDED: bo
     // a lane with no bond may join two coincident points (padding): its zero stiffness then
     // still gives zero, not 0 / 0
     let len2 = d[2].mul_add::<FMA>(d[2], d[1].mul_add::<FMA>(d[1], d[0] * d[0])).max(V::splat(f64::MIN_POSITIVE));
-    let inv = V::<L>::splat(1.0) / len2.sqrt();
+    let inv = len2.rsqrt::<FMA>();
     let mut n = [V::<L>::ZERO; 3];
     for k in 0..3 {
         n[k] = d[k] * inv;
