@@ -43,11 +43,13 @@ pub mod item_bytes {
     pub const NODE: f64 = 4.0 * 24.0 + 8.0 + 24.0 + 24.0 + 8.0 + 3.0 + 9.0;
     /// A hexahedron: 8 node indices and its kind.
     pub const HEX: f64 = 34.0;
-    /// A DE: 6 vectors, quaternion, rotation matrix, 4 scalars, bond list start.
-    pub const DE: f64 = 6.0 * 24.0 + 32.0 + 72.0 + 32.0 + 4.0 + 24.0;
+    /// A DE: 6 vectors, quaternion, rotation matrix, 4 scalars, bond list start, and the bond
+    /// kernel's 18 struct-of-arrays components.
+    pub const DE: f64 = 6.0 * 24.0 + 32.0 + 72.0 + 32.0 + 4.0 + 24.0 + 18.0 * 8.0;
     /// A DE bond (kinds 1 and 2, 9 per interior DE): indices, half vector, stiffnesses, two
-    /// bond-list entries.
-    pub const BOND: f64 = 8.0 + 24.0 + 16.0 + 8.0;
+    /// bond-list entries, and its lane of the kernel's schedule (bond, DEs and stiffnesses, 28
+    /// bytes, over a lane use of 0.85-0.93, and an eighth of a 32-byte block).
+    pub const BOND: f64 = 8.0 + 24.0 + 16.0 + 8.0 + 28.0 / 0.85 + 4.0;
     /// What fracture adds per bond: state, history, onset data, contact rest length and the
     /// reserved lists (measured: 140 B per bond between the elastic and the fracture preset).
     pub const FRACTURE_BOND: f64 = 140.0;
