@@ -94,6 +94,11 @@ pub struct Block {
     pub axes: [u8; 2],
     /// The half vector's components along `axes`, m.
     pub half: [f64; 2],
+    /// Whether every bond of the block has the stiffnesses `k`: its lanes' are then not read
+    /// (an interior block: 3 of 4 at r = 0.5 mm), which halves the memory the kernel streams.
+    pub uniform: bool,
+    /// k_n and k_s of every bond if `uniform`, N/m.
+    pub k: [f64; 2],
 }
 
 /// The bonds in blocks, chunks and colours, and their per-lane data.
@@ -267,6 +272,12 @@ impl Schedule {
                         s.lane_kn.push(b.map_or(0.0, |b| bonds.normal[b]));
                         s.lane_ks.push(b.map_or(0.0, |b| bonds.shear[b]));
                     }
+                    let lanes_k = |v: &[f64]| {
+                        let live: Vec<f64> =
+                            (0..lanes).filter(|l| mask >> l & 1 == 1).map(|l| v[v.len() - lanes + l]).collect();
+                        live.iter().all(|&k| k == live[0]).then_some(live[0])
+                    };
+                    let k = lanes_k(&s.lane_kn).zip(lanes_k(&s.lane_ks));
                     s.blocks.push(Block {
                         i0,
                         offset: g.offset,
@@ -275,6 +286,8 @@ impl Schedule {
                         edge: axes.len() == 2,
                         axes: [a0, a1],
                         half: [h[a0 as usize], h[a1 as usize]],
+                        uniform: k.is_some(),
+                        k: k.map_or([0.0; 2], |(n, s)| [n, s]),
                     });
                 }
             }
@@ -303,6 +316,9 @@ impl Schedule {
 pub struct LatticeScratch {
     data: Vec<f64>,
     stride: usize,
+    /// Whether forces or moments may be non-zero (a run stopped between the kernel and the
+    /// unpacking, which zeroes them as it reads them).
+    dirty: bool,
 }
 
 impl Clone for LatticeScratch {
@@ -324,7 +340,7 @@ const PACK_CHUNK: usize = 2048;
 impl LatticeScratch {
     /// Scratch for `n` DEs.
     pub fn new(n: usize) -> LatticeScratch {
-        LatticeScratch { data: vec![0.0; COMPONENTS * (n + PAD)], stride: n + PAD }
+        LatticeScratch { data: vec![0.0; COMPONENTS * (n + PAD)], stride: n + PAD, dirty: false }
     }
 
     /// DEs it holds.
@@ -363,28 +379,35 @@ impl LatticeScratch {
                 _ => pack_range::<2, false, false>(x, rot, &d),
             }
         });
+        if self.dirty {
+            self.data[F * s..].fill(0.0);
+        }
+        self.dirty = true;
     }
 
-    /// Adds the forces and moments accumulated here to `f` and `m`.
-    fn unpack(&self, isa: Isa, team: Option<&Team>, f: &mut [Vec3], m: &mut [Vec3]) {
+    /// Adds the forces and moments accumulated here to `f` and `m`, and zeroes them (the lines
+    /// are at hand: cheaper than zeroing them in `pack`).
+    fn unpack(&mut self, isa: Isa, team: Option<&Team>, f: &mut [Vec3], m: &mut [Vec3]) {
         let (n, s) = (f.len(), self.stride);
         assert!(n == self.len() && m.len() == n);
-        let (fp, mp) = (SyncPtr::new(f), SyncPtr::new(m));
+        let (fp, mp, p) = (SyncPtr::new(f), SyncPtr::new(m), SyncPtr::new(&mut self.data));
         for_ranges(team, n, &|range| {
-            // SAFETY: each range writes its own DEs
+            // SAFETY: each range writes its own DEs (and their entries of each component)
             let (f, m) = unsafe { (fp.slice_mut(range.start, range.len()), mp.slice_mut(range.start, range.len())) };
-            let d: [&[f64]; 6] =
-                std::array::from_fn(|c| &self.data[(F + c) * s + range.start..(F + c) * s + range.end]);
+            let cols = Columns { p, stride: s, range: range.clone() };
+            // SAFETY: a distinct component each
+            let mut d: [&mut [f64]; 6] = std::array::from_fn(|c| unsafe { cols.get(F + c) });
             match isa {
                 #[cfg(target_arch = "x86_64")]
                 // SAFETY: an instruction set the host has
-                Isa::Avx512 => unsafe { unpack_avx512::<false>(f, m, &d) },
+                Isa::Avx512 => unsafe { unpack_avx512::<false>(f, m, &mut d) },
                 #[cfg(target_arch = "x86_64")]
                 // SAFETY: as above
-                Isa::Avx2 => unsafe { unpack_avx2::<false>(f, m, &d) },
-                _ => unpack_range::<2, false, false>(f, m, &d),
+                Isa::Avx2 => unsafe { unpack_avx2::<false>(f, m, &mut d) },
+                _ => unpack_range::<2, false, false>(f, m, &mut d),
             }
         });
+        self.dirty = false;
     }
 
     /// The read-only positions and rotations, and write access to forces and moments.
@@ -432,24 +455,26 @@ fn pack_range<const L: usize, const FMA: bool, const ENERGY: bool>(x: &[Vec3], r
         (r0[i], r1[i], r2[i], r3[i], r4[i], r5[i]) = (r[0], r[1], r[2], r[3], r[4], r[5]);
         (r6[i], r7[i], r8[i]) = (r[6], r[7], r[8]);
     }
-    for c in F..COMPONENTS {
-        unsafe { d.get(c) }.fill(0.0);
-    }
 }
 
-isa_variants!(unpack_avx512, unpack_avx2 => unpack_range(f: &mut [Vec3], m: &mut [Vec3], d: &[&[f64]; 6]) -> ());
+isa_variants!(unpack_avx512, unpack_avx2 => unpack_range(f: &mut [Vec3], m: &mut [Vec3], d: &mut [&mut [f64]; 6]) -> ());
 
-/// f += the forces `d[0..3]`, m += the moments `d[3..6]` (component by component, of the DEs
+/// f += the forces `d[0..3]`, m += the moments `d[3..6]`, which are zeroed (component by component, of the DEs
 /// of `f`).
 #[inline(always)]
-fn unpack_range<const L: usize, const FMA: bool, const ENERGY: bool>(f: &mut [Vec3], m: &mut [Vec3], d: &[&[f64]; 6]) {
-    let (f0, f1, f2) = (d[0], d[1], d[2]);
+fn unpack_range<const L: usize, const FMA: bool, const ENERGY: bool>(
+    f: &mut [Vec3],
+    m: &mut [Vec3],
+    d: &mut [&mut [f64]; 6],
+) {
+    let [f0, f1, f2, m0, m1, m2] = d;
     for (i, v) in f.iter_mut().enumerate() {
         *v += Vec3::new(f0[i], f1[i], f2[i]);
+        (f0[i], f1[i], f2[i]) = (0.0, 0.0, 0.0);
     }
-    let (m0, m1, m2) = (d[3], d[4], d[5]);
     for (i, v) in m.iter_mut().enumerate() {
         *v += Vec3::new(m0[i], m1[i], m2[i]);
+        (m0[i], m1[i], m2[i]) = (0.0, 0.0, 0.0);
     }
 }
 
@@ -660,8 +685,13 @@ fn elastic_block<const L: usize, const FMA: bool, const EDGE: bool, const STRIDE
     pose: Pose,
     out: &Scatter<f64>,
 ) -> f64 {
-    let kn = V::load(&s.lane_kn[b * L..]);
-    let ks = V::load(&s.lane_ks[b * L..]);
+    let blk = &s.blocks[b];
+    let (kn, ks) = if blk.uniform {
+        let on = |k: f64| V::gather(|l| if blk.mask >> l & 1 == 1 { k } else { 0.0 });
+        (on(blk.k[0]), on(blk.k[1]))
+    } else {
+        (V::load(&s.lane_kn[b * L..]), V::load(&s.lane_ks[b * L..]))
+    };
     let r = evaluate::<L, FMA, EDGE, STRIDED>(s, b, pose, kn, ks);
     add::<L, STRIDED>(s, b, &r, out, pose.stride, s.blocks[b].mask);
     r.energy.sum(L)

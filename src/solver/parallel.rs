@@ -142,16 +142,38 @@ impl Team {
             (0..n).for_each(f);
             return;
         };
-        let next = AtomicUsize::new(0);
-        let share = || loop {
-            let k = next.fetch_add(1, Ordering::Relaxed);
-            if k >= n {
-                break;
+        // the caller takes items from the front, the workers from the back: each thread keeps
+        // to one end of the item range in every call, so consecutive stages (and the colours of
+        // one stage) find their neighbouring data in the same core's cache instead of moving
+        // it from one core to the other
+        let ends = AtomicU64::new(n as u64); // (front << 32) | back
+        let take = |front: bool| {
+            let mut e = ends.load(Ordering::Relaxed);
+            loop {
+                let (lo, hi) = (e >> 32, e & 0xffff_ffff);
+                if lo >= hi {
+                    return None;
+                }
+                let (next, item) = if front { (e + (1 << 32), lo) } else { (e - 1, hi - 1) };
+                match ends.compare_exchange_weak(e, next, Ordering::Relaxed, Ordering::Relaxed) {
+                    Ok(_) => return Some(item as usize),
+                    Err(now) => e = now,
+                }
             }
-            f(k);
         };
+        let back = || {
+            while let Some(k) = take(false) {
+                f(k);
+            }
+        };
+        let share = || {
+            while let Some(k) = take(true) {
+                f(k);
+            }
+        };
+        assert!(n < 1 << 32, "{n} items");
         let s = &*self.shared;
-        let job: &(dyn Fn() + Sync) = &share;
+        let job: &(dyn Fn() + Sync) = &back;
         // SAFETY (lifetime erasure): workers dereference the job only after joining it, and we
         // close it and wait for every worker inside before returning, so `share` outlives every
         // use.
