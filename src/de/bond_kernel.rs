@@ -19,13 +19,15 @@
 //!
 //! # Order
 //! [`order`] sorts the bonds once, when the lattice is built, the same way on every host: into
-//! chunks of consecutive bonds (a slab of the lattice), within a chunk by direction, offset and
-//! DE, and cuts each (direction, offset) run into groups of 8 lanes (the widest instruction
-//! set's): a group holding at least [`MIN_STRIDED`] bonds is strided, the other bonds of the
-//! direction fill gathered groups. [`Schedule::new`] splits each group into blocks of the host's
-//! L lanes. Chunks that write no common DE (counting every lane of a strided group) share a
-//! colour; see [`crate::solver::colouring`] for why the sums are then the same for every thread
-//! count.
+//! chunks of consecutive bonds (a slab of the lattice), within a chunk by *tile* (8 consecutive
+//! DEs i0 = 8t.. of the bonds' first DE), direction, offset and DE. The bonds of one tile,
+//! direction and offset make a group of 8 lanes (the widest instruction set's): strided if it
+//! holds at least [`MIN_STRIDED`] bonds; the other bonds fill gathered groups of one direction
+//! after the tiles. [`Schedule::new`] splits each group into blocks of the host's L lanes, a
+//! tile's blocks one after another, so the kernel sums a tile's i sides (forces and moments of
+//! DEs i0..i0 + L, one term per direction) in registers and adds them once per tile. Chunks
+//! that write no common DE (counting every lane of a strided group) share a colour; see
+//! [`crate::solver::colouring`] for why the sums are then the same for every thread count.
 
 use super::bond::Bonds;
 use super::fracture::BondState;
@@ -40,10 +42,11 @@ const CHUNK_BONDS: usize = 2048;
 /// not depend on the host.
 pub const GROUP_LANES: usize = 8;
 
-/// A run of 8 consecutive DEs makes a strided group when at least this many of its lanes hold a
-/// bond of the direction (half the lanes: the vector reads and writes then cost less than
-/// reading and adding the bonds one by one).
-pub const MIN_STRIDED: usize = 4;
+/// A tile's bonds of one direction and offset make a strided group when there are at least this
+/// many: a strided block of two bonds, its i side summed with the tile's, costs less than two
+/// lanes of a gathered block (measured: 4.8 ns per bond-step with 2, 4.9 with 3, 5.3 with 4 at
+/// r = 1 mm).
+pub const MIN_STRIDED: usize = 2;
 
 /// Entries of the struct-of-arrays copies past the last DE: the lanes of a strided group reach
 /// at most 7 past the last DE of a bond.
@@ -141,43 +144,38 @@ fn direction(half: &Vec3) -> [i8; 3] {
 /// The bonds of one chunk (bonds in lattice order) in kernel order, and its groups (starts
 /// relative to the chunk).
 fn chunk_groups(bonds: &Bonds, range: std::ops::Range<usize>) -> (Vec<u32>, Vec<Group>) {
+    let lanes = GROUP_LANES as u32;
+    // tile (8 DEs i0 = 8 t.. from the first DE), direction, offset, DE
     let key = |b: u32| {
         let b = b as usize;
-        (direction(&bonds.half[b]), bonds.j[b] as i64 - bonds.i[b] as i64, bonds.i[b])
+        (bonds.i[b] / lanes, direction(&bonds.half[b]), bonds.j[b] as i64 - bonds.i[b] as i64, bonds.i[b])
     };
     let mut idx: Vec<u32> = range.map(|b| b as u32).collect();
     idx.sort_by_key(|&b| key(b));
     let (mut out, mut groups) = (Vec::with_capacity(idx.len()), vec![]);
-    let mut a = 0;
-    while a < idx.len() {
-        let dir = key(idx[a]).0;
-        let e = a + idx[a..].iter().take_while(|&&b| key(b).0 == dir).count();
-        let mut left = vec![];
-        let mut p = a;
-        while p < e {
-            let (_, offset, i0) = key(idx[p]);
-            let q = p + idx[p..e]
-                .iter()
-                .take_while(|&&b| {
-                    let (_, o, i) = key(b);
-                    o == offset && i < i0 + GROUP_LANES as u32
-                })
-                .count();
-            if q - p >= MIN_STRIDED && offset > 0 {
-                // one bond per DE and direction: the lanes i - i0 are distinct
-                let mask = idx[p..q].iter().fold(0u8, |m, &b| m | 1 << (bonds.i[b as usize] - i0));
-                groups.push(Group { start: out.len() as u32, count: (q - p) as u8, mask, i0, offset: offset as u32 });
-                out.extend_from_slice(&idx[p..q]);
-            } else {
-                left.extend_from_slice(&idx[p..q]);
-            }
-            p = q;
+    let mut left = vec![];
+    let mut p = 0;
+    while p < idx.len() {
+        let (tile, dir, offset, _) = key(idx[p]);
+        let q = p + idx[p..].iter().take_while(|&&b| key(b).0 == tile && key(b).1 == dir && key(b).2 == offset).count();
+        if q - p >= MIN_STRIDED && offset > 0 {
+            // one bond per DE and direction: the lanes i - i0 are distinct
+            let i0 = tile * lanes;
+            let mask = idx[p..q].iter().fold(0u8, |m, &b| m | 1 << (bonds.i[b as usize] - i0));
+            groups.push(Group { start: out.len() as u32, count: (q - p) as u8, mask, i0, offset: offset as u32 });
+            out.extend_from_slice(&idx[p..q]);
+        } else {
+            left.extend_from_slice(&idx[p..q]);
         }
-        for g in left.chunks(GROUP_LANES) {
+        p = q;
+    }
+    // the rest by direction, in gathered groups after the tiles
+    left.sort_by_key(|&b| (key(b).1, bonds.i[b as usize]));
+    for dir in left.chunk_by(|&a, &b| key(a).1 == key(b).1) {
+        for g in dir.chunks(GROUP_LANES) {
             groups.push(Group { start: out.len() as u32, count: g.len() as u8, ..Default::default() });
             out.extend_from_slice(g);
         }
-        a = e;
     }
     (out, groups)
 }
@@ -228,12 +226,21 @@ impl Schedule {
         s.colour_start.push(0);
         let (mut group, mut bond) = (0usize, 0u32);
         for (k, chunk) in bonds.chunks.iter().enumerate() {
-            for g in &bonds.groups[group..group + chunk.groups as usize] {
+            // the strided groups of a tile (one i0) sub-block by sub-block, so that consecutive
+            // blocks share their i side (see `elastic`)
+            let groups = &bonds.groups[group..group + chunk.groups as usize];
+            let mut order = vec![];
+            for tile in groups.chunk_by(|a, b| a.mask != 0 && b.mask != 0 && a.i0 == b.i0) {
+                for sub in 0..GROUP_LANES / lanes {
+                    order.extend(tile.iter().map(|g| (g, sub)));
+                }
+            }
+            for (g, sub) in order {
                 let dir = direction(&bonds.half[g.start as usize]);
                 let axes: Vec<u8> = (0..3u8).filter(|&k| dir[k as usize] != 0).collect();
                 let (a0, a1) = (axes[0], *axes.last().expect("a bond has a direction"));
                 let h = bonds.half[g.start as usize];
-                for sub in 0..GROUP_LANES / lanes {
+                {
                     let first = sub * lanes;
                     let (mask, bond0) = if g.mask != 0 {
                         let below = (1u32 << first) - 1;
@@ -622,8 +629,53 @@ fn cross<const L: usize, const FMA: bool>(a: &[Lanes<L>; 3], b: &[Lanes<L>; 3]) 
     ]
 }
 
-/// Adds a block's results: strided, every lane with vector read-modify-writes (a lane with no
-/// bond adds zeros); gathered, the lanes of `mask` one by one.
+/// The i sides of the open tile (the strided blocks of one i0, one per direction, follow one
+/// another): their forces and moments summed in registers and added to the scratch once, when
+/// the tile ends, instead of once per block.
+struct TileSum<const L: usize> {
+    /// DE of lane 0 (`usize::MAX`: none open).
+    i0: usize,
+    force: [Lanes<L>; 3],
+    moment: [Lanes<L>; 3],
+}
+
+impl<const L: usize> TileSum<L> {
+    #[inline(always)]
+    fn new() -> Self {
+        TileSum { i0: usize::MAX, force: [Lanes::ZERO; 3], moment: [Lanes::ZERO; 3] }
+    }
+
+    /// Makes `i0`'s tile the open one (adding the one open before).
+    #[inline(always)]
+    fn open(&mut self, i0: usize, out: &Scatter<f64>, stride: usize) {
+        if self.i0 != i0 {
+            self.close(out, stride);
+            self.i0 = i0;
+        }
+    }
+
+    /// Adds the open tile's sums to the scratch.
+    #[inline(always)]
+    fn close(&mut self, out: &Scatter<f64>, stride: usize) {
+        if self.i0 == usize::MAX {
+            return;
+        }
+        let i0 = self.i0;
+        assert!(i0 + L <= stride && out.len() >= 6 * stride, "tile {i0} outside the scratch");
+        for k in 0..3 {
+            // SAFETY: components < 6 and DEs up to i0 + L <= stride, checked above
+            unsafe {
+                out.add_lanes_unchecked(k * stride + i0, self.force[k]);
+                out.add_lanes_unchecked((M - F + k) * stride + i0, self.moment[k]);
+            }
+        }
+        *self = TileSum::new();
+    }
+}
+
+/// Adds a block's results: strided, the i side to the open tile's sums and the j side with
+/// vector read-modify-writes (a lane with no bond adds zeros); gathered, the lanes of `mask`
+/// one by one.
 #[inline(always)]
 fn add<const L: usize, const STRIDED: bool>(
     s: &Schedule,
@@ -632,6 +684,7 @@ fn add<const L: usize, const STRIDED: bool>(
     out: &Scatter<f64>,
     stride: usize,
     mask: u8,
+    tile: &mut TileSum<L>,
 ) {
     // `out` starts at the forces: force k at k stride, moment k at (3 + k) stride
     let fo = |k: usize| k * stride;
@@ -640,11 +693,12 @@ fn add<const L: usize, const STRIDED: bool>(
         let blk = &s.blocks[b];
         let (i0, j0) = (blk.i0 as usize, blk.i0 as usize + blk.offset as usize);
         assert!(j0 + L <= stride && out.len() >= 6 * stride, "block {b} outside the scratch");
-        // SAFETY (every access): components < 6 and DEs up to j0 + L <= stride, checked above
+        tile.open(i0, out, stride);
         for k in 0..3 {
+            tile.force[k] = tile.force[k] + r.force[k];
+            tile.moment[k] = tile.moment[k] + r.moment_i[k];
+            // SAFETY: components < 6 and DEs up to j0 + L <= stride, checked above
             unsafe {
-                out.add_lanes_unchecked(fo(k) + i0, r.force[k]);
-                out.add_lanes_unchecked(mo(k) + i0, r.moment_i[k]);
                 out.sub_lanes_unchecked(fo(k) + j0, r.force[k]);
                 out.add_lanes_unchecked(mo(k) + j0, r.moment_j[k]);
             }
@@ -684,6 +738,7 @@ fn elastic_block<const L: usize, const FMA: bool, const EDGE: bool, const STRIDE
     b: usize,
     pose: Pose,
     out: &Scatter<f64>,
+    tile: &mut TileSum<L>,
 ) -> f64 {
     let blk = &s.blocks[b];
     let (kn, ks) = if blk.uniform {
@@ -693,7 +748,7 @@ fn elastic_block<const L: usize, const FMA: bool, const EDGE: bool, const STRIDE
         (V::load(&s.lane_kn[b * L..]), V::load(&s.lane_ks[b * L..]))
     };
     let r = evaluate::<L, FMA, EDGE, STRIDED>(s, b, pose, kn, ks);
-    add::<L, STRIDED>(s, b, &r, out, pose.stride, s.blocks[b].mask);
+    add::<L, STRIDED>(s, b, &r, out, pose.stride, s.blocks[b].mask, tile);
     r.energy.sum(L)
 }
 
@@ -707,12 +762,14 @@ fn elastic<const L: usize, const FMA: bool, const ENERGY: bool>(
     out: &Scatter<f64>,
 ) -> f64 {
     let mut energy = 0.0;
+    let mut tile = TileSum::new();
     for b in s.chunk_start[k] as usize..s.chunk_start[k + 1] as usize {
-        let e = by_kind!(s.blocks[b], elastic_block::<L, FMA>(s, b, pose, out));
+        let e = by_kind!(s.blocks[b], elastic_block::<L, FMA>(s, b, pose, out, &mut tile));
         if ENERGY {
             energy += e;
         }
     }
+    tile.close(out, pose.stride);
     energy
 }
 
@@ -731,6 +788,7 @@ fn connective_block<const L: usize, const FMA: bool, const EDGE: bool, const STR
     pose: Pose,
     out: &Scatter<f64>,
     args: &Connective,
+    tile: &mut TileSum<L>,
 ) -> (f64, usize) {
     let lanes = &s.lane_bond[b * L..b * L + L];
     let mut live = 0u8;
@@ -761,7 +819,7 @@ fn connective_block<const L: usize, const FMA: bool, const EDGE: bool, const STR
             r.energy.0[l] = 0.0;
         }
     }
-    add::<L, STRIDED>(s, b, &r, out, pose.stride, live);
+    add::<L, STRIDED>(s, b, &r, out, pose.stride, live, tile);
     (r.energy.sum(L), flagged)
 }
 
@@ -782,13 +840,15 @@ fn connective_blocks<const L: usize, const FMA: bool, const ENERGY: bool>(
     args: &Connective,
 ) -> (f64, usize) {
     let (mut energy, mut flagged) = (0.0, 0);
+    let mut tile = TileSum::new();
     for b in s.chunk_start[k] as usize..s.chunk_start[k + 1] as usize {
-        let (e, n) = by_kind!(s.blocks[b], connective_block::<L, FMA>(s, b, pose, out, args));
+        let (e, n) = by_kind!(s.blocks[b], connective_block::<L, FMA>(s, b, pose, out, args, &mut tile));
         if ENERGY {
             energy += e;
         }
         flagged += n;
     }
+    tile.close(out, pose.stride);
     (energy, flagged)
 }
 
