@@ -208,9 +208,14 @@ fn c_mesh_size_onset_and_crack_position_close() {
     // flexural response, which both meshes resolve (deflections agree to 2%, README), so the
     // onsets must agree to a fraction of the 40-70 us between peaks: 10%
     assert!((tf - tc).abs() <= 0.1 * tf, "onset r = 0.5 mm {} us, r = 1 mm {} us", tf / US, tc / US);
-    // main crack positions within 4 coarse cells (8 mm) of each other
+    // main cracks within 4 coarse cells (8 mm) of each other in their distance from the
+    // symmetry plane x = 100 mm: beam, supports, impactor and DE zone are symmetric about it, so
+    // a crack and its mirror image are the same answer, and which of two competing cracks
+    // either side of the plane gathers more broken bonds (the main one) is round-off (at
+    // r = 0.5 mm they lie 5.5-6.5 mm either side, see the pin above)
     let (xf, xc) = (f.main_crack_x.unwrap(), c.main_crack_x.unwrap());
-    assert!((xf - xc).abs() <= 8.0 * MM, "main crack r = 0.5 mm at {} mm, r = 1 mm at {} mm", xf / MM, xc / MM);
+    let (df, dc) = ((xf - 100.0 * MM).abs(), (xc - 100.0 * MM).abs());
+    assert!((df - dc).abs() <= 8.0 * MM, "main crack r = 0.5 mm at {} mm, r = 1 mm at {} mm", xf / MM, xc / MM);
 }
 
 #[test]
