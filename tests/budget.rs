@@ -108,7 +108,7 @@ fn the_cost_estimate_is_counts_times_kernel_costs() {
         assert!((cost / expected - 1.0).abs() < 1e-12, "{cost:e} vs {expected:e}");
         per_step.push(cost * m.dt);
     }
-    // per step, a DE with its nine bonds costs more than the hexahedron it replaces (9 x 16 + 22
-    // against 35 ns): FE only < combined (12,000 of 40,000 cells DE) < whole-glass DE
+    // per step, a DE with its nine bonds costs more than the hexahedron it replaces (9 x 6 + 22
+    // against 27 ns): FE only < combined (12,000 of 40,000 cells DE) < whole-glass DE
     assert!(per_step[0] < per_step[1] && per_step[1] < per_step[2], "{per_step:?}");
 }

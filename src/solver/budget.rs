@@ -23,11 +23,11 @@ pub const COST_WARNING: f64 = 1e5;
 /// --bench kernels` measures the kernels alone).
 pub mod kernel_cost {
     /// One hexahedron's internal forces.
-    pub const FE_ELEMENT: f64 = 35e-9;
+    pub const FE_ELEMENT: f64 = 27e-9;
     /// One DE bond (elastic; a cohesive bond costs about as much).
-    pub const BOND: f64 = 16e-9;
+    pub const BOND: f64 = 6e-9;
     /// One DE/FE link.
-    pub const LINK: f64 = 5e-9;
+    pub const LINK: f64 = 7e-9;
     /// The velocity and position update of one FE node.
     pub const NODE: f64 = 4e-9;
     /// The velocity, position and rotation update of one DE.
