@@ -147,7 +147,11 @@ impl Bonds {
         partial: &mut [f64],
         scratch: &mut LatticeScratch,
     ) -> f64 {
-        bond_kernel::accumulate::<ENERGY>(self, team, x, rot, f, m, partial, scratch)
+        let s = &self.schedule;
+        assert!(s.isa.is_some() || self.is_empty(), "Bonds::schedule not called");
+        bond_kernel::run(s, team, x, rot, f, m, partial, scratch, &|k, pose, out| {
+            bond_kernel::elastic_chunk::<ENERGY>(s, k, pose, out)
+        })
     }
 
     /// [`Bonds::accumulate`] bond by bond with [`bond_forces`]: the reference the vectorised

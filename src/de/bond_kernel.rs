@@ -497,7 +497,7 @@ fn for_ranges(team: Option<&Team>, n: usize, f: &(dyn Fn(std::ops::Range<usize>)
 
 /// Positions and rotations in struct-of-arrays.
 #[derive(Clone, Copy)]
-struct Pose<'a> {
+pub(super) struct Pose<'a> {
     data: &'a [f64],
     stride: usize,
 }
@@ -856,7 +856,7 @@ fn connective_blocks<const L: usize, const FMA: bool, const ENERGY: bool>(
 /// of a colour concurrently on `team`) between packing `x`, `rot` into `scratch` and adding its
 /// forces and moments to `f`, `m`; returns the sum of the chunks' values in chunk order.
 #[allow(clippy::too_many_arguments)]
-fn run(
+pub(super) fn run(
     s: &Schedule,
     team: Option<&Team>,
     x: &[Vec3],
@@ -884,21 +884,10 @@ fn run(
     sum
 }
 
-/// Adds the forces and moments of all (elastic) bonds; returns the energy if `ENERGY`.
-#[allow(clippy::too_many_arguments)]
-pub fn accumulate<const ENERGY: bool>(
-    bonds: &Bonds,
-    team: Option<&Team>,
-    x: &[Vec3],
-    rot: &[Mat3],
-    f: &mut [Vec3],
-    m: &mut [Vec3],
-    partial: &mut [f64],
-    scratch: &mut LatticeScratch,
-) -> f64 {
-    let s = &bonds.schedule;
-    assert!(s.isa.is_some() || bonds.is_empty(), "Bonds::schedule not called");
-    run(s, team, x, rot, f, m, partial, scratch, &|k, pose, out| match s.isa {
+/// Elastic bonds of chunk `k` with the schedule's instruction set; returns the energy if
+/// `ENERGY`.
+pub(super) fn elastic_chunk<const ENERGY: bool>(s: &Schedule, k: usize, pose: Pose, out: &Scatter<f64>) -> f64 {
+    match s.isa {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: the schedule's instruction set is one the host has (`Isa::detect`)
         Some(Isa::Avx512) => unsafe { elastic_avx512::<ENERGY>(s, k, pose, out) },
@@ -906,10 +895,10 @@ pub fn accumulate<const ENERGY: bool>(
         // SAFETY: as above
         Some(Isa::Avx2) => unsafe { elastic_avx2::<ENERGY>(s, k, pose, out) },
         _ => elastic::<2, false, ENERGY>(s, k, pose, out),
-    })
+    }
 }
 
-/// The connective bonds under fracture: like [`accumulate`] for the bonds in the connective
+/// The connective bonds under fracture: like [`Bonds::accumulate`] for the bonds in the connective
 /// state, except that a bond whose stretch reaches its `critical` stretch applies no force and
 /// is flagged in `pending` (indexed by bond), and `flagged[k]` counts chunk k's; returns the
 /// energy of the bonds applied if `ENERGY`.
