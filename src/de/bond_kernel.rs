@@ -346,8 +346,18 @@ const PACK_CHUNK: usize = 2048;
 
 impl LatticeScratch {
     /// Scratch for `n` DEs.
+    ///
+    /// # Panics
+    /// If the memory cannot be had (a panic the FMU reports as an error, where a failed
+    /// allocation would abort the host; the model's memory estimate includes this scratch).
     pub fn new(n: usize) -> LatticeScratch {
-        LatticeScratch { data: vec![0.0; COMPONENTS * (n + PAD)], stride: n + PAD, dirty: false }
+        let len = COMPONENTS * (n + PAD);
+        let mut data = Vec::new();
+        if data.try_reserve_exact(len).is_err() {
+            panic!("no memory for the bond kernel's scratch ({} bytes)", 8 * len);
+        }
+        data.resize(len, 0.0);
+        LatticeScratch { data, stride: n + PAD, dirty: false }
     }
 
     /// DEs it holds.
