@@ -99,6 +99,7 @@ fn automatic_step_is_below_the_stability_limit() {
 }
 
 /// `STABILITY_STEPS` (default 20,000; the README's run: 10^5) steps of every scene of the suite
+/// (`STABILITY_SAFETY` another `time_step_safety` for all)
 /// at the automatic step, at r = 1 mm, on 2 threads. The balance
 /// E_kin + E_pot - W_ext + D, with the kinetic energy in the scheme's conserved form, stays
 /// within 2% of the energy put in (the impactor's kinetic energy, or the load's largest work):
@@ -108,7 +109,13 @@ fn automatic_step_is_below_the_stability_limit() {
 #[test]
 fn every_scene_runs_many_steps_with_a_bounded_balance() {
     let steps: u32 = std::env::var("STABILITY_STEPS").ok().and_then(|v| v.parse().ok()).unwrap_or(20_000);
-    for s in suite(1e-3) {
+    // `STABILITY_SAFETY`: another fraction of the limit for every scene (to see how a drift
+    // depends on the step)
+    let safety: Option<f64> = std::env::var("STABILITY_SAFETY").ok().and_then(|v| v.parse().ok());
+    for mut s in suite(1e-3) {
+        if let Some(f) = safety {
+            s.time_step_safety = f;
+        }
         let mut m = Model::new(&s).unwrap();
         m.set_threads(2).unwrap();
         m.step_with_energy();
