@@ -240,63 +240,61 @@ impl Schedule {
                 let axes: Vec<u8> = (0..3u8).filter(|&k| dir[k as usize] != 0).collect();
                 let (a0, a1) = (axes[0], *axes.last().expect("a bond has a direction"));
                 let h = bonds.half[g.start as usize];
-                {
-                    let first = sub * lanes;
-                    let (mask, bond0) = if g.mask != 0 {
-                        let below = (1u32 << first) - 1;
-                        (
-                            ((g.mask as u32 >> first) & ((1 << lanes) - 1)) as u8,
-                            g.start + (g.mask as u32 & below).count_ones(),
-                        )
-                    } else {
-                        let n = (g.count as usize).saturating_sub(first).min(lanes);
-                        (((1u32 << n) - 1) as u8, g.start + first as u32)
-                    };
-                    if mask == 0 {
-                        continue;
-                    }
-                    let i0 = g.i0 + first as u32;
-                    let mut rank = 0;
-                    for l in 0..lanes {
-                        let b = if mask >> l & 1 == 1 {
-                            rank += 1;
-                            Some((bond0 + rank - 1) as usize)
-                        } else {
-                            None
-                        };
-                        let (i, j) = match (b, g.mask != 0) {
-                            (_, true) => (i0 + l as u32, i0 + l as u32 + g.offset),
-                            (Some(b), false) => (bonds.i[b], bonds.j[b]),
-                            (None, false) => {
-                                let last = "lane 0 of a gathered block has a bond";
-                                (*s.lane_i.last().expect(last), *s.lane_j.last().expect(last))
-                            }
-                        };
-                        debug_assert!(b.is_none_or(|b| (bonds.i[b], bonds.j[b]) == (i, j)));
-                        s.lane_bond.push(b.map_or(u32::MAX, |b| b as u32));
-                        s.lane_i.push(i);
-                        s.lane_j.push(j);
-                        s.lane_kn.push(b.map_or(0.0, |b| bonds.normal[b]));
-                        s.lane_ks.push(b.map_or(0.0, |b| bonds.shear[b]));
-                    }
-                    let lanes_k = |v: &[f64]| {
-                        let live: Vec<f64> =
-                            (0..lanes).filter(|l| mask >> l & 1 == 1).map(|l| v[v.len() - lanes + l]).collect();
-                        live.iter().all(|&k| k == live[0]).then_some(live[0])
-                    };
-                    let k = lanes_k(&s.lane_kn).zip(lanes_k(&s.lane_ks));
-                    s.blocks.push(Block {
-                        i0,
-                        offset: g.offset,
-                        mask,
-                        strided: g.mask != 0,
-                        edge: axes.len() == 2,
-                        axes: [a0, a1],
-                        half: [h[a0 as usize], h[a1 as usize]],
-                        uniform: k.is_some(),
-                        k: k.map_or([0.0; 2], |(n, s)| [n, s]),
-                    });
+                let first = sub * lanes;
+                let (mask, bond0) = if g.mask != 0 {
+                    let below = (1u32 << first) - 1;
+                    (
+                        ((g.mask as u32 >> first) & ((1 << lanes) - 1)) as u8,
+                        g.start + (g.mask as u32 & below).count_ones(),
+                    )
+                } else {
+                    let n = (g.count as usize).saturating_sub(first).min(lanes);
+                    (((1u32 << n) - 1) as u8, g.start + first as u32)
+                };
+                if mask == 0 {
+                    continue;
                 }
+                let i0 = g.i0 + first as u32;
+                let mut rank = 0;
+                for l in 0..lanes {
+                    let b = if mask >> l & 1 == 1 {
+                        rank += 1;
+                        Some((bond0 + rank - 1) as usize)
+                    } else {
+                        None
+                    };
+                    let (i, j) = match (b, g.mask != 0) {
+                        (_, true) => (i0 + l as u32, i0 + l as u32 + g.offset),
+                        (Some(b), false) => (bonds.i[b], bonds.j[b]),
+                        (None, false) => {
+                            let last = "lane 0 of a gathered block has a bond";
+                            (*s.lane_i.last().expect(last), *s.lane_j.last().expect(last))
+                        }
+                    };
+                    debug_assert!(b.is_none_or(|b| (bonds.i[b], bonds.j[b]) == (i, j)));
+                    s.lane_bond.push(b.map_or(u32::MAX, |b| b as u32));
+                    s.lane_i.push(i);
+                    s.lane_j.push(j);
+                    s.lane_kn.push(b.map_or(0.0, |b| bonds.normal[b]));
+                    s.lane_ks.push(b.map_or(0.0, |b| bonds.shear[b]));
+                }
+                let lanes_k = |v: &[f64]| {
+                    let live: Vec<f64> =
+                        (0..lanes).filter(|l| mask >> l & 1 == 1).map(|l| v[v.len() - lanes + l]).collect();
+                    live.iter().all(|&k| k == live[0]).then_some(live[0])
+                };
+                let k = lanes_k(&s.lane_kn).zip(lanes_k(&s.lane_ks));
+                s.blocks.push(Block {
+                    i0,
+                    offset: g.offset,
+                    mask,
+                    strided: g.mask != 0,
+                    edge: axes.len() == 2,
+                    axes: [a0, a1],
+                    half: [h[a0 as usize], h[a1 as usize]],
+                    uniform: k.is_some(),
+                    k: k.map_or([0.0; 2], |(n, s)| [n, s]),
+                });
             }
             group += chunk.groups as usize;
             bond += chunk.bonds;
@@ -377,8 +375,8 @@ impl LatticeScratch {
         }
     }
 
-    /// Copies positions and rotations in and zeroes forces and moments, DE range by DE range on
-    /// `team`.
+    /// Copies positions and rotations in, DE range by DE range on `team` (and zeroes forces and
+    /// moments if a run stopped before unpacking them).
     fn pack(&mut self, isa: Isa, team: Option<&Team>, x: &[Vec3], rot: &[Mat3]) {
         let (n, s) = (x.len(), self.stride);
         assert!(n == self.len() && rot.len() == n, "LatticeScratch sized for {} DEs, not {n}", self.len());
@@ -741,7 +739,8 @@ macro_rules! by_kind {
     };
 }
 
-/// Elastic bonds of chunk `k`: adds forces and moments to `out`; returns the energy.
+/// One block of elastic bonds: adds its forces and moments (the i side to `tile`); returns its
+/// energy.
 #[inline(always)]
 fn elastic_block<const L: usize, const FMA: bool, const EDGE: bool, const STRIDED: bool>(
     s: &Schedule,
