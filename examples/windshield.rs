@@ -31,6 +31,14 @@ struct Args {
     /// Threads (0: the cores available).
     #[arg(long, default_value_t = 0)]
     threads: usize,
+    /// The far field's largest step ratio (scene `multi_rate.max_ratio`; 1: one step for all);
+    /// default: the scene's.
+    #[arg(long)]
+    multi_rate: Option<u32>,
+    /// The step as a fraction of the stability limit (scene `time_step_safety`); default: the
+    /// scene's.
+    #[arg(long)]
+    time_step_safety: Option<f64>,
     /// Output interval of the history (the acceleration is averaged over it), s.
     #[arg(long, default_value_t = 10e-6)]
     interval: f64,
@@ -72,6 +80,20 @@ struct Sample {
 
 const G: f64 = 9.80665;
 
+/// The multi-rate split in words.
+fn far_field(m: &Model) -> String {
+    match &m.far_field {
+        Some(f) => format!(
+            "far field {} of {} hexahedra at {} dt (their own limit {:.4e} s)",
+            f.coarse.len(),
+            m.hexes.len(),
+            f.ratio,
+            f.fe_limit
+        ),
+        None => "one step for all".into(),
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::parse();
     let mut scene = Scene::resolve(&args.scene, None)?;
@@ -82,6 +104,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             max: [x + half, scene.thickness(), z + half],
         };
     }
+    if let Some(r) = args.multi_rate {
+        scene.multi_rate.max_ratio = r;
+    }
+    if let Some(f) = args.time_step_safety {
+        scene.time_step_safety = f;
+    }
     let duration = args.duration.unwrap_or(scene.duration);
     let clock = std::time::Instant::now();
     let mut model = Model::new(&scene)?;
@@ -91,7 +119,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let c = model.counts;
     let fe = c.glass_fe + c.interlayer_fe + c.support_fe;
     eprintln!(
-        "{}: {} DEs, {} FE elements, {} nodes, {} bonds, {} links; r = {:.4e} m, dt = {:.4e} s, {} threads; built in {built:.1} s",
+        "{}: {} DEs, {} FE elements, {} nodes, {} bonds, {} links; r = {:.4e} m, dt = {:.4e} s, {}; {} threads; built in {built:.1} s",
         scene.name,
         c.de,
         fe,
@@ -100,6 +128,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         c.links,
         model.scene.de_radius,
         model.dt,
+        far_field(&model),
         model.threads()
     );
     model.step_with_energy();
@@ -183,7 +212,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     md += &format!("| {} | |\n| --- | ---: |\n", scene.name);
     md += &format!("| DEs / FE elements / FE nodes | {} / {} / {} |\n", c.de, fe, c.nodes);
     md += &format!("| bonds / DE-FE links | {} / {} |\n", c.bonds, c.links);
-    md += &format!("| step dt | {:.3e} s |\n", model.dt);
+    md += &format!("| step dt | {:.3e} s; {} |\n", model.dt, far_field(&model));
     md += &format!("| steps to {:.1} ms | {steps} |\n", duration * 1e3);
     md += &format!(
         "| wall time ({} threads) | {:.1} min ({:.2} ms per step) |\n",

@@ -113,66 +113,74 @@
       <Integer start="0"/>
     </ScalarVariable>
     <!-- 24 -->
-    <ScalarVariable name="threads" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available; 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)">
+    <ScalarVariable name="multi_rate" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="0: the scene's multi_rate.max_ratio (presets: 1); 1: one step for the whole model; 2..16: the largest ratio of the FE far field's step (hexahedra with nothing but hexahedra on their nodes) to the fine step, taken as far as the hexahedra's own stability limit allows (the impulse method: symplectic, momentum exact)">
       <Integer start="0"/>
     </ScalarVariable>
     <!-- 25 -->
+    <ScalarVariable name="step_ratio" valueReference="6" causality="output" variability="discrete" initial="calculated" description="fine steps per step of the FE far field (1: one step for the whole model); stable_time_step is the fine step">
+      <Integer/>
+    </ScalarVariable>
+    <!-- 26 -->
+    <ScalarVariable name="threads" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available; 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <!-- 27 -->
     <ScalarVariable name="memory_limit" valueReference="22" causality="parameter" variability="fixed" initial="exact" description="a scene whose model would need more memory is refused at initialisation with the estimate; 0: a quarter of the machine's physical memory">
       <Real unit="byte" start="0"/>
     </ScalarVariable>
-    <!-- 26 -->
+    <!-- 28 -->
     <ScalarVariable name="estimated_cost" valueReference="23" causality="output" variability="continuous" initial="calculated" description="wall seconds per simulated second on one core, estimated at initialisation from the element counts, the step and measured kernel costs (a scene above 1e5 is warned of)">
       <Real/>
     </ScalarVariable>
-    <!-- 27 -->
+    <!-- 29 -->
     <ScalarVariable name="von_mises_stress" valueReference="10" causality="output" variability="continuous" initial="calculated" description="von Mises stress of the scene's stress-probe cell (Eq. 9 for a DE)">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- 28 -->
+    <!-- 30 -->
     <ScalarVariable name="max_principal_stress" valueReference="11" causality="output" variability="continuous" initial="calculated" description="largest principal stress of the stress-probe cell">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- 29 -->
+    <!-- 31 -->
     <ScalarVariable name="kinetic_energy" valueReference="12" causality="output" variability="continuous" initial="calculated" description="kinetic energy (translation and DE rotation; the impactor unless prescribed)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 30 -->
+    <!-- 32 -->
     <ScalarVariable name="elastic_energy" valueReference="13" causality="output" variability="continuous" initial="calculated" description="elastic energy of hexahedra, bonds (incl. the recoverable cohesive part), links and contacts">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 31 -->
+    <!-- 33 -->
     <ScalarVariable name="external_work" valueReference="14" causality="output" variability="continuous" initial="calculated" description="work done by the inputs on the model">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 32 -->
+    <!-- 34 -->
     <ScalarVariable name="energy_balance" valueReference="15" causality="output" variability="continuous" initial="calculated" description="kinetic + elastic - external work + damping + fracture_energy: constant in a correct run">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 33 -->
+    <!-- 35 -->
     <ScalarVariable name="stable_time_step" valueReference="16" causality="output" variability="continuous" initial="calculated" description="internal step: time_step_safety x the measured stability limit 2 / omega_max">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- 34 -->
+    <!-- 36 -->
     <ScalarVariable name="fracture_energy" valueReference="19" causality="output" variability="continuous" initial="calculated" description="energy dissipated by fracture: connective bond energy at onset and irrecoverable cohesive work (Eq. 3-7)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 35 -->
+    <!-- 37 -->
     <ScalarVariable name="impactor_displacement" valueReference="17" causality="output" variability="continuous" initial="calculated" description="y-displacement of the impactor from its start position">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 36 -->
+    <!-- 38 -->
     <ScalarVariable name="contact_force_x" valueReference="24" causality="output" variability="continuous" initial="calculated" description="x-force the glass exerts on the impactor (a sphere's; 0 for a block)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 37 -->
+    <!-- 39 -->
     <ScalarVariable name="contact_force_z" valueReference="25" causality="output" variability="continuous" initial="calculated" description="z-force the glass exerts on the impactor (a sphere's; 0 for a block)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 38 -->
+    <!-- 40 -->
     <ScalarVariable name="impactor_displacement_x" valueReference="26" causality="output" variability="continuous" initial="calculated" description="x-displacement of the impactor from its start position (a sphere moves in x, y and z)">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 39 -->
+    <!-- 41 -->
     <ScalarVariable name="impactor_displacement_z" valueReference="27" causality="output" variability="continuous" initial="calculated" description="z-displacement of the impactor from its start position">
       <Real unit="m"/>
     </ScalarVariable>
@@ -185,8 +193,7 @@
       <Unknown index="9"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
+      <Unknown index="25"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
       <Unknown index="30"/>
@@ -199,6 +206,8 @@
       <Unknown index="37"/>
       <Unknown index="38"/>
       <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="6"/>
@@ -207,8 +216,7 @@
       <Unknown index="9"/>
       <Unknown index="10"/>
       <Unknown index="11"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
+      <Unknown index="25"/>
       <Unknown index="28"/>
       <Unknown index="29"/>
       <Unknown index="30"/>
@@ -221,6 +229,8 @@
       <Unknown index="37"/>
       <Unknown index="38"/>
       <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -377,17 +377,37 @@ fn sphere_impactor_forces_are_the_gradient_of_their_energy() {
 }
 
 /// A free-floating combined DE/FE block (DE core, FE shell, links), no supports or loads.
-fn floating_block() -> Model {
+/// A free glass block with a DE core; with `far_ratio` > 1 at a third of its stability limit
+/// and its outer hexahedra (those not linked to the core) at `far_ratio` times the step.
+fn floating_block(far_ratio: u32) -> Model {
     let mut s = Scene::glass_block("floating block", [12e-3, 8e-3, 8e-3], Material::GLASS);
     s.de_radius = 1e-3;
     s.de_zone = DeZone::Box { min: [4e-3, 2e-3, 2e-3], max: [8e-3, 6e-3, 6e-3] };
     s.penalty_scale = 0.5;
+    if far_ratio > 1 {
+        s.time_step_safety = 0.3;
+        s.multi_rate.max_ratio = far_ratio;
+    }
     Model::new(&s).unwrap()
 }
 
+/// Every force is an action-reaction pair, and the multi-rate scheme only changes when each
+/// element's pair is applied (the impulse method, `solver::multi_rate`): momentum is conserved
+/// to round-off with and without a far field at 3x the step.
 #[test]
 fn free_body_conserves_linear_and_angular_momentum() {
-    let mut m = floating_block();
+    for ratio in [1, 3] {
+        let m = floating_block(ratio);
+        assert_eq!(m.step_ratio(), ratio, "the far field's ratio");
+        if ratio > 1 {
+            let far = m.far_field.as_ref().unwrap();
+            assert!(far.coarse.len() >= 32, "{} far-field hexahedra", far.coarse.len());
+        }
+        momentum_check(m);
+    }
+}
+
+fn momentum_check(mut m: Model) {
     assert!(m.counts.de > 0 && m.counts.links > 0 && m.counts.glass_fe > 0);
     let mut rng = Rng(3);
     // a spin of 2000 rad/s about a skew axis through the centre, plus random velocities
@@ -415,7 +435,10 @@ fn free_body_conserves_linear_and_angular_momentum() {
     }
     let (p1, l1) = (m.linear_momentum(), m.angular_momentum());
     let (dp, dl) = ((p1 - p0).norm() / p_scale, (l1 - l0).norm() / l_scale);
-    println!("momentum drift over 2000 steps: linear {dp:.2e}, angular {dl:.2e} of the scale");
+    println!(
+        "momentum drift over 2000 steps at ratio {}: linear {dp:.2e}, angular {dl:.2e} of the scale",
+        m.step_ratio()
+    );
     // Round-off only. Every internal force is applied as an exact pair +g on one body, -g on the
     // other (through the centres, or with the moments of its work), so in exact arithmetic the
     // momenta do not change at all; what remains is the rounding of the force sums and of the

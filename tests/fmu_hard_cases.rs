@@ -43,9 +43,19 @@ fn start(i: &importer::Instance, start_time: f64) {
 
 /// Runs the small beam in free mode to `t_end` in steps of h; the deflection there.
 fn deflection_at(fmu: &Fmu, scene: &str, h: f64, t_end: f64) -> (f64, f64) {
+    deflection_at_ratio(fmu, scene, h, t_end, 0)
+}
+
+/// [`deflection_at`] with the FMU's `multi_rate` parameter set to `multi_rate` (0: the
+/// scene's).
+fn deflection_at_ratio(fmu: &Fmu, scene: &str, h: f64, t_end: f64, multi_rate: i32) -> (f64, f64) {
     let i = fmu.instantiate("h", None).unwrap();
     assert_eq!(i.set_string("scene", scene), OK);
+    assert_eq!(i.set_integer("multi_rate", multi_rate), OK);
     start(&i, 0.0);
+    if multi_rate > 1 {
+        assert_eq!(i.get_integer("step_ratio"), multi_rate, "the far field's ratio");
+    }
     let n = (t_end / h).round() as usize;
     for k in 0..n {
         assert_eq!(i.do_step(k as f64 * h, h), OK, "h = {h:e}: {:?}", i.messages());
@@ -81,6 +91,52 @@ fn communication_steps_from_1e_9_to_1e_2_seconds() {
         println!("h = {h:e} s to 10 ms: deflection {d:.3e} m, energy balance {balance:.3e} J of {impact_energy:e} J");
         assert!(d.is_finite() && (balance - impact_energy).abs() < 5e-3 * impact_energy, "h = {h:e}: {balance:e}");
     }
+}
+
+/// The same communication steps with the FE far field at twice the fine step (the beam at
+/// 0.45 of its limit, as a fracture scene steps; multi_rate = 2): a communication step shorter
+/// than the far field's cycle, or one that ends inside it, shortens the fine steps, and the far
+/// field's next kick is its own central-difference kick over the time since its last one. The
+/// same bounds as the single-rate run, against the same h = 1e-9 s reference (itself at ratio
+/// 2): 1% of the deflection at 20 us, 0.5% of the impact energy to 10 ms. And multi_rate beyond
+/// 1..=16 (or negative) is refused by name.
+#[test]
+fn communication_steps_with_a_far_field_at_twice_the_step() {
+    let fmu = fmu();
+    let mut s = common::small_beam();
+    s.name = "comm_steps_multi_rate".into();
+    s.penalty_scale = 1.0;
+    s.time_step_safety = 0.45;
+    let dir = std::env::temp_dir().join(format!("lg_hard_mr_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("comm_steps_multi_rate.toml");
+    std::fs::write(&path, s.to_toml()).unwrap();
+    let scene = path.to_str().unwrap();
+    let t = 20e-6;
+    let (reference, _) = deflection_at_ratio(&fmu, scene, 1e-9, t, 2);
+    let (single, _) = deflection_at_ratio(&fmu, scene, 1e-9, t, 1);
+    println!("far field at 2 dt, h = 1e-9 s: deflection at 20 us {reference:.6e} m (single rate {single:.6e})");
+    assert!(reference < -1e-7 && (reference / single - 1.0).abs() < 1e-2, "{reference:e} vs {single:e}");
+    for h in [1e-8, 1e-7, 1e-6, 2e-6, 1e-5, 2e-5] {
+        let (d, _) = deflection_at_ratio(&fmu, scene, h, t, 2);
+        println!("far field at 2 dt, h = {h:e} s: {d:.6e} m, {:.2e} relative", (d / reference - 1.0).abs());
+        assert!((d / reference - 1.0).abs() < 1e-2, "h = {h:e}: {d:e} vs {reference:e}");
+    }
+    let impact_energy = 0.5 * 0.01 * 1.0;
+    for h in [1e-4, 1e-3, 1e-2] {
+        let (d, balance) = deflection_at_ratio(&fmu, scene, h, 1e-2, 2);
+        println!("far field at 2 dt, h = {h:e} s to 10 ms: deflection {d:.3e} m, balance {balance:.3e} J");
+        assert!(d.is_finite() && (balance - impact_energy).abs() < 5e-3 * impact_energy, "h = {h:e}: {balance:e}");
+    }
+    let i = fmu.instantiate("bad", None).unwrap();
+    for bad in [-1, 17, i32::MAX] {
+        assert_eq!(i.set_integer("multi_rate", bad), ERROR, "multi_rate = {bad}");
+        let m = i.messages().join(" ");
+        assert!(m.contains("multi_rate") && m.contains("0..=16"), "{m}");
+    }
+    // a refused value changes nothing: the default scene builds, at one rate
+    start(&i, 0.0);
+    assert_eq!((i.get_integer("multi_rate"), i.get_integer("step_ratio")), (0, 1));
 }
 
 /// Runs the default scene (r = 1 mm) in motion mode with the impactor pushed `jump` m into the

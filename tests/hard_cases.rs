@@ -238,3 +238,37 @@ fn forces_of_1e7_newton() {
         m.deflection()
     );
 }
+
+#[test]
+fn the_far_field_at_the_largest_ratio_it_is_given() {
+    // multi_rate.max_ratio 16 on the cases that shorten the fine step most: a stiff penalty
+    // (1e3 /mm: the links set a step ~15x below the hexahedra's, so the far field takes the
+    // largest ratios), near-incompressible PVB (the PVB's hexahedra set the fine step and the
+    // hexahedra's own limit: the ratio stays 1) and the headform on the fracture preset. The far
+    // field's step is at most 0.9 of the hexahedra's own limit whatever the ratio; the fast
+    // modes of the links lie in the fine region, one hexahedron away from the far field. Each
+    // case: finite, the bound of its single-rate twin above.
+    let mut cases = vec![];
+    let mut s = three_point_bending(1.0 * MM);
+    s.penalty_scale = 1e3;
+    cases.push(("penalty_scale 1e3 /mm", s, 30.0 * US, 5e-3));
+    let mut s = Scene::laminated_beam();
+    s.de_radius = 1.0 * MM;
+    s.plies[1].material.poissons_ratio = 0.4999;
+    cases.push(("laminated, PVB nu = 0.4999", s, 60.0 * US, 5e-3));
+    let mut s = Scene::three_point_bending_fracture();
+    s.de_radius = 1.0 * MM;
+    let mut imp = headform();
+    imp.center_x = 0.5 * s.length;
+    s.impactor = Some(imp);
+    cases.push(("headform on three_point_bending_fracture", s, 200.0 * US, 2e-2));
+    for (case, mut s, duration, bound) in cases {
+        s.multi_rate.max_ratio = 16;
+        let m = Model::new(&s).unwrap();
+        let ratio = m.step_ratio();
+        let o = stable(&format!("{case}, far field at {ratio} dt"), &s, duration, bound);
+        if let Some(f) = &m.far_field {
+            assert!(f64::from(ratio) * o.dt <= 0.9 * f.fe_limit * (1.0 + 1e-12), "{case}");
+        }
+    }
+}

@@ -1,6 +1,6 @@
 //! (f) The time-step loop does not allocate: a counting global allocator sees no allocation
 //! during 500 steps (with and without energy evaluation) of the combined three-point bending
-//! model and of the cantilever (force patch, clamp, links).
+//! model, of the cantilever (force patch, clamp, links) and of the multi-rate fracture beam.
 
 use laminated_glass::scene::{Coupling, Scene};
 use laminated_glass::solver::Model;
@@ -53,6 +53,13 @@ fn stepping_does_not_allocate() {
     s.de_radius = 1e-3;
     let mut m = Model::new(&s).unwrap();
     assert_eq!(allocations_during(&mut m, 500), 0, "cantilever");
+    // multi-rate: the far field's kicks, its energy-only evaluations and the steps between
+    let mut s = Scene::preset("three_point_bending_fracture").unwrap();
+    s.de_radius = 1e-3;
+    s.multi_rate.max_ratio = 2;
+    let mut m = Model::new(&s).unwrap();
+    assert_eq!(m.step_ratio(), 2);
+    assert_eq!(allocations_during(&mut m, 500), 0, "multi-rate");
     // through fracture: bonds turning cohesive and broken, fragment contacts, also after an FMU
     // state copy (whose lists are re-reserved)
     let mut s = Scene::preset("three_point_bending_fracture").unwrap();

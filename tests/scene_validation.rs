@@ -404,6 +404,17 @@ fn cases() -> Vec<Case> {
             "bead",
             "clear of the DE zone's bottom cells (keep the zone off the bead)",
         ),
+        // multi-rate stepping
+        case(
+            |s| s.multi_rate.max_ratio = 0,
+            "multi_rate.max_ratio",
+            "-",
+            "0",
+            "an integer in 1..=16 (1: one step for the whole model)",
+        ),
+        case(|s| s.multi_rate.max_ratio = 17, "multi_rate.max_ratio", "-", "17", "an integer in 1..=16"),
+        case(|s| s.multi_rate.safety = 0.0, "multi_rate.safety", "-", "0e0", "physical range (0e0, 1e0] -"),
+        case(|s| s.multi_rate.safety = f64::NAN, "multi_rate.safety", "-", "NaN", "physical range (0e0, 1e0] -"),
         // found by the discretisation: a DE has one inverse mass for its translations
         case(
             |s| {

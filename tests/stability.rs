@@ -61,15 +61,21 @@ fn check(scene: &Scene) {
     );
 }
 
-/// The scenes of the stability suite: every preset with both couplings, a stiff penalty, FE
-/// only, DE only, supports on DE cells, the auto zone and a sphere impactor, at `r`.
+/// The scenes of the stability suite: every preset with both couplings (the windshield shrunk,
+/// with its multi-rate stepping and once more at one step), a stiff penalty, FE only, DE only,
+/// supports on DE cells, the auto zone and a sphere impactor, at `r`.
 fn suite(r: f64) -> Vec<Scene> {
     let mut out = vec![];
     for name in laminated_glass::scene::Scene::PRESETS {
         if name == "windshield_headform" {
             // the plate preset shrunk (its layers, mesh, bead and fracture kept; tests/windshield.rs
             // runs it whole): once, four-point coupling
+            // (its FE far field at twice the step, solver::multi_rate), and once at one step
             out.push(common::plates::shrunk_windshield());
+            let mut s = common::plates::shrunk_windshield();
+            s.name = "windshield_headform, one step".into();
+            s.multi_rate.max_ratio = 1;
+            out.push(s);
             continue;
         }
         for coupling in [Coupling::FourPoint, Coupling::SurfaceCenter] {

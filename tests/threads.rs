@@ -17,8 +17,22 @@ use laminated_glass::solver::Model;
 fn the_model_is_bit_identical_on_one_two_and_three_threads() {
     let mut s = Scene::preset("three_point_bending_fracture").unwrap();
     s.de_radius = 1e-3;
+    bit_identical_on_one_two_and_three_threads(&s);
+}
+
+/// With the FE far field at twice the step (its hexahedra in a schedule of their own).
+#[test]
+fn the_multi_rate_model_is_bit_identical_on_one_two_and_three_threads() {
+    let mut s = Scene::preset("three_point_bending_fracture").unwrap();
+    s.de_radius = 1e-3;
+    s.multi_rate.max_ratio = 2;
+    assert_eq!(Model::new(&s).unwrap().step_ratio(), 2);
+    bit_identical_on_one_two_and_three_threads(&s);
+}
+
+fn bit_identical_on_one_two_and_three_threads(s: &Scene) {
     let run = |threads: usize| {
-        let mut m = Model::new(&s).unwrap();
+        let mut m = Model::new(s).unwrap();
         m.set_threads(threads).unwrap();
         // through the onset (97 us at r = 1 mm) and the crack's growth
         let n = (120e-6 / m.dt) as usize;

@@ -32,6 +32,12 @@ fn the_preset_builds_the_plate_it_describes() {
     let k = m.supports.bead.total_stiffness();
     assert!((k.y / (b.normal_stiffness / b.width * strips) - 1.0).abs() < 1e-12, "{k:?}");
     assert!((k.x / (b.tangential_stiffness / b.width * strips) - 1.0).abs() < 1e-12, "{k:?}");
+    // multi-rate: the far field (off the zone's links, the sphere's contact nodes and the bead
+    // strips) at twice the step, within 0.9 of the hexahedra's own limit
+    let far = m.far_field.as_ref().expect("the preset's far field");
+    assert_eq!(far.ratio, 2);
+    assert!(2.0 * m.dt <= 0.9 * far.fe_limit && far.fe_limit > m.stable.limit, "{:e} {:e}", far.fe_limit, m.dt);
+    assert!(far.coarse.len() > m.hexes.len() / 2, "{} of {} far", far.coarse.len(), m.hexes.len());
     // the headform's kinetic energy, 1/2 4.5 kg (11.1 m/s)^2
     assert!((m.kinetic_energy_synchronized() - 0.5 * 4.5 * 11.1 * 11.1).abs() < 1e-9);
 }

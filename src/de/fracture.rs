@@ -40,7 +40,7 @@ use super::bond_kernel::LatticeScratch;
 use super::cohesive::CohesiveLaw;
 use super::fragment_contact::contact_force;
 use super::Bonds;
-use crate::solver::parallel::Team;
+use crate::solver::parallel::{colour_sum, Scatter, SyncPtr, Team};
 use crate::{Mat3, Vec3};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -105,8 +105,9 @@ pub struct Fracture {
     coh_separation: Vec<Vec3>,
     /// Work of the cohesive force so far, J.
     coh_work: Vec<f64>,
-    /// Bonds whose DEs are in contact mode (cohesive or broken).
-    contact: Vec<u32>,
+    /// Bonds in contact mode (those not connective: cohesive or broken) per chunk of the bond
+    /// schedule (the contact pass skips the chunks with none).
+    contact_per_chunk: Vec<u32>,
     /// Contact rest distance of each bond, m: the reference distance L_0, or the centre distance
     /// at onset if that was shorter (a pair turned by rotating fragments may start cohesive inside
     /// L_0; the contact must not push it out with energy it never stored).
@@ -147,7 +148,7 @@ impl Fracture {
             coh_force: Vec::with_capacity(n),
             coh_separation: Vec::with_capacity(n),
             coh_work: Vec::with_capacity(n),
-            contact: Vec::with_capacity(n),
+            contact_per_chunk: vec![0; bonds.schedule.chunks()],
             contact_rest: length.clone(),
             de_ply: Arc::new(de_ply),
             broken_per_ply: vec![0; ply_modulus.len()],
@@ -160,9 +161,7 @@ impl Fracture {
     /// Restores the reserved capacity of the lists (lost when a state is deserialised).
     pub fn reserve(&mut self) {
         let n = self.state.len();
-        for v in [&mut self.coh_bond, &mut self.contact] {
-            v.reserve(n - v.len());
-        }
+        self.coh_bond.reserve(n - self.coh_bond.len());
         let k = n - self.coh_bond.len();
         self.coh_onset_gap.reserve(k);
         self.coh_max.reserve(k);
@@ -175,7 +174,13 @@ impl Fracture {
     /// (the same bonds).
     pub fn attach(&mut self, base: &Fracture) -> Result<(), String> {
         let n = base.critical_stretch.len();
-        if self.state.len() != n || self.pending.len() != n || self.law != base.law {
+        let chunks = base.contact_per_chunk.len();
+        if self.state.len() != n
+            || self.pending.len() != n
+            || self.law != base.law
+            || self.flagged.len() != chunks
+            || self.contact_per_chunk.len() != chunks
+        {
             return Err("the saved fracture state does not match the model's bonds or law".into());
         }
         self.critical_stretch = Arc::clone(&base.critical_stretch);
@@ -314,7 +319,7 @@ impl Fracture {
                     let r =
                         bond_forces(&x[i], &x[j], &rot[i], &rot[j], &bonds.half[b], bonds.normal[b], bonds.shear[b]);
                     let gap = (x[j] + r.arm_j) - (x[i] + r.arm_i);
-                    self.begin_cohesive(b, rot[i].transpose() * gap, (x[j] - x[i]).norm(), r.energy, time);
+                    self.begin_cohesive(k, b, rot[i].transpose() * gap, (x[j] - x[i]).norm(), r.energy, time);
                 }
             }
         }
@@ -348,22 +353,37 @@ impl Fracture {
             }
             k += 1;
         }
-        // contact of the DEs whose bond is no longer connective
-        for &b in &self.contact {
-            let b = b as usize;
-            let rest = self.contact_rest[b];
-            let (i, j) = (bonds.i[b] as usize, bonds.j[b] as usize);
-            let (fi, w) = contact_force(&x[i], &x[j], rest, bonds.normal[b]);
-            f[i] += fi;
-            f[j] -= fi;
-            if ENERGY {
-                e.contact += w;
+        // contact of the DEs whose bond is no longer connective: chunk by chunk of the bond
+        // schedule, the chunks of one colour concurrently (they share no DE), each chunk's bonds
+        // in bond order (the same sums for every team)
+        let (state, rest, per_chunk) = (&self.state, &self.contact_rest, &self.contact_per_chunk);
+        let fp = SyncPtr::new(f);
+        e.contact = colour_sum(team, &sched.colour_start, partial, &|k| {
+            if per_chunk[k] == 0 {
+                return 0.0;
             }
-        }
+            // SAFETY: chunks of one colour write disjoint DEs; colours run one after another
+            let f = unsafe { Scatter::from_raw(fp) };
+            let mut energy = 0.0;
+            for b in sched.bond_start[k] as usize..sched.bond_start[k + 1] as usize {
+                if state[b] == BondState::Connective {
+                    continue;
+                }
+                let (i, j) = (bonds.i[b] as usize, bonds.j[b] as usize);
+                let (fi, w) = contact_force(&x[i], &x[j], rest[b], bonds.normal[b]);
+                f.add(i, fi);
+                f.sub(j, fi);
+                if ENERGY {
+                    energy += w;
+                }
+            }
+            energy
+        });
         e
     }
 
-    fn begin_cohesive(&mut self, b: usize, onset_gap_local: Vec3, distance: f64, energy: f64, time: f64) {
+    /// Bond `b`, of chunk `chunk` of the bond schedule, leaves the connective state.
+    fn begin_cohesive(&mut self, chunk: usize, b: usize, onset_gap_local: Vec3, distance: f64, energy: f64, time: f64) {
         self.state[b] = BondState::Cohesive;
         self.onset_time[b] = time;
         self.first_onset.get_or_insert(time);
@@ -375,7 +395,7 @@ impl Fracture {
         self.coh_force.push(Vec3::zeros());
         self.coh_separation.push(Vec3::zeros());
         self.coh_work.push(0.0);
-        self.contact.push(b as u32);
+        self.contact_per_chunk[chunk] += 1;
         self.contact_rest[b] = self.contact_rest[b].min(distance);
     }
 

@@ -66,6 +66,8 @@ pub struct Parameters {
     pub memory_limit: Option<f64>,
     /// Threads of the model (0: the cores available).
     pub threads: i32,
+    /// None: the scene's multi_rate.max_ratio.
+    pub multi_rate: Option<u32>,
 }
 
 impl Default for Parameters {
@@ -87,6 +89,7 @@ impl Default for Parameters {
             max_internal_steps: None,
             memory_limit: None,
             threads: 0,
+            multi_rate: None,
         }
     }
 }
@@ -159,7 +162,7 @@ pub struct Snapshot {
 
 /// First bytes of a serialized FMU state: magic and format version.
 const STATE_MAGIC: &[u8; 8] = b"LGFMUST\0";
-const STATE_VERSION: u32 = 7;
+const STATE_VERSION: u32 = 8;
 /// Magic, version, body length (u64 LE), CRC-32 of the body (u32 LE).
 const STATE_HEADER: usize = 8 + 4 + 8 + 4;
 
@@ -368,6 +371,9 @@ impl Instance {
         if let Some(s) = p.time_step_safety {
             scene.time_step_safety = s;
         }
+        if let Some(r) = p.multi_rate {
+            scene.multi_rate.max_ratio = r;
+        }
         if let Some(c) = &p.coupling {
             scene.coupling = coupling_named(c).map_err(|e| format!("parameter {e}"))?;
         }
@@ -420,7 +426,13 @@ impl Instance {
             self.logger.log(
                 fmi2Status::fmi2OK,
                 "logEvents",
-                &format!("built scene '{}': {:?}, dt = {:.6e} s", scene.name, m.counts, m.dt),
+                &format!(
+                    "built scene '{}': {:?}, dt = {:.6e} s, far field at {} dt",
+                    scene.name,
+                    m.counts,
+                    m.dt,
+                    m.step_ratio()
+                ),
             );
             self.run.model = Some(Box::new(m));
             self.run.next_frame = (0, self.run.time);
@@ -832,6 +844,12 @@ impl Instance {
             if r == vr::THREADS && !(0..=256).contains(&v) {
                 return Err(format!("threads = {v} must be in 0..=256 (0: the cores available)"));
             }
+            let most = crate::scene::MultiRate::MAX_RATIO as i32;
+            if r == vr::MULTI_RATE && !(0..=most).contains(&v) {
+                return Err(format!(
+                    "multi_rate = {v} must be in 0..={most} (0: the scene's, 1: one step for the whole model)"
+                ));
+            }
         }
         for (&r, &v) in vrs.iter().zip(values) {
             match r {
@@ -840,6 +858,10 @@ impl Instance {
                     self.run.model = None;
                 }
                 vr::MAX_INTERNAL_STEPS => self.run.params.max_internal_steps = (v != 0).then_some(v),
+                vr::MULTI_RATE => {
+                    self.run.params.multi_rate = (v != 0).then_some(v as u32);
+                    self.run.model = None;
+                }
                 vr::THREADS => {
                     self.run.params.threads = v;
                     if let Some(m) = self.run.model.as_mut() {
@@ -864,6 +886,8 @@ impl Instance {
                 vr::BROKEN_BONDS => self.run.outputs.broken_bonds,
                 vr::MAX_INTERNAL_STEPS => self.run.params.max_internal_steps.unwrap_or(0),
                 vr::THREADS => self.run.params.threads,
+                vr::MULTI_RATE => self.run.params.multi_rate.map_or(0, |r| r as i32),
+                vr::STEP_RATIO => self.model()?.step_ratio() as i32,
                 _ => unreachable!("checked above"),
             };
         }

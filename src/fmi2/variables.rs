@@ -86,6 +86,8 @@ pub mod vr {
     pub const BROKEN_BONDS: u32 = 2;
     pub const MAX_INTERNAL_STEPS: u32 = 3;
     pub const THREADS: u32 = 4;
+    pub const MULTI_RATE: u32 = 5;
+    pub const STEP_RATIO: u32 = 6;
     // Boolean
     pub const CRACK: u32 = 0;
     pub const FRACTURE: u32 = 1;
@@ -121,6 +123,8 @@ pub const VARIABLES: &[Variable] = &[
     var!("time_step_safety", vr::TIME_STEP_SAFETY, Real, Parameter, None, Some("0.9"), "the internal step as a fraction of the stability limit 2 / omega_max measured at initialisation (Lanczos, capped by a Gershgorin bound), in (0, 1]; overrides the scene's (presets: 0.9, 0.5 with fracture)"),
     var!("do_step_time_limit", vr::DO_STEP_TIME_LIMIT, Real, Parameter, Some("s"), Some("0"), "wall-clock limit of one fmi2DoStep: reached, the step stops at the last internal step (fmi2Discard, fmi2LastSuccessfulTime); 0: no limit (progress is logged every 2 s in category logProgress)"),
     var!("max_internal_steps", vr::MAX_INTERNAL_STEPS, Integer, Parameter, None, Some("0"), "the most internal steps one fmi2DoStep may take: a longer communication step is refused before it starts (fmi2Error, nothing computed); 0: no limit"),
+    var!("multi_rate", vr::MULTI_RATE, Integer, Parameter, None, Some("0"), "0: the scene's multi_rate.max_ratio (presets: 1); 1: one step for the whole model; 2..16: the largest ratio of the FE far field's step (hexahedra with nothing but hexahedra on their nodes) to the fine step, taken as far as the hexahedra's own stability limit allows (the impulse method: symplectic, momentum exact)"),
+    var!("step_ratio", vr::STEP_RATIO, Integer, Output, None, None, "fine steps per step of the FE far field (1: one step for the whole model); stable_time_step is the fine step"),
     var!("threads", vr::THREADS, Integer, Parameter, None, Some("0"), "worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available; 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)"),
     var!("memory_limit", vr::MEMORY_LIMIT, Real, Parameter, Some("byte"), Some("0"), "a scene whose model would need more memory is refused at initialisation with the estimate; 0: a quarter of the machine's physical memory"),
     var!("estimated_cost", vr::ESTIMATED_COST, Real, Output, None, None, "wall seconds per simulated second on one core, estimated at initialisation from the element counts, the step and measured kernel costs (a scene above 1e5 is warned of)"),

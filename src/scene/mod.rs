@@ -255,6 +255,37 @@ impl Bead {
     pub const DEFAULT: Bead = Bead { normal_stiffness: 4.8e6, tangential_stiffness: 1.6e6, width: 0.012 };
 }
 
+/// Multi-rate stepping (see [`crate::solver::multi_rate`]): the hexahedra that carry only their
+/// own forces (no DE link, contact, support, bead or load on any of their nodes) take impulses
+/// every `ratio`-th step, at `ratio` times the fine step, where
+/// `ratio = min(max_ratio, floor(safety x limit_fe / dt))`, limit_fe the stability limit of the
+/// hexahedra alone (measured) and dt the fine step. A ratio below 2 steps everything at dt.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MultiRate {
+    /// The largest ratio of the far field's step to the fine step, an integer in 1..=16;
+    /// default 1 (off).
+    pub max_ratio: u32,
+    /// The far field's step as a fraction of the hexahedra's own stability limit, in (0, 1];
+    /// default 0.9, the default `time_step_safety` of a scene without fracture (the far field
+    /// holds no cohesive bond, the reason fracture scenes step at 0.5).
+    pub safety: f64,
+}
+
+impl MultiRate {
+    /// Off: one step for the whole model.
+    pub const OFF: MultiRate = MultiRate { max_ratio: 1, safety: 0.9 };
+    /// The largest `max_ratio` (beyond it the far field's impulses would be so far apart that the
+    /// fine region's response between them is no longer a small perturbation of its own).
+    pub const MAX_RATIO: u32 = 16;
+}
+
+impl Default for MultiRate {
+    fn default() -> MultiRate {
+        MultiRate::OFF
+    }
+}
+
 impl Default for Bead {
     fn default() -> Bead {
         Bead::DEFAULT
@@ -480,6 +511,9 @@ pub struct Scene {
     /// The bead of `bead` edges; default [`Bead::DEFAULT`] (unused without a `bead` edge).
     #[serde(default)]
     pub bead: Bead,
+    /// Multi-rate stepping of the FE far field; default off (one step for all).
+    #[serde(default)]
+    pub multi_rate: MultiRate,
 }
 
 /// The physical range of every numeric scene field, SI units: wide enough for any glass,
@@ -868,6 +902,16 @@ impl Scene {
         if self.edges.edges().iter().any(|e| e.3 == EdgeSupport::Bead) {
             self.validate_bead()?;
         }
+        let mr = &self.multi_rate;
+        if !(1..=MultiRate::MAX_RATIO).contains(&mr.max_ratio) {
+            return Err(self.invalid_text(
+                "multi_rate.max_ratio",
+                mr.max_ratio.to_string(),
+                "-",
+                format!("an integer in 1..={} (1: one step for the whole model)", MultiRate::MAX_RATIO),
+            ));
+        }
+        self.within("multi_rate.safety", mr.safety, "-", 0.0, 1.0, true)?;
         let (cells, _, _) = crate::solver::budget::item_counts(self);
         if cells > Scene::MAX_CELLS {
             return Err(self.invalid(

@@ -5,7 +5,7 @@
 
 use super::{
     Bead, Coupling, DeZone, EdgeSupport, EdgeSupports, FeMesh, ForcePatch, FractureSettings, Impactor, ImpactorShape,
-    InputMode, Material, Ply, Scene, SceneError, Side, Support, SupportMode,
+    InputMode, Material, MultiRate, Ply, Scene, SceneError, Side, Support, SupportMode,
 };
 
 const MM: f64 = 1e-3;
@@ -76,6 +76,7 @@ impl Scene {
             fe_mesh: None,
             edges: EdgeSupports::default(),
             bead: Bead::DEFAULT,
+            multi_rate: MultiRate::OFF,
         }
     }
 
@@ -205,6 +206,10 @@ impl Scene {
     /// (r = 0.525 mm: two DE layers per glass ply), which halves the FE elements of the fine
     /// strips against the DE cell size (the faces carry the DE faces' links, section 3's Remark,
     /// tested in `tests/interface.rs`).
+    ///
+    /// Steps: the fracture presets' 0.5 of the measured limit, and the FE far field (the
+    /// hexahedra away from the zone's links, the impactor and the beads) at twice that
+    /// ([`MultiRate`], `max_ratio` 2: 0.89 of the hexahedra's own limit).
     pub fn windshield_headform() -> Scene {
         let (l, w) = (1000.0 * MM, 600.0 * MM);
         let mut s = Scene::base("windshield_headform");
@@ -231,6 +236,7 @@ impl Scene {
         });
         s.fracture.enabled = true;
         s.time_step_safety = Scene::FRACTURE_TIME_STEP_SAFETY;
+        s.multi_rate = MultiRate { max_ratio: 2, ..MultiRate::OFF };
         // the deflection of the interlayer's bottom face (FE nodes: the glass at the centre breaks
         // into DEs that may leave it); the stress at the inner ply's bottom face
         s.probe = [0.5 * l, 2.1 * MM, 0.5 * w];

@@ -61,6 +61,12 @@ pub mod item_bytes {
     pub const ELEMENT_KIND: f64 = 1864.0 + 64.0 + 24.0 * 24.0 * 8.0;
     /// A link to an FE face point: DE, four nodes and weights, offset, stiffness.
     pub const FACE_LINK: f64 = 4.0 + 16.0 + 32.0 + 24.0 + 8.0;
+    /// What multi-rate stepping adds per hexahedron: its connectivity and kind in one of the two
+    /// sets, and its lanes in that set's schedule (32 bytes over a lane use of 0.5 at worst).
+    pub const MULTI_RATE_HEX: f64 = 34.0 + 32.0 / 0.5;
+    /// What it adds per FE node: the far field's forces, and the Lanczos iteration's position,
+    /// force and three vectors of 3 dofs at initialisation.
+    pub const MULTI_RATE_NODE: f64 = 24.0 + 2.0 * 24.0 + 3.0 * 24.0;
     /// Factor for vectors grown by pushing (capacity up to twice the length).
     pub const GROWTH: f64 = 2.0;
 }
@@ -142,7 +148,10 @@ pub fn memory_estimate(scene: &Scene) -> f64 {
         }
     };
     let bond = BOND + if scene.fracture.enabled { FRACTURE_BOND } else { 0.0 };
-    GROWTH * (nodes * NODE + cells * HEX + de * (DE + 9.0 * bond) + extra) + cells * CELL
+    // multi-rate: the hexahedra once more in two sets with their schedules, the far field's
+    // force array and the Lanczos vectors of the hexahedra's own limit
+    let far = if scene.multi_rate.max_ratio > 1 { cells * MULTI_RATE_HEX + nodes * MULTI_RATE_NODE } else { 0.0 };
+    GROWTH * (nodes * NODE + cells * HEX + de * (DE + 9.0 * bond) + extra + far) + cells * CELL
 }
 
 impl Model {

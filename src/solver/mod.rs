@@ -8,7 +8,8 @@
 //! also omega_{n+1/2} = omega_{n-1/2} + k_n I^-1 M_n (Eq. 1) and R_{n+1} = exp(dt_n omega_{n+1/2}) R_n.
 //! Fixed degrees of freedom have zero inverse mass, so the step has no branch for them. With
 //! forces derived from a rigid-motion-invariant energy the scheme conserves linear and angular
-//! momentum exactly (up to round-off).
+//! momentum exactly (up to round-off). A scene may let the FE far field kick only at every
+//! `ratio`-th step, by its own kick ([`multi_rate`]); the rest is unchanged.
 
 pub mod budget;
 pub mod colouring;
@@ -16,6 +17,7 @@ pub mod crack_report;
 pub mod drive;
 pub mod energy;
 pub mod field_output;
+pub mod multi_rate;
 pub mod parallel;
 pub mod time_step;
 
@@ -33,6 +35,7 @@ use crate::{Mat3, Vec3};
 pub use crack_report::PlyCracks;
 pub use drive::{Drive, DriveError, Inputs, StepGuard};
 pub use energy::{Energy, Potential};
+use multi_rate::{FarField, FarForces};
 use nalgebra::UnitQuaternion;
 use std::sync::Arc;
 pub use time_step::StableStep;
@@ -73,6 +76,14 @@ pub struct Model {
     /// Hexahedra.
     #[serde(skip)]
     pub hexes: Arc<HexForces>,
+    /// The hexahedra split for multi-rate stepping, when the scene asks for it and it pays.
+    #[serde(skip)]
+    pub far_field: Option<Arc<FarField>>,
+    /// Where the far field's cycle stands.
+    far_phase: multi_rate::Phase,
+    /// The far field's forces (scratch, multi-rate only), N.
+    #[serde(skip)]
+    far_f: Vec<Vec3>,
 
     // DEs
     /// Reference DE centres, m.
@@ -255,6 +266,9 @@ impl Model {
             node_mass: Arc::new(m.node_mass),
             node_inv_mass: Arc::new(node_inv_mass),
             hexes: Arc::new(m.hexes),
+            far_field: None,
+            far_phase: multi_rate::Phase::default(),
+            far_f: vec![],
             de_x0: Arc::new(m.de_x.clone()),
             de_x: m.de_x,
             de_v: vec![Vec3::zeros(); nd],
@@ -295,7 +309,15 @@ impl Model {
         model.size_scratch();
         model.stable = time_step::stable_step(&mut model);
         model.dt = model.scene.time_step_safety * model.stable.limit;
+        model.far_field = FarField::split(&model).ok().map(Arc::new);
+        model.size_scratch();
         model
+    }
+
+    /// Fine steps per step of the FE far field (1: one step for the whole model; see
+    /// [`multi_rate`]).
+    pub fn step_ratio(&self) -> u32 {
+        self.far_field.as_ref().map_or(1, |f| f.ratio)
     }
 
     /// Completes a model read from a saved state (which holds the evolving state only) with the
@@ -330,6 +352,7 @@ impl Model {
         self.node_mass = Arc::clone(&base.node_mass);
         self.node_inv_mass = Arc::clone(&base.node_inv_mass);
         self.hexes = Arc::clone(&base.hexes);
+        self.far_field = base.far_field.clone();
         self.de_x0 = Arc::clone(&base.de_x0);
         self.de_mass = Arc::clone(&base.de_mass);
         self.de_inv_mass = Arc::clone(&base.de_inv_mass);
@@ -357,7 +380,11 @@ impl Model {
 
     /// Sizes the per-chunk scratch for the kernels' chunk counts.
     fn size_scratch(&mut self) {
-        let n = self.hexes.schedule.chunks().max(self.bonds.schedule.chunks()).max(self.integration_chunks());
+        let mut n = self.hexes.schedule.chunks().max(self.bonds.schedule.chunks()).max(self.integration_chunks());
+        if let Some(ff) = &self.far_field {
+            n = n.max(ff.fine.schedule.chunks()).max(ff.coarse.schedule.chunks());
+        }
+        self.far_f = vec![Vec3::zeros(); if self.far_field.is_some() { self.node_x.len() } else { 0 }];
         self.partial = vec![0.0; n];
         self.lattice.fit(self.de_x.len());
     }
@@ -496,15 +523,35 @@ impl Model {
     /// Zeroes and recomputes all forces and moments at the current configuration; returns the
     /// elastic energy by effect if `ENERGY` (zeros otherwise).
     pub fn compute_forces<const ENERGY: bool>(&mut self) -> Potential {
+        self.compute_forces_with::<ENERGY>(FarForces::All)
+    }
+
+    /// [`Model::compute_forces`] with the far field's forces treated as `far` says (a step of
+    /// a multi-rate model; [`FarForces::All`] without a far field).
+    fn compute_forces_with<const ENERGY: bool>(&mut self, far: FarForces) -> Potential {
         let clock = std::time::Instant::now();
         self.node_f.fill(Vec3::zeros());
         self.de_f.fill(Vec3::zeros());
         self.de_m.fill(Vec3::zeros());
         let team = self.team.get();
-        let mut e = Potential {
-            fe: self.hexes.accumulate_on::<ENERGY>(team, &self.node_x, &mut self.node_f, &mut self.partial),
-            ..Default::default()
-        };
+        let mut e = Potential::default();
+        match (&self.far_field, far) {
+            (Some(ff), far) if far != FarForces::All => {
+                e.fe = ff.fine.accumulate_on::<ENERGY>(team, &self.node_x, &mut self.node_f, &mut self.partial);
+                if far != FarForces::Skip {
+                    for &n in &ff.nodes {
+                        self.far_f[n as usize] = Vec3::zeros();
+                    }
+                    e.fe += ff.coarse.accumulate_on::<ENERGY>(team, &self.node_x, &mut self.far_f, &mut self.partial);
+                }
+                if let FarForces::Kick(scale) = far {
+                    for &n in &ff.nodes {
+                        self.node_f[n as usize] += self.far_f[n as usize] * scale;
+                    }
+                }
+            }
+            _ => e.fe = self.hexes.accumulate_on::<ENERGY>(team, &self.node_x, &mut self.node_f, &mut self.partial),
+        }
         let t_fe = clock.elapsed().as_secs_f64();
         match &mut self.fracture {
             None => {
@@ -606,7 +653,22 @@ impl Model {
         let dt = self.dt;
         let dt_prev = self.prev_dt;
         let kick = 0.5 * (dt_prev + dt);
-        let potential = self.compute_forces::<ENERGY>();
+        // the far field kicks at every `ratio`-th step by its own central-difference kick
+        let (far, far_due) = match &self.far_field {
+            None => (FarForces::All, false),
+            Some(ff) if self.steps == 0 || self.far_phase.since >= ff.ratio => {
+                let far_kick = 0.5 * (self.far_phase.elapsed + ff.ratio as f64 * dt);
+                (FarForces::Kick(far_kick / kick), true)
+            }
+            Some(_) if ENERGY => (FarForces::EnergyOnly, false),
+            Some(_) => (FarForces::Skip, false),
+        };
+        let potential = self.compute_forces_with::<ENERGY>(far);
+        self.far_phase = if far_due {
+            multi_rate::Phase { since: 1, elapsed: dt }
+        } else {
+            multi_rate::Phase { since: self.far_phase.since + 1, elapsed: self.far_phase.elapsed + dt }
+        };
         let clock = std::time::Instant::now();
         let patch = self.patch_force(self.time);
         // work F_n . (x_{n+1} - x_{n-1}) / 2; its first half F_n . (x_n - x_{n-1}) / 2 completes

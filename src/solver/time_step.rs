@@ -271,6 +271,37 @@ pub fn lanczos_counted(m: &mut Model, iterations: usize, settle: bool) -> ((f64,
             }
         }
     };
+    let result = lanczos_iterate(&scale, iterations, settle, &mut |y: &[f64], out: &mut [f64]| apply(m, y, out));
+    // restore
+    m.node_x = saved.0;
+    m.de_x = saved.1;
+    m.de_q = saved.2;
+    m.de_rot = saved.3;
+    if let (Some(imp), Some(b)) = (m.impactor.as_mut(), old_bias.0) {
+        imp.gap_bias = b;
+    }
+    Arc::make_mut(&mut m.supports).gap_bias = old_bias.1;
+    m.patch = patch;
+    m.compute_forces::<false>();
+    m.timings = saved.4;
+    result
+}
+
+/// The Lanczos iteration on B (`apply`: y -> B y, B symmetric positive semidefinite in the
+/// dofs whose `scale` is non-zero) from a deterministic pseudo-random start, at most
+/// `iterations` steps (fewer once settled, if `settle`): the top Ritz value's omega =
+/// sqrt(theta), the bound sqrt(theta + |r|) - sqrt(theta) on its error (r the Ritz residual),
+/// rad/s, and the iterations taken.
+pub(crate) fn lanczos_iterate(
+    scale: &[f64],
+    iterations: usize,
+    settle: bool,
+    apply: &mut dyn FnMut(&[f64], &mut [f64]),
+) -> ((f64, f64), usize) {
+    let n = scale.len();
+    if n == 0 || iterations == 0 {
+        return ((0.0, 0.0), 0);
+    }
     // deterministic pseudo-random start, zero on fixed dofs
     let mut seed = 0x9E37_79B9_7F4A_7C15u64;
     let mut q: Vec<f64> = scale
@@ -290,7 +321,7 @@ pub fn lanczos_counted(m: &mut Model, iterations: usize, settle: bool) -> ((f64,
     let mut beta_prev = 0.0;
     let mut last_top = f64::NAN;
     for it in 0..iterations {
-        apply(m, &q, &mut w);
+        apply(&q, &mut w);
         for k in 0..n {
             w[k] -= beta_prev * q_prev[k];
         }
@@ -318,18 +349,6 @@ pub fn lanczos_counted(m: &mut Model, iterations: usize, settle: bool) -> ((f64,
         }
         beta_prev = b;
     }
-    // restore
-    m.node_x = saved.0;
-    m.de_x = saved.1;
-    m.de_q = saved.2;
-    m.de_rot = saved.3;
-    if let (Some(imp), Some(b)) = (m.impactor.as_mut(), old_bias.0) {
-        imp.gap_bias = b;
-    }
-    Arc::make_mut(&mut m.supports).gap_bias = old_bias.1;
-    m.patch = patch;
-    m.compute_forces::<false>();
-    m.timings = saved.4;
     let (theta, last) = top_ritz(&alpha, &beta);
     let residual = (beta[alpha.len() - 1] * last).abs();
     let omega = theta.max(0.0).sqrt();

@@ -56,7 +56,7 @@ pub fn static_deflection(mut s: Scene, omega1: f64) -> f64 {
 
 /// The first natural frequency of `s`, rad/s: free vibration from an initial velocity in
 /// `shape(x / a, z / a)` (a close guess of the first mode), the period from the zero crossings of
-/// the centre deflection over `periods` periods of `omega_guess`.
+/// the centre deflection over `periods` periods of `omega_guess`. DEs start with the same velocity field.
 pub fn first_frequency(s: &Scene, shape: impl Fn(f64, f64) -> f64, omega_guess: f64, periods: f64) -> f64 {
     let mut m = Model::new(s).unwrap();
     m.set_threads(0).unwrap();
@@ -65,6 +65,11 @@ pub fn first_frequency(s: &Scene, shape: impl Fn(f64, f64) -> f64, omega_guess: 
         if m.node_inv_mass[n][1] > 0.0 {
             m.node_v[n].y = 1e-3 * shape(m.node_x[n].x / a, m.node_x[n].z / a);
         }
+    }
+    // a DE zone moves with the plate (at rest, its DEs would ring against their links and cross
+    // zero within the first microseconds)
+    for d in 0..m.de_x.len() {
+        m.de_v[d].y = 1e-3 * shape(m.de_x[d].x / a, m.de_x[d].z / a);
     }
     let t_end = periods * 2.0 * PI / omega_guess;
     let mut crossings = vec![];

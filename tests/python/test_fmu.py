@@ -279,6 +279,30 @@ def test_fracture_outputs_through_fmpy():
     assert np.all(elastic["broken_bonds"] == 0) and np.all(elastic["fracture_energy"] == 0.0)
 
 
+def test_multi_rate_parameter_through_fmpy():
+    """multi_rate = 2 on the fracture preset at r = 1 mm: 3390 of its 3600 hexahedra (those off
+    the links, supports and impactor) step at twice the fine step, step_ratio reports 2 and
+    stable_time_step the fine step, unchanged. The crack starts in the DE zone, which steps at
+    dt either way, under a load the far field carries to it; the onset stays within 0.2 us (the
+    tolerance of test_fracture_outputs_through_fmpy, 1.4 fine steps) of the single-rate run's,
+    and the balance within 2% of the impact energy, the fracture runs' bound there. Measured:
+    the same onset to 1 ns (96.857 us), peak force 7134 N in both, drift 4.9e-3 J (0.10%)."""
+    out = ["crack_time", "energy_balance", "stable_time_step", "step_ratio", "contact_force"]
+    start = {"scene": "three_point_bending_fracture", "de_radius": 1e-3}
+    single = simulate_fmu(FMU, start_values=start, stop_time=1.2e-4, output_interval=H, output=out)
+    multi = simulate_fmu(FMU, start_values={**start, "multi_rate": 2}, stop_time=1.2e-4, output_interval=H, output=out)
+    assert np.all(single["step_ratio"] == 1) and np.all(multi["step_ratio"] == 2)
+    assert np.all(multi["stable_time_step"] == single["stable_time_step"])
+    e0 = multi["energy_balance"][0]
+    drift = np.max(np.abs(multi["energy_balance"] - e0))
+    onset = (multi["crack_time"][-1], single["crack_time"][-1])
+    print(f"multi-rate fracture preset: onset {onset[0] * 1e6:.3f} us (single rate {onset[1] * 1e6:.3f} us), "
+          f"peak force {np.max(multi['contact_force']):.1f} N ({np.max(single['contact_force']):.1f}), "
+          f"balance drift {drift:.2e} J of {e0:.2f} J")
+    assert onset[1] > 0 and abs(onset[0] - onset[1]) <= 0.2e-6, onset
+    assert drift < 0.02 * e0, drift
+
+
 def test_sphere_headform_at_11_m_s_with_auto_zone_scene_file(unzipdir, tmp_path):
     """A scene file of our own, made from the packaged fracture preset: a 4.5 kg sphere of radius
     82.5 mm (an adult headform) at 11 m/s, DE zone `auto`, set by absolute path. The glass must
