@@ -116,7 +116,7 @@ fn plate_frequency_with_a_far_field_at_twice_the_step() {
 /// 20,000 fine steps (1.6 ms) of the shrunk windshield with its far field at 2 dt: the sphere
 /// breaks both plies and pushes through. The balance K + E - W + D stays within 1% of the
 /// impact's 277 J (the bound), and no worse than 2x the single-rate run's (measured:
-/// 8.4e-2 J single rate, 4.6e-2 J multi-rate; the fracture runs' error is first order in dt
+/// 1.15e-1 J single rate, 5.5e-2 J multi-rate; the fracture runs' error is first order in dt
 /// through the state switches, `tests/fracture.rs`, and the far field switches nothing).
 #[test]
 fn energy_balance_through_an_impact_within_1_percent() {

@@ -57,7 +57,7 @@
 //! linear model between the far field's steps: it oscillates within each cycle by about the work
 //! of the far field's forces over one cycle, and does not drift.
 
-use super::time_step::lanczos_iterate;
+use super::time_step::{difference_step, lanczos_iterate};
 use super::Model;
 use crate::fe::HexForces;
 use crate::Vec3;
@@ -179,13 +179,10 @@ pub fn hexahedra_limit(hexes: &HexForces, x0: &[Vec3], inv_mass: &[Vec3], cell: 
     hexes.accumulate::<false>(x0, &mut f0);
     let (mut x, mut f) = (x0.to_vec(), vec![Vec3::zeros(); nn]);
     let mut apply = |y: &[f64], out: &mut [f64]| {
-        let zmax = y.iter().zip(&scale).map(|(v, s)| (v * s).abs()).fold(0.0, f64::max);
-        if zmax == 0.0 {
+        let Some(eps) = difference_step(y, &scale, cell) else {
             out.fill(0.0);
             return;
-        }
-        // as in the whole model's iteration: 1e-6 cell at most
-        let eps = 1e-6 * cell / zmax;
+        };
         for i in 0..nn {
             x[i] = x0[i] + Vec3::from_fn(|d, _| y[3 * i + d] * scale[3 * i + d]) * eps;
         }

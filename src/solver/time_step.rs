@@ -233,14 +233,10 @@ pub fn lanczos_counted(m: &mut Model, iterations: usize, settle: bool) -> ((f64,
     let (f0, g0, t0) = (m.node_f.clone(), m.de_f.clone(), m.de_m.clone());
     // y -> B y
     let apply = |m: &mut Model, y: &[f64], out: &mut [f64]| {
-        let zmax = y.iter().zip(&scale).map(|(v, s)| (v * s).abs()).fold(0.0, f64::max);
-        if zmax == 0.0 {
+        let Some(eps) = difference_step(y, &scale, cell) else {
             out.fill(0.0);
             return;
-        }
-        // a displacement of 1e-6 cell at most: far inside the closed contacts' bias, far above
-        // the round-off of the positions
-        let eps = 1e-6 * cell / zmax;
+        };
         for i in 0..nn {
             let z =
                 Vec3::new(y[3 * i] * scale[3 * i], y[3 * i + 1] * scale[3 * i + 1], y[3 * i + 2] * scale[3 * i + 2]);
@@ -285,6 +281,14 @@ pub fn lanczos_counted(m: &mut Model, iterations: usize, settle: bool) -> ((f64,
     m.compute_forces::<false>();
     m.timings = saved.4;
     result
+}
+
+/// The step eps of the finite difference K z ~ -(f(x + eps z) - f(x)) / eps along z = M^-1/2 y
+/// (`scale` the dofs' M^-1/2): a displacement of 1e-6 `cell` at most, far inside the closed
+/// contacts' bias and far above the round-off of the positions; None for z = 0.
+pub(crate) fn difference_step(y: &[f64], scale: &[f64], cell: f64) -> Option<f64> {
+    let zmax = y.iter().zip(scale).map(|(v, s)| (v * s).abs()).fold(0.0, f64::max);
+    (zmax > 0.0).then(|| 1e-6 * cell / zmax)
 }
 
 /// The Lanczos iteration on B (`apply`: y -> B y, B symmetric positive semidefinite in the
