@@ -278,7 +278,7 @@ fn field_output_writes_frames_at_the_interval_and_refuses_a_bad_directory() {
 /// rounded and gives the impactor's in-plane force and motion.
 #[test]
 fn a_graded_plate_struck_at_an_angle_runs_through_the_fmu() {
-    use laminated_glass::scene::{EdgeSupport, EdgeSupports, FeMesh, Impactor, ImpactorShape, Ply};
+    use laminated_glass::scene::{EdgeSupport, EdgeSupports, FeMesh, Impactor, Ply};
     let mut s = Scene::glass_block("plate", [0.1, 4.96e-3, 0.08], Material::GLASS);
     s.plies = vec![
         Ply { thickness: 2.1e-3, material: Material::GLASS, glass: true },
@@ -293,13 +293,10 @@ fn a_graded_plate_struck_at_an_angle_runs_through_the_fmu() {
     s.de_zone = DeZone::Box { min: [0.045, 0.0, 0.035], max: [0.055, 4.96e-3, 0.045] };
     let (vx, vy) = (3.0, -5.0);
     s.impactor = Some(Impactor {
-        shape: ImpactorShape::Sphere { radius: 0.0825 },
-        center_x: 0.05,
         center_z: Some(0.04),
-        gap: 0.0,
-        mass: 4.5,
         initial_velocity: vy,
         initial_tangential_velocity: [vx, 0.0],
+        ..Impactor::headform(0.05)
     });
     s.probe = [0.05, 0.0, 0.04];
     s.stress_probe = s.probe;

@@ -12,7 +12,7 @@
 
 mod common;
 
-use laminated_glass::scene::{DeZone, Impactor, ImpactorShape, Scene, SceneError};
+use laminated_glass::scene::{DeZone, Impactor, Scene, SceneError};
 use laminated_glass::solver::{Drive, DriveError, Inputs, Model};
 
 const MM: f64 = 1e-3;
@@ -101,18 +101,6 @@ fn three_point_bending(r: f64) -> Scene {
     s
 }
 
-fn headform() -> Impactor {
-    Impactor {
-        shape: ImpactorShape::Sphere { radius: 82.5 * MM },
-        center_x: 0.0,
-        center_z: None,
-        gap: 0.0,
-        mass: 4.5,
-        initial_velocity: -11.1,
-        initial_tangential_velocity: [0.0; 2],
-    }
-}
-
 #[test]
 fn stiff_and_soft_penalties_from_1e_3_to_1e3_per_mm() {
     // gamma over six decades: the step follows Eq. (24) (shorter as gamma^-1/2 above the
@@ -156,7 +144,7 @@ fn a_headform_at_11_m_s_on_every_preset() {
         }
         let mut s = Scene::preset(name).unwrap();
         s.de_radius = 1.0 * MM;
-        let mut imp = headform();
+        let mut imp = Impactor::headform(0.0);
         imp.center_x = 0.5 * s.length;
         if s.clamp_left_end {
             imp.center_x = s.length - 2.0 * MM;
@@ -258,7 +246,7 @@ fn the_far_field_at_the_largest_ratio_it_is_given() {
     cases.push(("laminated, PVB nu = 0.4999", s, 60.0 * US, 5e-3));
     let mut s = Scene::three_point_bending_fracture();
     s.de_radius = 1.0 * MM;
-    let mut imp = headform();
+    let mut imp = Impactor::headform(0.0);
     imp.center_x = 0.5 * s.length;
     s.impactor = Some(imp);
     cases.push(("headform on three_point_bending_fracture", s, 200.0 * US, 2e-2));

@@ -5,7 +5,7 @@
 //! * mirroring the tangential velocity (x -> -x) on a plate symmetric in x mirrors the lateral
 //!   force and motion.
 
-use laminated_glass::scene::{DeZone, FeMesh, Impactor, ImpactorShape, Material, Scene};
+use laminated_glass::scene::{DeZone, FeMesh, Impactor, Material, Scene};
 use laminated_glass::solver::Model;
 use laminated_glass::Vec3;
 
@@ -20,13 +20,9 @@ fn struck_plate(v: [f64; 3]) -> Scene {
     // one thickness around the impact point (a headform's `auto` zone would fill the plate)
     s.de_zone = DeZone::Box { min: [27.0 * MM, 0.0, 27.0 * MM], max: [33.0 * MM, 3.0 * MM, 33.0 * MM] };
     s.impactor = Some(Impactor {
-        shape: ImpactorShape::Sphere { radius: 82.5 * MM },
-        center_x: 30.0 * MM,
-        center_z: None,
-        gap: 0.0,
-        mass: 4.5,
         initial_velocity: v[1],
         initial_tangential_velocity: [v[0], v[2]],
+        ..Impactor::headform(30.0 * MM)
     });
     s.probe = [30.0 * MM, 0.0, 30.0 * MM];
     s.stress_probe = s.probe;

@@ -172,6 +172,20 @@ pub struct ForcePatch {
 }
 
 impl Impactor {
+    /// The pedestrian headform of ECE R127 / EuroNCAP as a rigid sphere: 4.5 kg, R = 82.5 mm,
+    /// at 11.1 m/s (40 km/h) straight down, centred at `center_x` (m) and mid-width, touching.
+    pub fn headform(center_x: f64) -> Impactor {
+        Impactor {
+            shape: ImpactorShape::Sphere { radius: 0.0825 },
+            center_x,
+            center_z: None,
+            gap: 0.0,
+            mass: 4.5,
+            initial_velocity: -11.1,
+            initial_tangential_velocity: [0.0; 2],
+        }
+    }
+
     /// z of the impactor's centre on a beam of `width`, m: `center_z`, or mid-width.
     pub fn z(&self, width: f64) -> f64 {
         self.center_z.unwrap_or(0.5 * width)

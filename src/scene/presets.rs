@@ -125,6 +125,16 @@ impl Scene {
         v
     }
 
+    /// Plies bottom up: glass `glass` thick (Table 1), the paper's PVB `interlayer` thick, glass
+    /// again (m).
+    fn laminate(glass: f64, interlayer: f64) -> Vec<Ply> {
+        vec![
+            Ply { thickness: glass, material: Material::GLASS, glass: true },
+            Ply { thickness: interlayer, material: Material::PVB, glass: false },
+            Ply { thickness: glass, material: Material::GLASS, glass: true },
+        ]
+    }
+
     fn impactor_block(mass: f64, v0: f64) -> Impactor {
         Impactor {
             shape: ImpactorShape::Block { size: [4.0 * MM, 4.0 * MM, 10.0 * MM] },
@@ -178,11 +188,7 @@ impl Scene {
         let mut s = Scene::base("laminated_beam");
         s.length = l;
         s.width = b;
-        s.plies = vec![
-            Ply { thickness: 10.0 * MM, material: Material::GLASS, glass: true },
-            Ply { thickness: 4.0 * MM, material: Material::PVB, glass: false },
-            Ply { thickness: 10.0 * MM, material: Material::GLASS, glass: true },
-        ];
+        s.plies = Scene::laminate(10.0 * MM, 4.0 * MM);
         s.de_zone = DeZone::Box { min: [50.0 * MM, 0.0, 0.0], max: [150.0 * MM, 24.0 * MM, b] };
         s.supports = Scene::beam_supports(4.0 * MM, &[Side::Below, Side::Above]);
         s.impactor = Some(Scene::impactor_block(1.0, -3.13));
@@ -215,25 +221,13 @@ impl Scene {
         let mut s = Scene::base("windshield_headform");
         s.length = l;
         s.width = w;
-        s.plies = vec![
-            Ply { thickness: 2.1 * MM, material: Material::GLASS, glass: true },
-            Ply { thickness: 0.76 * MM, material: Material::PVB, glass: false },
-            Ply { thickness: 2.1 * MM, material: Material::GLASS, glass: true },
-        ];
+        s.plies = Scene::laminate(2.1 * MM, 0.76 * MM);
         s.de_radius = 0.5 * MM;
         s.de_zone = DeZone::Auto;
         s.fe_mesh = Some(FeMesh { fine_size: Some(2.1 * MM), ..FeMesh::default() });
         s.edges = EdgeSupports::all(EdgeSupport::Bead);
         s.bead = Bead::DEFAULT;
-        s.impactor = Some(Impactor {
-            shape: ImpactorShape::Sphere { radius: 82.5 * MM },
-            center_x: 0.5 * l,
-            center_z: None,
-            gap: 0.0,
-            mass: 4.5,
-            initial_velocity: -11.1,
-            initial_tangential_velocity: [0.0; 2],
-        });
+        s.impactor = Some(Impactor::headform(0.5 * l));
         s.fracture.enabled = true;
         s.time_step_safety = Scene::FRACTURE_TIME_STEP_SAFETY;
         s.multi_rate = MultiRate { max_ratio: 2, ..MultiRate::OFF };

@@ -664,11 +664,12 @@ impl Model {
             Some(_) => (FarForces::Skip, false),
         };
         let potential = self.compute_forces_with::<ENERGY>(far);
-        self.far_phase = if far_due {
-            multi_rate::Phase { since: 1, elapsed: dt }
-        } else {
-            multi_rate::Phase { since: self.far_phase.since + 1, elapsed: self.far_phase.elapsed + dt }
-        };
+        if far_due {
+            self.far_phase = multi_rate::Phase { since: 1, elapsed: dt };
+        } else if far != FarForces::All {
+            self.far_phase.since += 1;
+            self.far_phase.elapsed += dt;
+        }
         let clock = std::time::Instant::now();
         let patch = self.patch_force(self.time);
         // work F_n . (x_{n+1} - x_{n-1}) / 2; its first half F_n . (x_n - x_{n-1}) / 2 completes
