@@ -14,8 +14,10 @@
     <Unit name="byte"><BaseUnit/></Unit>
   </UnitDefinitions>
   <LogCategories>
-    <Category name="logStatusError" description="Errors: wrong calls, invalid values, failed steps"/>
-    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logStatusError" description="Errors: wrong calls, invalid values, steps refused (fmi2Error)"/>
+    <Category name="logStatusWarning" description="Warnings: a costly scene, a scene that cannot crack, inconsistent motion inputs, a field output frame not written; the call itself returns fmi2OK"/>
+    <Category name="logStatusDiscard" description="Steps that could not be completed: do_step_time_limit reached, a diverged solution (fmi2Discard)"/>
+    <Category name="logStatusFatal" description="Internal errors (fmi2Fatal): the instance can only be freed"/>
     <Category name="logEvents" description="Instance life cycle and communication steps (debug)"/>
     <Category name="logProgress" description="Progress of a long fmi2DoStep, every 2 s of wall time (debug)"/>
   </LogCategories>
@@ -212,60 +214,60 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="25"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
+      <Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="37" dependencies=""/>
+      <Unknown index="38" dependencies=""/>
+      <Unknown index="39" dependencies=""/>
+      <Unknown index="40" dependencies=""/>
+      <Unknown index="41" dependencies=""/>
+      <Unknown index="42" dependencies=""/>
+      <Unknown index="43" dependencies=""/>
+      <Unknown index="44" dependencies=""/>
+      <Unknown index="45" dependencies=""/>
+      <Unknown index="46" dependencies=""/>
+      <Unknown index="47" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="6"/>
-      <Unknown index="7"/>
-      <Unknown index="8"/>
-      <Unknown index="9"/>
-      <Unknown index="10"/>
-      <Unknown index="11"/>
-      <Unknown index="25"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
-      <Unknown index="41"/>
-      <Unknown index="42"/>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
+      <Unknown index="6" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="7" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="8" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="9" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="10" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="11" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="25" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="29" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="30" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="31" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="32" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="33" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="34" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="35" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="36" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="37" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="38" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="39" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="40" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="41" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="42" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="43" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="44" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="45" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="46" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="47" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -8,7 +8,9 @@
 //! What must hold after every call, whatever it was handed:
 //! - the process survives (a crash fails the test binary), no call hangs (a watchdog aborts with
 //!   the sequence if one sequence takes more than 60 s of wall time: the FMU's own guards,
-//!   `max_internal_steps` and `do_step_time_limit`, bound every step the fuzzer asks for);
+//!   `max_internal_steps` and `do_step_time_limit`, bound every step a guarded sequence asks
+//!   for, and a step of 1e6 s or more, which no sequence could finish, must be refused at once
+//!   also without them: `h = 1e300` once hung the host);
 //! - the status is a valid one and never fmi2Fatal (an internal error) or fmi2Pending;
 //! - every fmi2Error and fmi2Discard logs a message when a logger was given;
 //! - fmi2Instantiate refuses every fmuType but 1 (co-simulation);
@@ -115,6 +117,9 @@ fn step_size() -> impl Strategy<Value = f64> {
         Just(1e-5),
         Just(1e-3),
         Just(1.0),
+        Just(1e6),
+        Just(1e7),
+        Just(1e300),
         Just(0.0),
         Just(-1e-5),
         Just(f64::NAN),
@@ -281,7 +286,8 @@ struct Sequence {
     with_logger: bool,
     null_name: bool,
     /// Set the guards before anything else (most sequences: a doStep of 1 s is then refused or
-    /// cut short; without them the fuzzer only takes short steps).
+    /// cut short; without them the fuzzer only takes short steps, and steps so long that the FMU
+    /// must refuse them at once: 1e6 s and more).
     guards: bool,
     calls: Vec<Call>,
 }
@@ -333,13 +339,13 @@ struct Runner<'a> {
 
 impl Runner<'_> {
     /// The host's guards, as an importer sets them after instantiation or a reset: at most 200
-    /// internal steps and 50 ms of wall time per fmi2DoStep.
+    /// internal steps and 50 ms of wall time per fmi2DoStep; none for an unguarded sequence.
     fn set_guards(&self) {
-        unsafe {
-            if self.guards {
+        if self.guards {
+            unsafe {
                 let _ = fmi2SetInteger(self.c, &vr_of("max_internal_steps"), 1, &200);
+                let _ = fmi2SetReal(self.c, &vr_of("do_step_time_limit"), 1, &0.05);
             }
-            let _ = fmi2SetReal(self.c, &vr_of("do_step_time_limit"), 1, &0.05);
         }
     }
 
@@ -659,9 +665,10 @@ fn run_sequence(seq: &Sequence) -> Result<(), TestCaseError> {
     }
     r.set_guards();
     let result = seq.calls.iter().try_for_each(|call| {
-        // without the step-count guard, only steps of at most 10 us (the time limit still holds)
+        // without guards, only steps of at most 10 us, and those of 1e6 s and more, which the FMU
+        // must refuse before any work (a step it took would hang the sequence: the watchdog)
         if let (false, Call::DoStep { h, .. }) = (seq.guards, call) {
-            if *h > 1e-5 {
+            if *h > 1e-5 && *h < 1e6 {
                 return Ok(());
             }
         }

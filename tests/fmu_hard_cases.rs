@@ -8,7 +8,7 @@ mod common;
 #[path = "../fmu-build/src/importer.rs"]
 mod importer;
 
-use importer::{Fmu, DISCARD, ERROR, OK, WARNING};
+use importer::{Fmu, DISCARD, ERROR, OK};
 use laminated_glass::scene::Scene;
 
 fn fmu() -> Fmu {
@@ -141,8 +141,8 @@ fn communication_steps_with_a_far_field_at_twice_the_step() {
 
 /// Runs the default scene (r = 1 mm) in motion mode with the impactor pushed `jump` m into the
 /// glass within communication step `at` (velocity 0; before it, at rest touching) and held
-/// there to 20 us; returns (status of that step, its message, work, largest |energy_balance|
-/// from that step on, largest change of the balance after it).
+/// there to 20 us; returns (status of that step, the warning it logged, work, largest
+/// |energy_balance| from that step on, largest change of the balance after it).
 fn jump_run(fmu: &Fmu, jump: f64, at: usize) -> (i32, String, f64, f64, f64) {
     let i = fmu.instantiate("jump", None).unwrap();
     assert_eq!(i.set_integer("input_mode", 2), OK);
@@ -157,14 +157,17 @@ fn jump_run(fmu: &Fmu, jump: f64, at: usize) -> (i32, String, f64, f64, f64) {
         if k == at {
             assert_eq!(i.set_real("impactor_position", -jump), OK);
         }
+        let warned = i.warnings().len();
         let s = i.do_step(k as f64 * h, h);
         let b = i.get_real("energy_balance");
+        let new_warnings = i.warnings()[warned..].to_vec();
         if k == at {
-            (first, msg) = (s, i.messages().last().cloned().unwrap_or_default());
+            assert_eq!(new_warnings.len(), 1, "{new_warnings:?}");
+            (first, msg) = (s, new_warnings[0].clone());
             after = Some(b);
         } else {
             // held: consistent, no warning
-            assert_eq!(s, OK, "{:?}", i.messages().last());
+            assert_eq!((s, new_warnings.len()), (OK, 0), "{new_warnings:?}");
         }
         if let Some(a) = after {
             worst = worst.max(b.abs());
@@ -207,7 +210,8 @@ fn position_jumps_are_warned_of_and_their_work_balanced() {
             worst / work,
             change / work
         );
-        assert_eq!(first, WARNING);
+        // a warning is information: logged under logStatusWarning, the step fmi2OK
+        assert_eq!(first, OK);
         assert!(
             msg.contains(&format!("moves the impactor {:.6e} m", -jump)) && msg.contains("enters external_work"),
             "{msg}"
@@ -235,6 +239,7 @@ fn position_jumps_are_warned_of_and_their_work_balanced() {
         assert_eq!(i.set_real("impactor_velocity", -1.0 + 2000.0 * t), OK);
         assert_eq!(i.do_step(t, h), OK, "{:?}", i.messages().last());
     }
+    assert_eq!(i.warnings(), Vec::<String>::new());
 }
 
 /// An impactor starting inside the glass: a scene with a negative gap is refused at
@@ -258,7 +263,8 @@ fn an_impactor_starting_inside_the_glass() {
     assert_eq!(i.set_real("time_step_safety", JUMP_SAFETY), OK);
     assert_eq!(i.set_real("impactor_position", -0.5e-3), OK);
     start(&i, 0.0);
-    assert_eq!(i.do_step(0.0, 1e-6), WARNING);
+    assert_eq!(i.do_step(0.0, 1e-6), OK);
+    assert!(i.warnings().last().is_some_and(|w| w.contains("moves the impactor")), "{:?}", i.warnings());
     let work = i.get_real("external_work");
     let balance = i.get_real("energy_balance");
     println!("starting 0.5 mm inside: work {work:.4e} J, balance {balance:.3e} J");
@@ -339,7 +345,10 @@ fn a_host_bounds_a_long_step() {
     let progress: Vec<&String> = entries.iter().filter(|e| e.1 == "logProgress").map(|e| &e.2).collect();
     println!("time limit 5 s: stopped at {reached:.4e} s after {wall:.2} s wall; progress messages: {progress:?}");
     assert!(progress.len() >= 2, "{progress:?}");
-    assert!(entries.last().unwrap().2.contains("do_step_time_limit = 5e0 s reached"), "{:?}", entries.last());
+    // logged where a Discard belongs
+    let last = entries.last().unwrap();
+    assert!(last.2.contains("do_step_time_limit = 5e0 s reached"), "{last:?}");
+    assert_eq!((last.0, last.1.as_str()), (DISCARD, "logStatusDiscard"), "{last:?}");
     // the master restores the state from before and goes on in shorter steps
     assert_eq!(i.set_state(before), OK);
     assert_eq!(i.do_step(0.0, 1e-5), OK, "{:?}", i.messages().last());
@@ -421,7 +430,8 @@ fn refused_types_corrupt_states_and_foreign_pointers() {
 }
 
 /// Fracture on with no DE cells (the fracture preset with `de_zone = none`) cannot crack: said
-/// at initialisation (fmi2Warning with the reason); the run goes on, FE only.
+/// at initialisation (a warning with the reason, under logStatusWarning; the call is fmi2OK:
+/// nothing for the caller to act on); the run goes on, FE only.
 #[test]
 fn fracture_without_de_cells_is_warned_of() {
     let fmu = fmu();
@@ -431,8 +441,8 @@ fn fracture_without_de_cells_is_warned_of() {
     assert_eq!(i.set_real("de_radius", 1e-3), OK);
     assert_eq!(i.setup(0.0, None), OK);
     assert_eq!(i.enter_initialization(), OK);
-    assert_eq!(i.exit_initialization(), WARNING);
-    assert!(i.messages().last().unwrap().contains("fracture on but no DE cells"), "{:?}", i.messages().last());
+    assert_eq!(i.exit_initialization(), OK);
+    assert!(i.warnings().iter().any(|w| w.contains("fracture on but no DE cells")), "{:?}", i.messages());
     assert_eq!(i.do_step(0.0, 1e-5), OK);
     assert!(!i.get_boolean("crack"));
 }

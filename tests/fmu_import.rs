@@ -269,7 +269,8 @@ fn divergence_is_a_discard_with_terminated_set() {
         assert!(i.get_real("deflection").is_finite());
     }
     let k = discarded.expect("the unstable run diverged");
-    assert!(i.messages().iter().any(|m| m.contains("diverged")));
+    // logged where a Discard belongs
+    assert!(i.log_entries().iter().any(|m| m.0 == DISCARD && m.1 == "logStatusDiscard" && m.2.contains("diverged")));
     assert_eq!(i.terminated_status(), (OK, true));
     assert_eq!(i.last_successful_time(), (OK, k as f64 * H));
     assert_eq!(i.do_step(k as f64 * H, H), ERROR, "no step after a discard");
@@ -344,4 +345,275 @@ fn scene_files_absolute_and_relative_to_resources() {
     let bad = fmu.instantiate("bad", None).unwrap();
     assert_eq!(bad.set_string("scene", "missing.toml"), ERROR);
     assert!(bad.messages().last().unwrap().contains("missing.toml"));
+}
+
+/// Reads the named outputs, each as bits (a Real's `to_bits`, an Integer, a Boolean as 0 or 1).
+fn output_bits(fmu: &Fmu, i: &importer::Instance, names: &[&str]) -> Vec<u64> {
+    names
+        .iter()
+        .map(|&n| match fmu.vr(n).0 {
+            importer::Kind::Real => i.get_real(n).to_bits(),
+            importer::Kind::Integer => i.get_integer(n) as u32 as u64,
+            importer::Kind::Boolean => i.get_boolean(n) as u64,
+            importer::Kind::String => unreachable!("no String output"),
+        })
+        .collect()
+}
+
+/// `<ModelStructure>` declares each output's dependencies (FMI 2.0 section 2.2.8), and they are
+/// true: after setting each input, in every input mode, at initialisation and between steps,
+/// exactly the outputs that declare it move before a step (none do: a declared dependency would
+/// make a host see an algebraic loop through the headform coupling, and OMSimulator reported one
+/// while no output declared any). The initial values declare the parameters the model is built
+/// from and none of the run controls: each run control changed alone leaves every initial
+/// value's bits as they were, and each declared parameter moves at least one.
+#[test]
+fn outputs_move_with_exactly_the_knowns_they_declare() {
+    use laminated_glass::fmi2::variables::{Causality, RUN_CONTROLS, VARIABLES};
+    let fmu = fmu();
+    let (outputs, initial) = importer::model_structure(&fmu.xml).unwrap();
+    let declared = VARIABLES.iter().filter(|v| v.causality == Causality::Output).count();
+    assert_eq!((outputs.len(), initial.len()), (declared, declared));
+    let names: Vec<&str> = outputs.iter().map(|(n, _)| n.as_str()).collect();
+    let inputs = ["impactor_force", "impactor_position", "impactor_velocity"];
+    let check = |i: &importer::Instance, unknowns: &[importer::Unknown], when: &str| {
+        for (input, change) in inputs.iter().zip([-50.0, -1e-5, -1.0]) {
+            let before = output_bits(&fmu, i, &names);
+            let value = i.get_real(input);
+            assert_eq!(i.set_real(input, value + change), OK);
+            let after = output_bits(&fmu, i, &names);
+            for ((name, deps), (b, a)) in unknowns.iter().zip(before.iter().zip(&after)) {
+                let deps = deps.as_ref().unwrap_or_else(|| panic!("{name} declares no dependencies"));
+                let listed = deps.iter().any(|d| d == input);
+                assert_eq!(a != b, listed, "{name} after {input} changed {when}: declared {deps:?}");
+            }
+            assert_eq!(i.set_real(input, value), OK);
+        }
+    };
+    for mode in [1, 2, 3] {
+        let i = fmu.instantiate("deps", None).unwrap();
+        assert_eq!(i.set_integer("input_mode", mode), OK);
+        assert_eq!(i.set_real("de_radius", 1e-3), OK);
+        assert_eq!(i.setup(0.0, None), OK);
+        assert_eq!(i.enter_initialization(), OK);
+        check(&i, &initial, &format!("in initialisation mode, input_mode {mode}"));
+        assert_eq!(i.exit_initialization(), OK);
+        // into contact: a force on the patch, the block moving down at 1 m/s
+        for k in 0..3 {
+            let t = k as f64 * H;
+            assert_eq!(i.set_real("impactor_force", -100.0), OK);
+            assert_eq!(i.set_real("impactor_position", -t), OK);
+            assert_eq!(i.set_real("impactor_velocity", -1.0), OK);
+            assert_eq!(i.do_step(t, H), OK);
+        }
+        assert!(i.get_real("contact_force") != 0.0 || mode == 1, "input_mode {mode}: in contact");
+        check(&i, &outputs, &format!("after 3 steps, input_mode {mode}"));
+    }
+    // the initial values' parameters: the model's, not the run controls, and no input
+    let model_parameters: Vec<&str> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter && !RUN_CONTROLS.contains(&v.name))
+        .map(|v| v.name)
+        .collect();
+    for (name, deps) in &initial {
+        let deps: Option<Vec<&str>> = deps.as_ref().map(|d| d.iter().map(String::as_str).collect());
+        assert_eq!(deps.as_ref(), Some(&model_parameters), "{name}");
+    }
+    let initial_values = |set: &dyn Fn(&importer::Instance)| {
+        let i = fmu.instantiate("initial", None).unwrap();
+        assert_eq!(i.set_string("accuracy", "draft"), OK);
+        set(&i);
+        assert_eq!(i.setup(0.0, None), OK);
+        assert_eq!(i.enter_initialization(), OK);
+        output_bits(&fmu, &i, &names)
+    };
+    let base = initial_values(&|_| {});
+    let dir = std::env::temp_dir().join(format!("lg_deps_{}", std::process::id()));
+    let dir = dir.to_str().unwrap().to_string();
+    let run_controls: [(&str, &dyn Fn(&importer::Instance) -> i32); 6] = [
+        ("field_output_directory", &|i| i.set_string("field_output_directory", &dir)),
+        ("field_output_interval", &|i| i.set_real("field_output_interval", 3e-5)),
+        ("do_step_time_limit", &|i| i.set_real("do_step_time_limit", 100.0)),
+        ("max_internal_steps", &|i| i.set_integer("max_internal_steps", 7)),
+        ("threads", &|i| i.set_integer("threads", 1)),
+        ("memory_limit", &|i| i.set_real("memory_limit", 1e10)),
+    ];
+    assert_eq!(run_controls.map(|r| r.0), RUN_CONTROLS);
+    for (name, set) in run_controls {
+        assert_eq!(initial_values(&|i| assert_eq!(set(i), OK, "{name}")), base, "{name} moved an initial value");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    // each declared parameter moves some initial value (the default scene at draft, r = 1 mm;
+    // the far field splits off at a step of 0.45 of the limit, as a fracture scene steps)
+    let parameters: [(&str, &dyn Fn(&importer::Instance) -> i32); 12] = [
+        ("scene", &|i| i.set_string("scene", "laminated_beam")),
+        ("input_mode", &|i| i.set_integer("input_mode", 2)),
+        ("de_radius", &|i| i.set_real("de_radius", 0.5e-3)),
+        ("penalty_scale", &|i| i.set_real("penalty_scale", 1.0)),
+        ("coupling", &|i| i.set_string("coupling", "surface_center")),
+        ("fracture", &|i| i.set_boolean("fracture", true)),
+        ("de_zone", &|i| i.set_string("de_zone", "none")),
+        ("impactor_mass", &|i| i.set_real("impactor_mass", 0.25)),
+        ("impactor_initial_velocity", &|i| i.set_real("impactor_initial_velocity", -2.0)),
+        ("time_step_safety", &|i| i.set_real("time_step_safety", 0.5)),
+        ("multi_rate", &|i| i.set_integer("multi_rate", 4) | i.set_real("time_step_safety", 0.45)),
+        ("accuracy", &|i| i.set_string("accuracy", "balanced")),
+    ];
+    let mut seen = std::collections::BTreeSet::new();
+    let slower = initial_values(&|i| assert_eq!(i.set_real("time_step_safety", 0.45), OK));
+    for (name, set) in parameters {
+        seen.insert(name);
+        let against = if name == "multi_rate" { &slower } else { &base };
+        assert_ne!(&initial_values(&|i| assert_eq!(set(i), OK, "{name}")), against, "{name} moved no initial value");
+    }
+    let mut listed = model_parameters.clone();
+    listed.sort();
+    assert_eq!(seen.into_iter().collect::<Vec<_>>(), listed, "every declared parameter tried");
+}
+
+/// Every output's bits after each of `n` communication steps of the laminated beam at draft in
+/// free mode (the upper ply cracks at 77.7 us), starting at `start` s, the communication points
+/// as `point(k)` (s from the start; the host's t = start + point(k), h = point(k + 1) - point(k)).
+fn beam_draft_run(fmu: &Fmu, start: f64, n: usize, point: impl Fn(usize) -> f64) -> Vec<Vec<u64>> {
+    let (outputs, _) = importer::model_structure(&fmu.xml).unwrap();
+    let names: Vec<&str> = outputs.iter().map(|(n, _)| n.as_str()).collect();
+    let i = fmu.instantiate("host", None).unwrap();
+    assert_eq!(i.set_string("scene", "laminated_beam"), OK);
+    assert_eq!(i.set_string("accuracy", "draft"), OK);
+    assert_eq!(i.set_integer("input_mode", 3), OK);
+    assert_eq!(i.setup(start, None), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), OK);
+    (0..n)
+        .map(|k| {
+            let t = start + point(k);
+            assert_eq!(i.do_step(t, start + point(k + 1) - t), OK, "{:?}", i.messages());
+            output_bits(fmu, &i, &names)
+        })
+        .collect()
+}
+
+/// Hosts form their communication times differently (issue 25: fmpy and OMSimulator summed
+/// steps of 1e-5 s and gave the laminated beam at draft a peak force of 4044.07 N, libcosim
+/// counts nanoseconds and gave 3207.99 N, after the crack at 77.7 us). The FMU snaps each point
+/// to its clock of whole nanoseconds: times by repeated addition, as k h, from integer
+/// nanoseconds, as fmpy's simulate_fmu forms them (start + k h and h as the difference of two),
+/// or off the grid by 0.3 ns give every output's bits alike at every point, and so does the same
+/// run started at t = 0.5 s (in FMI time: crack_time and the HIC window are 0.5 s later, the
+/// same addition of the start time). A point 2 ns off, past the half-tick, is another run from
+/// there on: the comparisons above could fail.
+#[test]
+fn communication_times_formed_by_every_host_give_the_same_bits() {
+    let fmu = fmu();
+    let n = 10;
+    let sums: Vec<f64> =
+        (0..=n).scan(0.0, |t, k| Some(if k == 0 { 0.0 } else { *t + H }).inspect(|v| *t = *v)).collect();
+    let reference = beam_draft_run(&fmu, 0.0, n, |k| sums[k]);
+    let (outputs, _) = importer::model_structure(&fmu.xml).unwrap();
+    let at = |name: &str| outputs.iter().position(|(n, _)| n == name).unwrap();
+    let last = &reference[n - 1];
+    let (crack_time, peak) = (
+        f64::from_bits(last[at("crack_time")]),
+        reference.iter().map(|r| f64::from_bits(r[at("contact_force")])).fold(0.0, f64::max),
+    );
+    println!("laminated beam at draft, 0.1 ms in steps of 1e-5 s: crack at {crack_time:.6e} s, peak force {peak:.6} N, {} broken bonds", last[at("broken_bonds")]);
+    assert!(
+        crack_time > 0.0 && crack_time < 9e-5,
+        "the run cracks, so a last-bit difference would grow: {crack_time:e}"
+    );
+    // (fmpy's simulate_fmu forms start + k h and h as the difference of two such points, as
+    // `beam_draft_run` does with every way here; OMSimulator and scripts sum, as `sums`)
+    let ways: [(&str, Box<dyn Fn(usize) -> f64>); 3] = [
+        ("k h", Box::new(|k| k as f64 * H)),
+        ("integer nanoseconds", Box::new(|k| (k as u64 * 10_000) as f64 / 1e9)),
+        ("0.3 ns off", Box::new(|k| k as f64 * H + [0.0, 0.3e-9, -0.3e-9][if k == 0 { 0 } else { 1 + k % 2 }])),
+    ];
+    for (way, point) in ways {
+        assert!(beam_draft_run(&fmu, 0.0, n, point) == reference, "times as {way}: other bits");
+    }
+    let later = beam_draft_run(&fmu, 0.5, n, |k| k as f64 * H);
+    let fmi_times = [at("crack_time"), at("hic_t1"), at("hic_t2")];
+    for (k, (a, b)) in later.iter().zip(&reference).enumerate() {
+        for (j, (x, y)) in a.iter().zip(b).enumerate() {
+            let (x, y) = (f64::from_bits(*x), f64::from_bits(*y));
+            let want = if fmi_times.contains(&j) && y >= 0.0 { 0.5 + y } else { y };
+            assert_eq!(x.to_bits(), want.to_bits(), "start 0.5 s, step {k}, {}: {x:e} vs {want:e}", outputs[j].0);
+        }
+    }
+    let off = beam_draft_run(&fmu, 0.0, n, |k| k as f64 * H + if k == 5 { 2e-9 } else { 0.0 });
+    // (the step to point 5 is the fifth: outputs 0..4 are before it)
+    assert!(
+        off[..4] == reference[..4] && off[n - 1] != reference[n - 1],
+        "a point 2 ns off changes the run from there"
+    );
+}
+
+/// A communication step that could never finish (issue 25: a fuzzer's `fmi2DoStep(t, h =
+/// 1e300)` on the default scene without a stop time asked for ~1e307 internal steps and held
+/// the host) is refused at the call with fmi2Error, naming h, the step count and the guards,
+/// before any work: h beyond the clock's 2^53 ns (104 days), and h whose estimated wall time is
+/// above 1e6 s (1e5 s of the default scene: 3e9 s). The instance stays usable: the next step of
+/// 1e-5 s is fmi2OK and gives the run an instance that was never refused gives, to the bit. A
+/// watchdog fails the test instead of hanging if a call does not return within 120 s.
+#[test]
+fn a_step_that_cannot_finish_is_refused_at_once() {
+    let fmu = fmu();
+    let start = |name: &str| {
+        let i = fmu.instantiate(name, None).unwrap();
+        assert_eq!(i.set_real("de_radius", 1e-3), OK);
+        assert_eq!(i.setup(0.0, None), OK);
+        assert_eq!(i.enter_initialization(), OK);
+        assert_eq!(i.exit_initialization(), OK);
+        i
+    };
+    let i = start("huge");
+    let (done, wait) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        if wait.recv_timeout(std::time::Duration::from_secs(120)).is_err() {
+            eprintln!("fmi2DoStep with a huge h did not return within 120 s");
+            std::process::abort();
+        }
+    });
+    for h in [1e300, 1e7, 1e5] {
+        assert_eq!(i.do_step(0.0, h), ERROR, "h = {h:e}");
+        let m = i.messages().last().cloned().unwrap();
+        println!("h = {h:e}: {m}");
+        for part in [
+            format!("communicationStepSize = {h:.6e} s"),
+            "internal steps".into(),
+            "max_internal_steps".into(),
+            "do_step_time_limit".into(),
+            "refused before any work".into(),
+        ] {
+            assert!(m.contains(&part), "h = {h:e}: '{part}' not in {m}");
+        }
+    }
+    done.send(()).unwrap();
+    assert_eq!(i.do_step(0.0, H), OK, "usable after the refusals");
+    let fresh = start("fresh");
+    assert_eq!(fresh.do_step(0.0, H), OK);
+    for name in ["deflection", "contact_force", "energy_balance"] {
+        assert_eq!(i.get_real(name).to_bits(), fresh.get_real(name).to_bits(), "{name}");
+    }
+}
+
+/// The users' scene starts in a host that fails on any status but fmi2OK (OMSimulator):
+/// windshield_headform at its defaults initialises with fmi2OK, its estimated cost (1.6e5 wall
+/// s per simulated s, above the 1e5 that is warned of) logged as a warning under
+/// logStatusWarning with status fmi2Warning.
+#[test]
+fn the_windshield_initialises_with_ok_and_its_cost_logged() {
+    let fmu = fmu();
+    let i = fmu.instantiate("windshield", None).unwrap();
+    assert_eq!(i.set_string("scene", "windshield_headform"), OK);
+    assert_eq!(i.setup(0.0, None), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), OK, "{:?}", i.messages());
+    let warnings = i.warnings();
+    println!("{warnings:?}");
+    assert!(
+        warnings.iter().any(|w| w.contains("wall s per simulated s") && w.contains("more than 1e5")),
+        "{warnings:?}"
+    );
+    assert!(i.get_real("estimated_cost") > 1e5);
 }

@@ -252,12 +252,13 @@ fn field_output_writes_frames_at_the_interval_and_refuses_a_bad_directory() {
     let expected: Vec<String> =
         ["bonds", "de", "fe"].iter().flat_map(|k| (0..3).map(move |f| format!("{k}_{f:05}.vtk"))).collect();
     assert_eq!(names, expected);
-    // a frame that cannot be written (the directory replaced by a file) is a warning: the step
-    // itself is done, the time advances, and the frame is written at the next step that can
+    // a frame that cannot be written (the directory replaced by a file) is a warning, logged
+    // under logStatusWarning: the step itself is done (fmi2OK), the time advances, and the frame
+    // is written at the next step that can
     std::fs::remove_dir_all(&dir).unwrap();
     std::fs::write(&dir, "not a directory").unwrap();
-    assert_eq!(i.do_step(5e-5, 1e-5), importer::WARNING);
-    assert!(i.messages().last().unwrap().contains("field output to"), "{:?}", i.messages());
+    assert_eq!(i.do_step(5e-5, 1e-5), OK);
+    assert!(i.warnings().last().is_some_and(|w| w.contains("field output to")), "{:?}", i.messages());
     std::fs::remove_file(&dir).unwrap();
     assert_eq!(i.do_step(6e-5, 1e-5), OK, "{:?}", i.messages());
     assert!(dir.join("de_00003.vtk").exists());

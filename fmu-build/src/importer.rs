@@ -46,6 +46,8 @@ pub struct Fmu {
     pub resources: std::path::PathBuf,
     pub guid: String,
     pub variables: Variables,
+    /// The model description's text.
+    pub xml: String,
 }
 
 /// Reads `valueReference`s, types and the GUID from modelDescription.xml.
@@ -92,6 +94,55 @@ pub fn read_model_description(xml: &str) -> Result<(String, Variables), String> 
     Ok((guid, vars))
 }
 
+/// One `<Unknown>` of `<ModelStructure>`: the variable's name and the names of the knowns it
+/// depends on (None: no `dependencies` attribute, which in FMI 2.0 means every known).
+pub type Unknown = (String, Option<Vec<String>>);
+
+/// `<ModelStructure>`: the `<Outputs>` and the `<InitialUnknowns>`, indices resolved to names.
+pub fn model_structure(xml: &str) -> Result<(Vec<Unknown>, Vec<Unknown>), String> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let (mut names, mut outputs, mut initial) = (vec![], vec![], vec![]);
+    let mut section = String::new();
+    loop {
+        match reader.read_event().map_err(|e| e.to_string())? {
+            Event::Start(e) | Event::Empty(e) => {
+                let tag = String::from_utf8_lossy(e.name().as_ref()).to_string();
+                let attr = |key: &str| {
+                    e.attributes()
+                        .flatten()
+                        .find(|a| a.key.as_ref() == key.as_bytes())
+                        .map(|a| String::from_utf8_lossy(&a.value).to_string())
+                };
+                match tag.as_str() {
+                    "ScalarVariable" => names.push(attr("name").ok_or("name missing")?),
+                    "Outputs" | "InitialUnknowns" | "Derivatives" => section = tag,
+                    "Unknown" => {
+                        let name = |i: &str| -> Result<String, String> {
+                            let k: usize = i.parse().map_err(|_| format!("index '{i}'"))?;
+                            names.get(k.wrapping_sub(1)).cloned().ok_or(format!("index {k} out of range"))
+                        };
+                        let index = name(&attr("index").ok_or("Unknown without index")?)?;
+                        let deps = match attr("dependencies") {
+                            None => None,
+                            Some(d) => Some(d.split_whitespace().map(name).collect::<Result<Vec<_>, _>>()?),
+                        };
+                        match section.as_str() {
+                            "Outputs" => outputs.push((index, deps)),
+                            "InitialUnknowns" => initial.push((index, deps)),
+                            _ => {}
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    Ok((outputs, initial))
+}
+
 /// Messages the FMU logged, per instance.
 pub struct Log(pub Mutex<Vec<(c_int, String, String)>>);
 
@@ -130,7 +181,7 @@ impl Fmu {
         let (guid, variables) = read_model_description(&xml)?;
         let lib = unsafe { libloading::Library::new(library) }.map_err(|e| format!("{}: {e}", library.display()))?;
         let resources = model_description.parent().unwrap_or(Path::new(".")).join("resources");
-        Ok(Fmu { lib, resources, guid, variables })
+        Ok(Fmu { lib, resources, guid, variables, xml })
     }
 
     fn sym<T: Copy>(&self, name: &str) -> T {
@@ -198,6 +249,13 @@ impl Instance<'_> {
     /// Log entries so far: (status, category, message).
     pub fn log_entries(&self) -> Vec<(c_int, String, String)> {
         self.log.0.lock().unwrap().clone()
+    }
+
+    /// Messages logged as warnings: status fmi2Warning in category logStatusWarning (a function
+    /// that logs one returns fmi2OK: the warnings are information).
+    pub fn warnings(&self) -> Vec<String> {
+        let log = self.log.0.lock().unwrap();
+        log.iter().filter(|m| m.0 == WARNING && m.1 == "logStatusWarning").map(|m| m.2.clone()).collect()
     }
 
     /// fmi2SetDebugLogging.
@@ -286,6 +344,13 @@ impl Instance<'_> {
         let mut v = -1;
         assert_eq!(unsafe { f(self.c, &vr, 1, &mut v) }, OK);
         v != 0
+    }
+
+    pub fn set_boolean(&self, name: &str, v: bool) -> Status {
+        let f: unsafe extern "C" fn(*mut c_void, *const u32, usize, *const c_int) -> c_int =
+            self.fmu.sym("fmi2SetBoolean");
+        let vr = self.fmu.vr(name).1;
+        unsafe { f(self.c, &vr, 1, &(v as c_int)) }
     }
 
     pub fn set_string(&self, name: &str, v: &str) -> Status {

@@ -63,7 +63,7 @@ fn with_instance(
         Err(p) => {
             let msg = panic_message(p.as_ref());
             inst.run.state = FATAL;
-            inst.logger.log(fmi2Status::fmi2Fatal, "logStatusError", &format!("{func}: internal error: {msg}"));
+            inst.logger.fatal(&format!("{func}: internal error: {msg}"));
             fmi2Status::fmi2Fatal
         }
     }
@@ -240,9 +240,9 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     with_instance(c, "fmi2ExitInitializationMode", EXIT_INIT, |inst| {
-        let status = inst.exit_initialization()?;
+        inst.exit_initialization()?;
         inst.run.state = STEP_COMPLETE;
-        Ok(status)
+        Ok(fmi2Status::fmi2OK)
     })
 }
 

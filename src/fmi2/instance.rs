@@ -7,7 +7,7 @@ use super::types::fmi2Status;
 use super::variables::{find, vr, Causality, VarType};
 use crate::de::stress::{max_principal, von_mises};
 use crate::scene::{Accuracy, Coupling, DeZone, FieldOutput, Scene};
-use crate::solver::{budget, Drive, DriveError, Inputs, Model, StepGuard};
+use crate::solver::{budget, clock, Drive, DriveError, Inputs, Model, StepGuard};
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -94,6 +94,18 @@ impl Default for Parameters {
             multi_rate: None,
             accuracy: None,
         }
+    }
+}
+
+impl Parameters {
+    /// Whether a model built from `self` is the one `other` builds: they differ at most in what
+    /// bounds a communication step or spreads it over threads. Setting a parameter to the value it
+    /// has keeps the built model (libcosim sets every start value again in each of its
+    /// initialisation iterations).
+    fn same_model(&self, other: &Parameters) -> bool {
+        let strip =
+            |p: &Parameters| Parameters { do_step_time_limit: None, max_internal_steps: None, threads: 0, ..p.clone() };
+        strip(self) == strip(other)
     }
 }
 
@@ -581,18 +593,20 @@ impl Instance {
         Ok(())
     }
 
-    /// fmi2ExitInitializationMode: the model is built here at the latest; fmi2Warning for a
-    /// scene with fracture on and no DE cells (nothing can crack) or one whose estimated cost is
-    /// above [`budget::COST_WARNING`].
-    pub fn exit_initialization(&mut self) -> Res<fmi2Status> {
+    /// fmi2ExitInitializationMode: the model is built here at the latest. A scene with fracture
+    /// on and no DE cells (nothing can crack) and one whose estimated cost is above
+    /// [`budget::COST_WARNING`] are logged as warnings (logStatusWarning); the call returns
+    /// fmi2OK for them: the caller has nothing to act on, and hosts such as OMSimulator treat
+    /// any other status as a failure.
+    pub fn exit_initialization(&mut self) -> Res {
         let m = self.model()?;
         let (cost, dt, name) = (m.estimated_cost(), m.dt, m.scene.name.clone());
         let fracture_without_de = m.scene.fracture.enabled && m.fracture.is_none();
         self.field_output()?;
         if fracture_without_de {
-            return Ok(self.warn(&format!(
+            self.logger.warning(&format!(
                 "scene '{name}' has fracture on but no DE cells (de_zone = none, or a zone holding no glass): the glass is FE only and cannot crack"
-            )));
+            ));
         }
         self.logger.log(
             fmi2Status::fmi2OK,
@@ -600,21 +614,24 @@ impl Instance {
             &format!("estimated cost {cost:.3e} wall s per simulated s on one core (dt = {dt:.3e} s)"),
         );
         if cost > budget::COST_WARNING {
-            return Ok(self.warn(&format!(
+            self.logger.warning(&format!(
                 "scene '{name}' will take about {cost:.3e} wall s per simulated s ({:.3e} s per simulated ms) on one core, more than {:.0e}: set do_step_time_limit or max_internal_steps to bound a communication step",
                 cost * 1e-3,
                 budget::COST_WARNING
-            )));
+            ));
         }
-        Ok(fmi2Status::fmi2OK)
+        Ok(())
     }
 
-    /// fmi2DoStep. Refused before it starts (fmi2Error, the instance as it was) for a wrong
-    /// communication point, h <= 0, a step past the stop time or one that would take more than
-    /// `max_internal_steps`; stopped by `do_step_time_limit` (fmi2Discard at the last internal
+    /// fmi2DoStep, to the whole nanosecond nearest to t + h from the start time on the model's
+    /// clock ([`clock`]). Refused before any work (fmi2Error, the instance as it was): h <= 0, a
+    /// t that is not the instance's time, a step past the stop time, beyond the clock's range or
+    /// estimated above [`budget::MAX_STEP_WALL`], or one that would take more than
+    /// `max_internal_steps`. Stopped by `do_step_time_limit` (fmi2Discard at the last internal
     /// step reached, fmi2LastSuccessfulTime); a state or output that is no longer finite is
     /// fmi2Discard and Terminated. A motion input whose position jumps beyond what its velocities
-    /// explain is fmi2Warning (the jump's work enters `external_work`).
+    /// explain is logged as a warning (the jump's work enters `external_work`); the step returns
+    /// fmi2OK.
     pub fn do_step(&mut self, t: f64, h: f64) -> Res<fmi2Status> {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!("communicationStepSize = {h:.16e} s must be finite and > 0"));
@@ -636,7 +653,20 @@ impl Instance {
         self.model()?;
         // disjoint borrows: the logger reports progress while the model steps
         let (logger, model) = (&self.logger, self.run.model.as_mut().expect("built above"));
-        let steps = model.steps_for(h);
+        // the step's end on the model's clock: the nearest whole nanosecond from the start,
+        // however the host formed t and h
+        let end = clock::ticks(t + h - self.run.start_time);
+        let steps = end.map_or(h / model.dt, |e| model.steps_until(e));
+        let wall = model.estimated_cost() * h;
+        if end.is_none() || steps > clock::MAX_TICKS as f64 || wall > budget::MAX_STEP_WALL {
+            return Err(format!(
+                "communicationStepSize = {h:.6e} s would take about {steps:.3e} internal steps of {:.6e} s, estimated at {wall:.3e} s of wall time on one core: refused before any work (a step must end within {:.3e} s of the start and is estimated to take at most {:.0e} s; max_internal_steps and do_step_time_limit bound a step further); take shorter communication steps",
+                model.dt,
+                clock::seconds(clock::MAX_TICKS),
+                budget::MAX_STEP_WALL
+            ));
+        }
+        let end = end.expect("checked above");
         if let Some(n) = max_steps {
             if steps > n as f64 {
                 return Err(format!(
@@ -661,7 +691,7 @@ impl Instance {
         };
         let every = if logger.progress { PROGRESS_EVERY } else { f64::INFINITY };
         let mut guard = StepGuard::new(limit.unwrap_or(f64::INFINITY), every, Some(&mut report));
-        let result = model.advance_guarded(h, &inputs, &mut guard);
+        let result = model.advance_until(end, &inputs, &mut guard);
         let jump = model.position_jump;
         let span = model.time - t0;
         let mean_force = if span > 0.0 { (model.contact_impulse[1] - impulse0) / span } else { 0.0 };
@@ -676,32 +706,28 @@ impl Instance {
                         self.run.time
                     )));
                 }
-                let mut status = fmi2Status::fmi2OK;
+                // what follows is information: the step succeeded, and the caller has nothing
+                // to act on (hosts such as OMSimulator treat any status but fmi2OK as failure)
                 if jump.0 != 0.0 {
-                    status = self.warn(&format!(
+                    self.logger.warning(&format!(
                         "fmi2DoStep: impactor_position = {:.6e} m moves the impactor {:.6e} m at {t:.6e} s beyond where the previous position and velocity inputs had it (position and velocity inputs disagree, or the motion jumps); the work of the jump, {:.6e} J, enters external_work",
                         inputs.position, jump.0, jump.1
                     ));
                 }
-                // the step itself succeeded: a frame that cannot be written is a warning
                 if let Err(e) = self.field_output() {
-                    status = self.warn(&format!("fmi2DoStep: {e}"));
+                    self.logger.warning(&format!("fmi2DoStep: field output not written: {e}"));
                 }
-                Ok(status)
+                Ok(fmi2Status::fmi2OK)
             }
             Err(DriveError::Interrupted { time, limit }) => {
                 self.run.time = t + (time - t0);
                 self.refresh_outputs();
                 self.run.state = state::STEP_FAILED;
-                self.logger.log(
-                    fmi2Status::fmi2Discard,
-                    "logStatusError",
-                    &format!(
-                        "fmi2DoStep: do_step_time_limit = {limit:e} s reached at {:.16e} s of the step to {:.16e} s (fmi2LastSuccessfulTime); restore an FMU state and take shorter steps, or raise the limit",
-                        self.run.time,
-                        t + h
-                    ),
-                );
+                self.logger.discard(&format!(
+                    "fmi2DoStep: do_step_time_limit = {limit:e} s reached at {:.16e} s of the step to {:.16e} s (fmi2LastSuccessfulTime); restore an FMU state and take shorter steps, or raise the limit",
+                    self.run.time,
+                    t + h
+                ));
                 Ok(fmi2Status::fmi2Discard)
             }
             Err(DriveError::Diverged { time }) => {
@@ -719,18 +745,8 @@ impl Instance {
     fn discard(&mut self, message: &str) -> fmi2Status {
         self.run.terminated = true;
         self.run.state = state::STEP_FAILED;
-        self.logger.log(
-            fmi2Status::fmi2Discard,
-            "logStatusError",
-            &format!("{message}; the simulation cannot continue (Terminated)"),
-        );
+        self.logger.discard(&format!("{message}; the simulation cannot continue (Terminated)"));
         fmi2Status::fmi2Discard
-    }
-
-    /// Logs a warning; returns fmi2Warning.
-    fn warn(&self, message: &str) -> fmi2Status {
-        self.logger.log(fmi2Status::fmi2Warning, "logStatusWarning", message);
-        fmi2Status::fmi2Warning
     }
 
     /// Time of the last completed communication point, s.
@@ -799,28 +815,33 @@ impl Instance {
                 return Err(format!("time_step_safety = {v:.16e} must be in (0, 1]"));
             }
         }
+        let before = self.run.params.clone();
         for (&r, &v) in vrs.iter().zip(values) {
+            let p = &mut self.run.params;
             match r {
                 vr::IMPACTOR_FORCE => self.run.inputs.force = v,
                 vr::IMPACTOR_POSITION => self.run.inputs.position = v,
                 vr::IMPACTOR_VELOCITY => self.run.inputs.velocity = v,
-                _ => {
-                    match r {
-                        vr::DE_RADIUS => self.run.params.de_radius = Some(v),
-                        vr::PENALTY_SCALE => self.run.params.penalty_scale = Some(v),
-                        vr::IMPACTOR_MASS => self.run.params.impactor_mass = Some(v),
-                        vr::IMPACTOR_INITIAL_VELOCITY => self.run.params.impactor_initial_velocity = Some(v),
-                        vr::TIME_STEP_SAFETY => self.run.params.time_step_safety = Some(v),
-                        vr::FIELD_OUTPUT_INTERVAL => self.run.params.field_output_interval = (v > 0.0).then_some(v),
-                        vr::DO_STEP_TIME_LIMIT => self.run.params.do_step_time_limit = (v > 0.0).then_some(v),
-                        vr::MEMORY_LIMIT => self.run.params.memory_limit = (v > 0.0).then_some(v),
-                        _ => unreachable!("checked above"),
-                    }
-                    self.run.model = None;
-                }
+                vr::DE_RADIUS => p.de_radius = Some(v),
+                vr::PENALTY_SCALE => p.penalty_scale = Some(v),
+                vr::IMPACTOR_MASS => p.impactor_mass = Some(v),
+                vr::IMPACTOR_INITIAL_VELOCITY => p.impactor_initial_velocity = Some(v),
+                vr::TIME_STEP_SAFETY => p.time_step_safety = Some(v),
+                vr::FIELD_OUTPUT_INTERVAL => p.field_output_interval = (v > 0.0).then_some(v),
+                vr::DO_STEP_TIME_LIMIT => p.do_step_time_limit = (v > 0.0).then_some(v),
+                vr::MEMORY_LIMIT => p.memory_limit = (v > 0.0).then_some(v),
+                _ => unreachable!("checked above"),
             }
         }
+        self.parameters_set(&before);
         Ok(())
+    }
+
+    /// After parameters were set: drops the built model if they describe another one.
+    fn parameters_set(&mut self, before: &Parameters) {
+        if !self.run.params.same_model(before) {
+            self.run.model = None;
+        }
     }
 
     /// Gets Real variables.
@@ -896,17 +917,12 @@ impl Instance {
                 ));
             }
         }
+        let before = self.run.params.clone();
         for (&r, &v) in vrs.iter().zip(values) {
             match r {
-                vr::INPUT_MODE => {
-                    self.run.params.input_mode = (v != 0).then_some(v);
-                    self.run.model = None;
-                }
+                vr::INPUT_MODE => self.run.params.input_mode = (v != 0).then_some(v),
                 vr::MAX_INTERNAL_STEPS => self.run.params.max_internal_steps = (v != 0).then_some(v),
-                vr::MULTI_RATE => {
-                    self.run.params.multi_rate = (v != 0).then_some(v as u32);
-                    self.run.model = None;
-                }
+                vr::MULTI_RATE => self.run.params.multi_rate = (v != 0).then_some(v as u32),
                 vr::THREADS => {
                     self.run.params.threads = v;
                     if let Some(m) = self.run.model.as_mut() {
@@ -916,6 +932,7 @@ impl Instance {
                 _ => unreachable!("checked above: the settable Integers"),
             }
         }
+        self.parameters_set(&before);
         Ok(())
     }
 
@@ -945,13 +962,14 @@ impl Instance {
             let var = Self::variable(VarType::Boolean, r)?;
             self.check_settable(var.name, var.causality)?;
         }
+        let before = self.run.params.clone();
         for (&r, &v) in vrs.iter().zip(values) {
             match r {
                 vr::FRACTURE => self.run.params.fracture = Some(v),
                 _ => unreachable!("checked above: the settable Booleans"),
             }
-            self.run.model = None;
         }
+        self.parameters_set(&before);
         Ok(())
     }
 
@@ -989,6 +1007,7 @@ impl Instance {
                 accuracy_named(v)?;
             }
         }
+        let before = self.run.params.clone();
         for (&r, v) in vrs.iter().zip(values) {
             match r {
                 vr::SCENE => self.run.params.scene = v.clone(),
@@ -997,8 +1016,8 @@ impl Instance {
                 vr::ACCURACY => self.run.params.accuracy = Some(accuracy_named(v)?),
                 _ => self.run.params.field_output_directory = v.clone(),
             }
-            self.run.model = None;
         }
+        self.parameters_set(&before);
         Ok(())
     }
 

@@ -5,9 +5,14 @@ use super::types::*;
 use std::ffi::CString;
 
 /// Log categories, as declared in modelDescription.xml.
-pub const CATEGORIES: [(&str, &str); 4] = [
-    ("logStatusError", "Errors: wrong calls, invalid values, failed steps"),
-    ("logStatusWarning", "Warnings"),
+/// (The status categories are the standard's, FMI 2.0 section 2.2.4; messages in them always pass:
+/// a function logs there with its status, and a warning that needs no action from the caller
+/// is logged under logStatusWarning by a function that returns fmi2OK.)
+pub const CATEGORIES: [(&str, &str); 6] = [
+    ("logStatusError", "Errors: wrong calls, invalid values, steps refused (fmi2Error)"),
+    ("logStatusWarning", "Warnings: a costly scene, a scene that cannot crack, inconsistent motion inputs, a field output frame not written; the call itself returns fmi2OK"),
+    ("logStatusDiscard", "Steps that could not be completed: do_step_time_limit reached, a diverged solution (fmi2Discard)"),
+    ("logStatusFatal", "Internal errors (fmi2Fatal): the instance can only be freed"),
     ("logEvents", "Instance life cycle and communication steps (debug)"),
     ("logProgress", "Progress of a long fmi2DoStep, every 2 s of wall time (debug)"),
 ];
@@ -63,8 +68,23 @@ impl Logger {
         }
     }
 
-    /// Logs an error.
+    /// Logs an error (logStatusError).
     pub fn error(&self, message: &str) {
         self.log(fmi2Status::fmi2Error, "logStatusError", message);
+    }
+
+    /// Logs a warning (logStatusWarning), with status fmi2Warning.
+    pub fn warning(&self, message: &str) {
+        self.log(fmi2Status::fmi2Warning, "logStatusWarning", message);
+    }
+
+    /// Logs why a step was discarded (logStatusDiscard).
+    pub fn discard(&self, message: &str) {
+        self.log(fmi2Status::fmi2Discard, "logStatusDiscard", message);
+    }
+
+    /// Logs an internal error (logStatusFatal).
+    pub fn fatal(&self, message: &str) {
+        self.log(fmi2Status::fmi2Fatal, "logStatusFatal", message);
     }
 }

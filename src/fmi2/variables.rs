@@ -155,6 +155,20 @@ pub const VARIABLES: &[Variable] = &[
     var!("hic_t2", vr::HIC_T2, Real, Output, Some("s"), None, "end of the window of hic15, FMI time; -1 while hic15 is 0"),
 ];
 
+/// Parameters that bound, place or spread a run without changing any value it computes: how
+/// long a step may take, how many threads compute it, where its VTK frames go. The outputs'
+/// initial values depend on the other parameters (those the model is built from), on none of
+/// these and on no input (`<InitialUnknowns>`); a test changes each of these and finds no output
+/// moved.
+pub const RUN_CONTROLS: [&str; 6] = [
+    "field_output_directory",
+    "field_output_interval",
+    "do_step_time_limit",
+    "max_internal_steps",
+    "threads",
+    "memory_limit",
+];
+
 /// Units: name, exponents of (kg, m, s), factor.
 const UNITS: &[(&str, [i32; 3], f64)] = &[
     ("N", [1, 1, -2], 1.0),
@@ -248,17 +262,28 @@ pub fn model_description_xml() -> String {
         let _ = writeln!(x, "    </ScalarVariable>");
     }
     let _ = writeln!(x, "  </ModelVariables>");
+    // Dependencies (FMI 2.0 section 2.2.8). No output depends on an input directly: the
+    // outputs are computed by fmi2DoStep from the state it reaches, and setting an input changes
+    // none of them until the next step, so every output lists none (an importer then sees no
+    // algebraic loop through this FMU). At initialisation they depend on the parameters the model
+    // is built from (not on RUN_CONTROLS) and on no input: the inputs act from the first step.
     let _ = writeln!(x, "  <ModelStructure>");
-    let outputs: Vec<usize> =
-        VARIABLES.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).map(|(i, _)| i + 1).collect();
+    // 1-based indices in ModelVariables
+    let indexed = || VARIABLES.iter().enumerate().map(|(i, v)| (i + 1, v));
+    let outputs: Vec<usize> = indexed().filter(|(_, v)| v.causality == Causality::Output).map(|(i, _)| i).collect();
+    let model_parameters: Vec<String> = indexed()
+        .filter(|(_, v)| v.causality == Causality::Parameter && !RUN_CONTROLS.contains(&v.name))
+        .map(|(i, _)| i.to_string())
+        .collect();
     let _ = writeln!(x, "    <Outputs>");
     for i in &outputs {
-        let _ = writeln!(x, r#"      <Unknown index="{i}"/>"#);
+        let _ = writeln!(x, r#"      <Unknown index="{i}" dependencies=""/>"#);
     }
     let _ = writeln!(x, "    </Outputs>");
     let _ = writeln!(x, "    <InitialUnknowns>");
+    let initial = model_parameters.join(" ");
     for i in &outputs {
-        let _ = writeln!(x, r#"      <Unknown index="{i}"/>"#);
+        let _ = writeln!(x, r#"      <Unknown index="{i}" dependencies="{initial}"/>"#);
     }
     let _ = writeln!(x, "    </InitialUnknowns>");
     let _ = writeln!(x, "  </ModelStructure>");

@@ -2,7 +2,8 @@
 //! scene alone, before anything is allocated), the floor below which the stable step is refused,
 //! and the wall time per simulated second, estimated from the element counts, the step and the
 //! measured single-thread cost of each kernel. The FMU refuses a scene above its memory limit
-//! and warns of one above [`COST_WARNING`] at initialisation.
+//! and logs a warning for one above [`COST_WARNING`] at initialisation; it refuses a communication
+//! step estimated to take more than [`MAX_STEP_WALL`].
 
 use super::Model;
 use crate::scene::Scene;
@@ -16,6 +17,12 @@ pub const MIN_STEP: f64 = 1e-10;
 /// Estimated cost (wall seconds per simulated second) above which the FMU warns at
 /// initialisation: 100 s per simulated millisecond.
 pub const COST_WARNING: f64 = 1e5;
+
+/// The most wall time, on one core, that one communication step may be estimated to take, s
+/// (11.6 days): a longer step is refused before it starts, since no host waits that long for a
+/// call to return. A 15 ms step of the windshield preset at `converged` is estimated at about
+/// 4e4 s.
+pub const MAX_STEP_WALL: f64 = 1e6;
 
 /// Measured single-thread cost of one item in one step, s, by instruction set: the stage times
 /// of the default scene (three-point bending at r = 0.5 mm: 28,800 hexahedra in full blocks,

@@ -12,6 +12,7 @@
 //! `ratio`-th step, by its own kick ([`multi_rate`]); the rest is unchanged.
 
 pub mod budget;
+pub mod clock;
 pub mod colouring;
 pub mod crack_report;
 pub mod drive;
@@ -467,27 +468,52 @@ impl Model {
         Ok(())
     }
 
-    /// Advances by one communication step h with `inputs` held, landing exactly on t + h in
-    /// ceil(h / dt) equal internal steps. On an invalid h or input nothing changes; a non-finite
-    /// state afterwards is reported as [`DriveError::Diverged`]. In motion mode the position
-    /// input moves the impactor first; its work enters the energy and a move its velocities do
-    /// not explain is reported in [`Model::position_jump`].
+    /// Advances by one communication step h with `inputs` held, to the whole nanosecond nearest
+    /// to t + h ([`clock`]), in ceil(span / dt) equal internal steps. On an invalid h or input
+    /// nothing changes; a non-finite state afterwards is reported as [`DriveError::Diverged`].
+    /// In motion mode the position input moves the impactor first; its work enters the energy
+    /// and a move its velocities do not explain is reported in [`Model::position_jump`].
     pub fn advance(&mut self, h: f64, inputs: &Inputs) -> Result<(), DriveError> {
         self.advance_guarded(h, inputs, &mut StepGuard::default())
     }
 
-    /// Number of internal steps [`Model::advance`] takes for a communication step h, s.
+    /// Number of internal steps a communication step of length h takes, its end off the clock's
+    /// grid; [`Model::steps_until`] counts those of a step to a tick.
     pub fn steps_for(&self, h: f64) -> f64 {
         (h / self.dt - 1e-9).ceil().max(1.0)
+    }
+
+    /// Length of a communication step from now to `end` ticks of the clock ([`clock`]), s (0 or
+    /// less: no step).
+    pub fn span_until(&self, end: u64) -> f64 {
+        clock::seconds(end) - self.time
+    }
+
+    /// Number of internal steps [`Model::advance_until`] takes to `end` ticks (0: none).
+    pub fn steps_until(&self, end: u64) -> f64 {
+        let span = self.span_until(end);
+        if span <= 1e-9 * self.dt {
+            0.0
+        } else {
+            self.steps_for(span)
+        }
     }
 
     /// [`Model::advance`] under a guard: it stops at the end of the internal step at which the
     /// guard's wall-clock limit is reached ([`DriveError::Interrupted`], the state consistent at
     /// that model time), and reports progress through the guard.
     pub fn advance_guarded(&mut self, h: f64, inputs: &Inputs, guard: &mut StepGuard) -> Result<(), DriveError> {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(DriveError::InvalidInput { what: "communication step size h (s)", value: h });
-        }
+        let end = (h.is_finite() && h > 0.0).then(|| clock::ticks(self.time + h)).flatten();
+        let end = end.ok_or(DriveError::InvalidInput { what: "communication step size h (s)", value: h })?;
+        self.advance_until(end, inputs, guard)
+    }
+
+    /// Advances to the communication point `end`, in ticks of the clock from t = 0 ([`clock`]),
+    /// with `inputs` held, under `guard`: the internal steps and the time at the end are functions
+    /// of the integer tick counts alone, however the caller formed the time. An `end` not after
+    /// the model time applies the inputs and takes no step. As [`Model::advance_guarded`]
+    /// otherwise.
+    pub fn advance_until(&mut self, end: u64, inputs: &Inputs, guard: &mut StepGuard) -> Result<(), DriveError> {
         for (what, v) in [
             ("impactor_force (N)", inputs.force),
             ("impactor_position (m)", inputs.position),
@@ -516,9 +542,7 @@ impl Model {
         }
         self.inputs = *inputs;
         self.input_time = self.time;
-        let t_end = self.time + h;
-        self.advance_to_guarded(t_end, guard)?;
-        self.time = t_end;
+        self.advance_to_guarded(clock::seconds(end), guard)?;
         if self.state_is_finite() {
             Ok(())
         } else {
@@ -1027,11 +1051,14 @@ impl Model {
         sum.finish(8.0 * r * r * r, self.de_inertia[d], &self.de_omega[d])
     }
 
-    /// Advances to time `t_end` (the last step shortened to land on it).
+    /// Advances to the whole nanosecond nearest to `t_end`, s ([`clock`]); a time not after the
+    /// model's, or beyond the clock's range, takes no step.
     pub fn advance_to(&mut self, t_end: f64) {
         // without a wall-clock limit the guard never interrupts; a diverged state shows in
         // `state_is_finite`
-        let _ = self.advance_to_guarded(t_end, &mut StepGuard::default());
+        if let Some(end) = clock::ticks(t_end) {
+            let _ = self.advance_to_guarded(clock::seconds(end), &mut StepGuard::default());
+        }
     }
 
     /// How many steps pass between two checks for a non-finite state (a check walks every
@@ -1050,6 +1077,7 @@ impl Model {
         if span.is_nan() || span <= 1e-9 * stable {
             return Ok(());
         }
+        // from one tick of the clock to another, the span is a function of the two counts alone
         let n = self.steps_for(span) as u64;
         self.dt = span / n as f64;
         guard.start();
