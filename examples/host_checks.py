@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The glass FMU in the co-simulation hosts our users have, each driving the same cases, the
 outputs compared bit for bit: fmpy, libcosim (libcosimpy, DNV's engine of the Open Simulation
-Platform, from PyPI) and OMSimulator (where it is installed: `import OMSimulator`).
+Platform, from PyPI), an FMU container (fmu-manipulation-toolbox's fmucontainer, run by fmpy) and
+OMSimulator (where it is installed: `import OMSimulator`).
 
 The hosts form their communication times differently: fmpy's simulate_fmu as start + (n + 1) h,
 this script's fmpy master by repeated addition, libcosim from integer nanoseconds; the FMU
@@ -23,7 +24,7 @@ same bits everywhere. Cases (`CASES`):
 * cut_short: do_step_time_limit = 1e-300 s: the first step stops after one internal step
   (fmi2Discard, logged under logStatusDiscard) at the same fmi2LastSuccessfulTime.
 
-    python examples/host_checks.py                       # fmpy and libcosim, every case
+    python examples/host_checks.py                       # fmpy, libcosim and a container, every case
     python examples/host_checks.py --hosts fmpy,omsimulator --cases beam_draft
 """
 
@@ -100,9 +101,6 @@ def result(status, rows, messages, last_time=None):
 def fmpy_run(case, glass=GLASS, headform=None):
     """The case in fmpy: the glass alone through simulate_fmu (its own time arithmetic), a pair
     through a Jacobi master that forms t by repeated addition."""
-    from fmpy import simulate_fmu
-    from fmpy.fmi1 import FMICallException
-
     c = CASES[case]
     messages = []
 
@@ -110,16 +108,30 @@ def fmpy_run(case, glass=GLASS, headform=None):
         messages.append(message.decode())
 
     outs = outputs_of(glass)
+    try:
+        if c["headform"] is not None:
+            return fmpy_pair(case, glass, headform, outs, messages, logger)
+        if c["expect"] == "discarded":
+            return fmpy_discarded(c, glass, outs, messages, logger)
+        return fmpy_alone(c, glass, outs, messages, logger)
+    finally:
+        restore_fmpy_logger()
+
+
+def fmpy_alone(c, glass, outs, messages, logger):
+    """The glass alone through simulate_fmu, on an instance with `logger`."""
+    from fmpy import simulate_fmu
+    from fmpy.fmi1 import FMICallException
+
     h = c["h_ns"] / 1e9
-    if c["headform"] is not None:
-        return fmpy_pair(case, glass, headform, outs, messages, logger)
-    if c["expect"] == "discarded":
-        return fmpy_discarded(c, glass, outs, messages, logger)
+    s, _ = instantiate(glass, "glass", logger)
     try:
         r = simulate_fmu(glass, start_values=c["glass"], stop_time=c["steps"] * h, output_interval=h,
-                         output=[o[0] for o in outs], logger=logger)
+                         output=[o[0] for o in outs], fmu_instance=s, terminate=True)
     except FMICallException as e:
         return result(f"refused in {e.function}", {}, messages)
+    finally:
+        s.freeInstance()
     # row 0 is the initial point; libcosim observes after each step
     return result("ok", {name: [encode(r[name][k].item()) for k in range(1, c["steps"] + 1)] for name, _, _ in outs},
                   messages)
@@ -158,9 +170,14 @@ def fmpy_discarded(c, glass, outs, messages, logger):
     return result(status, rows, messages, encode(last))
 
 
+# The ctypes callbacks handed to FMUs: fmpy's printf proxy (fmpy.logging) keeps the last logger it
+# was given in a global of its own, for every FMU of the process, so each must outlive its run.
+_ALIVE = []
+
+
 def callbacks(logger):
     """fmi2CallbackFunctions passing the FMU's messages to `logger(component, instance, status,
-    category, message)`, formatted by fmpy's printf proxy as simulate_fmu does."""
+    category, message)`, formatted by fmpy's printf proxy as simulate_fmu does; kept alive."""
     from ctypes import byref
 
     from fmpy import calloc, free
@@ -173,7 +190,18 @@ def callbacks(logger):
     cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
     addLoggerProxy(byref(cb))
+    _ALIVE.append(cb)
     return cb
+
+
+def restore_fmpy_logger():
+    """Points fmpy's printf proxy back at fmpy's own printLogMessage, as it is at import: FMUs
+    instantiated later with fmpy's default callbacks then print their messages (and do not reach
+    a logger of ours; fmpy's simulate_fmu(logger=...) leaves the proxy at a logger that is freed
+    when the call returns, and the next FMU that logs crashes the process)."""
+    from fmpy.fmi2 import printLogMessage
+
+    callbacks(printLogMessage)
 
 
 def instantiate(path, name, logger=None):
@@ -299,35 +327,131 @@ def libcosim_worker(case, glass, headform):
 
 
 def omsimulator_run(case, glass=GLASS, headform=None):
-    """The case in OMSimulator through its Python package (OMSimulator 3: `from OMSimulator
-    import ...`), run in a subprocess as libcosim's."""
-    cmd = [sys.executable, os.path.abspath(__file__), "--worker", "omsimulator", "--cases", case, "--glass", glass]
+    """The case in OMSimulator (3.x, its Python package `OMSimulator` on PYTHONPATH), run by
+    this script in a subprocess as libcosim's: its result, with the glass's messages as
+    OMSimulator printed them."""
+    cmd = [sys.executable, os.path.abspath(__file__), "--worker", "omsimulator", "--cases", case, "--glass",
+           os.path.abspath(glass)]
     if headform:
-        cmd += ["--headform-fmu", headform]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+        cmd += ["--headform-fmu", os.path.abspath(headform)]
+    # in a directory of its own: OMSimulator writes a result file into its working directory
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=tempfile.mkdtemp())
+    # OMSimulator prints an FMU's message as "<level>: [fmi2<Status>] glass/<category>: <message>"
+    messages = re.findall(r"\[fmi2\w+\] [\w.]*glass[\w.]*/\w+: (.*)", p.stdout + p.stderr)
     lines = [line for line in p.stdout.splitlines() if line.startswith("{")]
-    messages = [line for line in (p.stdout + p.stderr).splitlines() if not line.startswith("{")]
     if not lines:
-        return result(f"host ended with exit code {p.returncode}", {}, messages)
+        return result(f"host ended with exit code {p.returncode}: {p.stdout[-500:]} {p.stderr[-500:]}", {}, messages)
     r = json.loads(lines[-1])
     r["messages"] = messages
+    # OMSimulator reports the algebraic loops it finds through the declared dependencies
+    r["loops"] = re.findall(r"Alg\. loop.*", p.stdout + p.stderr)
     return r
 
 
 def omsimulator_worker(case, glass, headform):
-    import OMSimulator  # noqa: F401
+    """One case in OMSimulator: the glass alone as an FMU model, a pair as an SSP (components
+    `glass` and `headform`, OMSimulator's master algorithm for co-simulation FMUs). Start values
+    are set after instantiation: OMSimulator 3.0 drops String start values set before it."""
+    from OMSimulator import FMU, SSP, Capi, CRef
 
-    raise NotImplementedError("the OMSimulator driver")
+    c = CASES[case]
+    h = c["h_ns"] / 1e9
+    outs = outputs_of(glass)
+    if c["headform"] is None:
+        model = FMU(glass, instanceName="glass")
+        model.startTime, model.stopTime, model.stepSize = 0.0, c["steps"] * h, h
+        model.instantiate()
+        name, get = "glass", lambda var: model.getValue(var)
+        values = [(var, value) for var, value in c["glass"].items()]
+        setters = [lambda var=var, value=value: model.setValue(var, value) for var, value in values]
+    else:
+        ssp = SSP()
+        for component, path in (("glass", glass), ("headform", headform)):
+            ssp.addResource(path, new_name=f"resources/{component}.fmu")
+            ssp.addComponent(CRef("default", component), f"resources/{component}.fmu")
+        for (src, out), (dst, inp) in LINKS:
+            ssp.addConnection(CRef("default", src, out), CRef("default", dst, inp))
+        model = ssp.instantiate()
+        model.setFixedStepSize(h)
+        model.setStopTime(c["steps"] * h)
+        name = "model"
+        get = lambda var: model.getValue(CRef("default", "glass", var))  # noqa: E731
+        setters = [lambda comp=comp, var=var, value=value: model.setValue(CRef("default", comp, var), value)
+                   for comp in ("glass", "headform") for var, value in c[comp].items()]
+    for set_value in setters:
+        try:
+            set_value()
+        except Exception as e:  # OMSimulator raises on the FMU's fmi2Error
+            print(json.dumps(result(f"refused: {e}", {}, [])), flush=True)
+            return
+    try:
+        model.initialize()
+    except Exception as e:
+        print(json.dumps(result(f"refused in initialisation: {e}", {}, [])), flush=True)
+        return
+    rows = {var: [] for var, _, _ in outs}
+    status = "ok"
+    for _ in range(c["steps"]):
+        s = Capi.doStep(name)
+        if s.name != "ok":
+            status = "discarded" if s.name in ("discard", "warning", "error") and c["expect"] == "discarded" else s.name
+            break
+        for var, _, _ in outs:
+            rows[var].append(encode(get(var)))
+    print(json.dumps(result(status, rows, [])), flush=True)
+
+
+# ---------------------------------------------------------------------------------------------
+# An FMU container (fmu-manipulation-toolbox's fmucontainer), simulated by fmpy
+
+
+def container_run(case, glass=GLASS, headform=None):
+    """The case packaged by `fmucontainer` into one FMU at step h (the glass alone, or the pair
+    in its default, parallel mode: Jacobi), with the case's start values, the glass's outputs as
+    the container's; simulated by fmpy's simulate_fmu. The container's runtime forms the times
+    it passes to the glass itself. Only cases that run ("ok")."""
+    import shutil
+
+    from fmpy import simulate_fmu
+
+    c = CASES[case]
+    if c["expect"] != "ok":
+        return result("not run (a container runs cases that complete)", {}, [])
+    directory = tempfile.mkdtemp()
+    fmus = [("glass", glass)] + ([("headform", headform)] if c["headform"] else [])
+    rules = []
+    for name, path in fmus:
+        shutil.copy(path, os.path.join(directory, f"{name}.fmu"))
+        rules.append(("FMU", f"{name}.fmu", "", "", ""))
+    if c["headform"]:
+        rules += [("LINK", f"{src}.fmu", out, f"{dst}.fmu", inp) for (src, out), (dst, inp) in LINKS]
+    for name, _ in fmus:
+        rules += [("START", f"{name}.fmu", var, repr(value) if not isinstance(value, str) else value, "")
+                  for var, value in c[name].items()]
+    outs = outputs_of(glass)
+    rules += [("OUTPUT", "glass.fmu", var, "", "") for var, _, _ in outs]
+    with open(os.path.join(directory, "case.csv"), "w") as f:
+        f.write("rule;from_fmu;from_port;to_fmu;to_port\n")
+        f.writelines(";".join(r) + "\n" for r in rules)
+    h = c["h_ns"] / 1e9
+    tool = os.path.join(os.path.dirname(sys.executable), "fmucontainer")
+    subprocess.run([tool, "-container", f"case.csv:{h!r}", "-no-auto-link", "-no-auto-input", "-no-auto-output"],
+                   cwd=directory, check=True, capture_output=True)
+    r = simulate_fmu(os.path.join(directory, "case.fmu"), stop_time=c["steps"] * h, output_interval=h,
+                     output=[var for var, _, _ in outs])
+    return result("ok", {var: [encode(r[var][k].item()) for k in range(1, c["steps"] + 1)] for var, _, _ in outs}, [])
 
 
 # ---------------------------------------------------------------------------------------------
 
-HOSTS = {"fmpy": fmpy_run, "libcosim": libcosim_run, "omsimulator": omsimulator_run}
+HOSTS = {"fmpy": fmpy_run, "libcosim": libcosim_run, "omsimulator": omsimulator_run, "container": container_run}
 
 
 def compare(case, reference, other):
     """Differences between two hosts' runs of `case` (empty: the same bits)."""
-    problems = []
+    if other["status"].startswith("not run"):
+        return []
+    problems = [f"host: {loop}" for loop in other.get("loops", [])]
     c = CASES[case]
     for name, r in (("reference", reference), ("host", other)):
         if c["expect"] == "ok" and r["status"] != "ok":
@@ -335,8 +459,12 @@ def compare(case, reference, other):
         if c["expect"] in MESSAGES and not any(MESSAGES[case] in m for m in r["messages"]):
             problems.append(f"{name}: our message {MESSAGES[case]!r} not in its log {r['messages'][-3:]}")
     if c["expect"] == "discarded":
-        if other["status"] != "discarded":
-            problems.append(f"host: {other['status']}, not discarded")
+        # libcosim stops the run on it; OMSimulator logs "fmi2_doStep discarded" and goes on
+        if other["status"] not in ("discarded", "ok"):
+            problems.append(f"host: {other['status']}")
+        # a host that reads the outputs after the discarded step reads those at the last time
+        if other["outputs"].get("deflection") and other["outputs"] != reference["outputs"]:
+            problems.append(f"outputs after the discard: {other['outputs']} vs {reference['outputs']}")
         # the host's log carries the time the step reached, as the FMU printed it
         reached = [re.search(r"reached at (\S+) s", m) for m in other["messages"]]
         reached = [float(m.group(1)).hex() for m in reached if m]
@@ -355,7 +483,7 @@ def compare(case, reference, other):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--hosts", default="fmpy,libcosim", help="hosts to run, the first the reference")
+    p.add_argument("--hosts", default="fmpy,libcosim,container", help="hosts to run, the first the reference")
     p.add_argument("--cases", default=",".join(CASES))
     p.add_argument("--glass", default=GLASS)
     p.add_argument("--headform-fmu", default=None, help="a built Headform.fmu (default: built here with pythonfmu)")
@@ -376,7 +504,7 @@ def main(argv=None):
         for h in hosts[1:]:
             problems = compare(case, ref, runs[h])
             failed += bool(problems)
-            verdict = "same bits" if not problems else "; ".join(problems)[:2000]
+            verdict = "; ".join(problems)[:2000] if problems else "-" if runs[h]["status"].startswith("not run") else "same bits"
             print(f"{case}: {hosts[0]} {ref['status']}, {h} {runs[h]['status']}: {verdict}", flush=True)
     return 1 if failed else 0
 

@@ -617,3 +617,28 @@ fn the_windshield_initialises_with_ok_and_its_cost_logged() {
     );
     assert!(i.get_real("estimated_cost") > 1e5);
 }
+
+/// libcosim sets every start value again in each of its initialisation iterations: a parameter
+/// set to the value it has keeps the model built (one "built scene" event), one set to another
+/// value builds it anew, and a run control (`do_step_time_limit`) never drops it.
+#[test]
+fn a_parameter_set_to_its_value_keeps_the_built_model() {
+    let fmu = fmu();
+    let i = fmu.instantiate("again", None).unwrap();
+    assert_eq!(i.set_debug_logging(true, &["logEvents"]), OK);
+    let builds = || i.messages().iter().filter(|m| m.starts_with("built scene")).count();
+    assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.set_string("scene", "three_point_bending"), OK);
+    assert_eq!(i.setup(0.0, None), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    let cost = i.get_real("estimated_cost");
+    assert_eq!(builds(), 1);
+    assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.set_string("scene", "three_point_bending"), OK);
+    assert_eq!(i.set_real("do_step_time_limit", 60.0), OK);
+    assert_eq!(i.get_real("estimated_cost"), cost);
+    assert_eq!(builds(), 1, "{:?}", i.messages());
+    assert_eq!(i.set_real("de_radius", 0.5e-3), OK);
+    assert!(i.get_real("estimated_cost") > cost);
+    assert_eq!(builds(), 2);
+}

@@ -77,7 +77,7 @@ class Headform(Fmi2Slave):
         fixed = Fmi2Variability.fixed
         param = Fmi2Causality.parameter
         self.register_variable(Real("mass", causality=param, variability=fixed, description="skull mass, kg (GTR 9 adult: 4.5)"))
-        self.register_variable(Real("initial_velocity", causality=param, variability=fixed, description="y-velocity at t = 0, m/s (negative = toward the glass; 11.1 m/s = 40 km/h)"))
+        self.register_variable(Real("initial_velocity", causality=param, variability=fixed, setter=self._set_initial_velocity, description="y-velocity at t = 0, m/s (negative = toward the glass; 11.1 m/s = 40 km/h)"))
         self.register_variable(Real("skin_exponent", causality=param, variability=fixed, description="n of the skin's F = k d^n (1.5: Hertz); 0: rigid skin"))
         self.register_variable(Real("skin_stiffness", causality=param, variability=fixed, description="k of F = k d^n, N/m^n; 0: calibrated to the GTR 9 certification drop (376 mm, 250 g)"))
         self.register_variable(Integer("glass_input_mode", causality=param, variability=fixed, description="the glass FMU's input_mode this headform pairs with: 2 motion (inputs contact_force, outputs surface_*), 1 force (input glass_deflection, output skin_force)"))
@@ -93,6 +93,12 @@ class Headform(Fmi2Slave):
             ("skin_force", "force mode: mean y-force of the skin on the glass over the step, N (negative = down)"),
         ]:
             self.register_variable(Real(name, causality=Fmi2Causality.output, description=desc))
+
+    def _set_initial_velocity(self, v):
+        # the outputs a host reads in initialisation mode follow the parameter: OMSimulator passes
+        # them to the glass before fmi2ExitInitializationMode, libcosim after it
+        self.initial_velocity = v
+        self.skull_velocity = self.surface_velocity = v
 
     def exit_initialization_mode(self):
         if not (self.mass > 0 and math.isfinite(self.mass)):
