@@ -138,12 +138,14 @@ def fmpy_alone(c, glass, outs, messages, logger):
 
 
 def set_values(s, variables, values):
+    """Sets {name: value} on an fmpy slave with `variables` {name: (type, value reference)}."""
     for name, value in values.items():
         ty, vr = variables[name]
         {"Real": s.setReal, "Integer": s.setInteger, "Boolean": s.setBoolean, "String": s.setString}[ty]([vr], [value])
 
 
 def get_value(s, variables, name):
+    """The value of `name` on an fmpy slave with `variables`."""
     ty, vr = variables[name]
     return {"Real": s.getReal, "Integer": s.getInteger, "Boolean": s.getBoolean, "String": s.getString}[ty]([vr])[0]
 
@@ -259,25 +261,32 @@ def fmpy_pair(case, glass, headform, outs, messages, logger):
 # libcosim (in a subprocess: it aborts its process on an FMU's error, and logs to stderr)
 
 
-def libcosim_run(case, glass=GLASS, headform=None):
-    """The case in libcosim, run by this script in a subprocess: its result, with the glass's
-    messages as libcosim logged them."""
-    cmd = [sys.executable, os.path.abspath(__file__), "--worker", "libcosim", "--cases", case, "--glass", glass]
+def in_subprocess(host, case, glass, headform, message_pattern):
+    """Runs `case` in `host`'s worker (this script, `--worker host`) in a subprocess of its own
+    directory: the result it printed, with the glass's messages found in its output by
+    `message_pattern` and the host's output as `log`."""
+    cmd = [sys.executable, os.path.abspath(__file__), "--worker", host, "--cases", case, "--glass", os.path.abspath(glass)]
     if headform:
-        cmd += ["--headform-fmu", headform]
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-    # libcosim logs the FMU's messages as "[FMI status=..., category=...] <message>"
-    messages = re.findall(r"\[FMI status=\w+, category=\w+\] (.*)", p.stdout + p.stderr)
+        cmd += ["--headform-fmu", os.path.abspath(headform)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=tempfile.mkdtemp())
+    log = p.stdout + p.stderr
+    messages = re.findall(message_pattern, log)
     lines = [line for line in p.stdout.splitlines() if line.startswith("{")]
     if not lines:
-        return result(f"host ended with exit code {p.returncode}", {}, messages)
-    r = json.loads(lines[-1])
-    r["messages"] = messages
-    return r
+        return result(f"host ended with exit code {p.returncode}: {log[-500:]}", {}, messages) | {"log": log}
+    return json.loads(lines[-1]) | {"messages": messages, "log": log}
+
+
+def libcosim_run(case, glass=GLASS, headform=None):
+    """The case in libcosim, in a subprocess: its result, with the glass's messages as libcosim
+    logged them ("[FMI status=..., category=...] <message>")."""
+    return in_subprocess("libcosim", case, glass, headform, r"\[FMI status=\w+, category=\w+\] (.*)")
 
 
 def libcosim_worker(case, glass, headform):
-    from libcosimpy.CosimEnums import CosimVariableType  # noqa: F401
+    """One case in libcosim: the FMUs as local slaves of a fixed-step execution in nanoseconds,
+    start values as initial values, the pair's connections, a last-value observer read after
+    each step; prints the result as JSON."""
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
@@ -327,24 +336,13 @@ def libcosim_worker(case, glass, headform):
 
 
 def omsimulator_run(case, glass=GLASS, headform=None):
-    """The case in OMSimulator (3.x, its Python package `OMSimulator` on PYTHONPATH), run by
-    this script in a subprocess as libcosim's: its result, with the glass's messages as
-    OMSimulator printed them."""
-    cmd = [sys.executable, os.path.abspath(__file__), "--worker", "omsimulator", "--cases", case, "--glass",
-           os.path.abspath(glass)]
-    if headform:
-        cmd += ["--headform-fmu", os.path.abspath(headform)]
-    # in a directory of its own: OMSimulator writes a result file into its working directory
-    p = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=tempfile.mkdtemp())
-    # OMSimulator prints an FMU's message as "<level>: [fmi2<Status>] glass/<category>: <message>"
-    messages = re.findall(r"\[fmi2\w+\] [\w.]*glass[\w.]*/\w+: (.*)", p.stdout + p.stderr)
-    lines = [line for line in p.stdout.splitlines() if line.startswith("{")]
-    if not lines:
-        return result(f"host ended with exit code {p.returncode}: {p.stdout[-500:]} {p.stderr[-500:]}", {}, messages)
-    r = json.loads(lines[-1])
-    r["messages"] = messages
-    # OMSimulator reports the algebraic loops it finds through the declared dependencies
-    r["loops"] = re.findall(r"Alg\. loop.*", p.stdout + p.stderr)
+    """The case in OMSimulator (3.x, its Python package `OMSimulator` on PYTHONPATH), in a
+    subprocess (OMSimulator writes a result file into its working directory): its result, with
+    the glass's messages as OMSimulator printed them ("<level>: [fmi2<Status>]
+    glass/<category>: <message>") and the algebraic loops it reported through the declared
+    dependencies."""
+    r = in_subprocess("omsimulator", case, glass, headform, r"\[fmi2\w+\] [\w.]*glass[\w.]*/\w+: (.*)")
+    r["loops"] = re.findall(r"Alg\. loop.*", r["log"])
     return r
 
 
