@@ -5,8 +5,7 @@
 //!   cargo run --release --example cantilever_validation -- --radius 0.5e-3
 //!   cargo run --release --example cantilever_validation -- --radius 1e-3 --gamma-sweep
 
-#[path = "../tests/common/euler_bernoulli.rs"]
-mod euler_bernoulli;
+use lg_testkit::euler_bernoulli;
 
 use clap::Parser;
 use euler_bernoulli::Cantilever;

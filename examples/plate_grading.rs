@@ -18,10 +18,7 @@
 //!
 //! Every point is one run on this machine (2 threads); wall times are of the static run.
 
-#[path = "../tests/common/plate_theory.rs"]
-mod plate_theory;
-#[path = "../tests/common/plates.rs"]
-mod plates;
+use lg_testkit::{plate_theory, plates};
 
 use clap::Parser;
 use laminated_glass::scene::{EdgeSupport, Material};

@@ -15,7 +15,7 @@
 //! not against wall time: speed is measured by benchmarks, not tests (`examples/accuracy_cost/`
 //! sets the estimate beside the measured cost of every point; `fmu-build --simulate` prints both).
 
-mod common;
+use lg_testkit as common;
 
 use laminated_glass::scene::{DeZone, Scene};
 use laminated_glass::solver::{budget, Model};

@@ -10,7 +10,7 @@
 //! contraction and the load's offset from the axis, so a converged 3D model sits 0-1% from it;
 //! the rest is left for the discretisation and the interface.
 
-mod common;
+use lg_testkit as common;
 
 use common::euler_bernoulli::Cantilever;
 use common::run_until;

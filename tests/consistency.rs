@@ -28,7 +28,7 @@
 //! 0.1 m from the origin) and far below the error of a wrong force (a missing term, a factor or
 //! a sign is an error of order 1 of the scale).
 
-mod common;
+use lg_testkit as common;
 
 use common::Rng;
 use laminated_glass::contact::{ContactShape, RigidImpactor, SupportContacts};

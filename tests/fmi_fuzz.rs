@@ -22,7 +22,7 @@
 //! the fuzzer near a minute); `FUZZ_SEQUENCES=1000000 cargo test --release --test fmi_fuzz` is
 //! the longer run (README).
 
-mod common;
+use lg_testkit as common;
 
 use laminated_glass::fmi2::abi::*;
 use laminated_glass::fmi2::types::*;

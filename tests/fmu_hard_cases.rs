@@ -4,9 +4,8 @@
 //! fmi2DoStep (max_internal_steps, do_step_time_limit, progress in the log), crack_time in FMI
 //! time, fmuTypes and corrupt serialized states refused. Run with `--nocapture` for the figures.
 
-mod common;
-#[path = "../fmu-build/src/importer.rs"]
-mod importer;
+use fmi2_importer as importer;
+use lg_testkit as common;
 
 use importer::{Fmu, DISCARD, ERROR, OK};
 use laminated_glass::scene::Scene;

@@ -4,9 +4,8 @@
 //! round trips are bit-identical, and wrong calls return errors with messages instead of
 //! crashing.
 
-mod common;
-#[path = "../fmu-build/src/importer.rs"]
-mod importer;
+use fmi2_importer as importer;
+use lg_testkit as common;
 
 use importer::{Fmu, DISCARD, ERROR, OK};
 use laminated_glass::scene::Scene;

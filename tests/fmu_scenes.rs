@@ -4,9 +4,8 @@
 //! stress output leaving the trajectory untouched (a), the `de_zone` override and VTK field
 //! output written at communication points (a frame that cannot be written is fmi2Warning).
 
-mod common;
-#[path = "../fmu-build/src/importer.rs"]
-mod importer;
+use fmi2_importer as importer;
+use lg_testkit as common;
 
 use common::euler_bernoulli::Cantilever;
 use importer::{Fmu, ERROR, OK};

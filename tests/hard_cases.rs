@@ -10,7 +10,7 @@
 //! fracture runs of `fracture.rs` within 2% (bond breaking releases energy within a step). The
 //! bounds here are those two, stated per case; a case that breaks them is unstable.
 
-mod common;
+use lg_testkit as common;
 
 use laminated_glass::scene::{DeZone, Impactor, Scene, SceneError};
 use laminated_glass::solver::{Drive, DriveError, Inputs, Model};

@@ -5,7 +5,7 @@
 
 #![allow(clippy::needless_range_loop)]
 
-mod common;
+use lg_testkit as common;
 
 use laminated_glass::injury::channel_filter::ChannelFilter;
 use laminated_glass::injury::hic::{self, Hic, G};

@@ -15,7 +15,7 @@
 //! The link forces are checked against finite differences of the link energy in
 //! `tests/consistency.rs`.
 
-mod common;
+use lg_testkit as common;
 
 use laminated_glass::scene::{DeZone, FeMesh, Material, Scene};
 use laminated_glass::solver::Model;

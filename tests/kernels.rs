@@ -18,7 +18,7 @@
 use laminated_glass::de::bond_kernel::LatticeScratch;
 use laminated_glass::scene::Scene;
 use laminated_glass::simd::Isa;
-mod common;
+use lg_testkit as common;
 
 use laminated_glass::solver::Model;
 use laminated_glass::Vec3;

@@ -5,7 +5,7 @@
 //! the single-rate run, the energy balance through an impact that breaks the glass, and a saved
 //! state that continues mid-cycle as the run it was saved from. Momentum: `tests/consistency.rs`.
 
-mod common;
+use lg_testkit as common;
 
 use common::plate_theory;
 use common::plates::{first_frequency, plate};

@@ -5,7 +5,7 @@
 //! (a / t = 50-100), so the 3D solid's transverse shear and rotary inertia, which Kirchhoff's
 //! theory leaves out, move the results by (t / a)^2-order amounts, a few 0.1% at most.
 
-mod common;
+use lg_testkit as common;
 
 use common::plate_theory::{self, navier_centre_deflection};
 use common::plates::{central_load, first_frequency, plate, static_deflection};

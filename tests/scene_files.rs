@@ -3,7 +3,7 @@
 //! TOML, and the FMU's resources/ holds the presets as files (checked in the FMU as
 //! `fmu-build --simulate` unpacked it, which `tests/run.sh` runs first).
 
-mod common;
+use lg_testkit as common;
 
 use laminated_glass::scene::{Scene, SceneError};
 

@@ -5,9 +5,8 @@
 //! unmapped under it), and one that leaked its model (a small beam: about 150 kB) or its team
 //! would grow the process by 150 MB over the run.
 
-mod common;
-#[path = "../fmu-build/src/importer.rs"]
-mod importer;
+use fmi2_importer as importer;
+use lg_testkit as common;
 
 use importer::{Fmu, OK};
 

@@ -18,7 +18,7 @@
 //! the energy in the stiffest mode (dt = 0.55 of 2 / w_max), next to nothing for the slow
 //! modes.
 
-mod common;
+use lg_testkit as common;
 
 use laminated_glass::scene::{Coupling, DeZone, ImpactorShape, Scene};
 use laminated_glass::solver::{time_step::max_frequency, Model};

@@ -5,9 +5,8 @@
 //! the FMU's `threads` parameter. Equality is exact: any order-dependent sum would show at the
 //! last bit within a few steps and grow through the chaotic fracture.
 
-mod common;
-#[path = "../fmu-build/src/importer.rs"]
-mod importer;
+use fmi2_importer as importer;
+use lg_testkit as common;
 
 use importer::{Fmu, OK};
 use laminated_glass::scene::Scene;

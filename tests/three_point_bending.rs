@@ -13,7 +13,7 @@
 //! interfaces (at 68% of the peak moment) so compliant that the four-point model is 17% more
 //! flexible than FE (README); 1/mm is converged (0.5%) and within the paper's time step.
 
-mod common;
+use lg_testkit as common;
 
 use common::run_until;
 use laminated_glass::de::stress::von_mises;

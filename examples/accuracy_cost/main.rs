@@ -43,12 +43,7 @@
 //!
 //! CalculiX must be installed (`examples/benches/calculix.sh` installs it).
 
-#[path = "../../tests/common/euler_bernoulli.rs"]
-mod euler_bernoulli;
-#[path = "../../tests/common/plate_theory.rs"]
-mod plate_theory;
-#[path = "../../tests/common/plates.rs"]
-mod plates;
+use lg_testkit::{euler_bernoulli, plate_theory, plates};
 
 mod calculix;
 mod fracture;

@@ -13,9 +13,8 @@
 //!
 //!   cargo run --release -p fmu-build -- --simulate
 
-mod importer;
-
 use clap::Parser;
+use fmi2_importer as importer;
 use laminated_glass::fmi2::model_description_xml;
 use laminated_glass::fmi2::variables::{Causality, VARIABLES};
 use std::io::Write;

@@ -1,8 +1,8 @@
 //! A small FMI 2.0 co-simulation importer on libloading + quick-xml: it reads the value
-//! references from modelDescription.xml as importers do and calls the binary through its C API.
-//! Used by `fmu-build --simulate` and by the integration tests.
+//! references and the model structure from modelDescription.xml as importers do and calls the
+//! binary through its C API. Used by `fmu-build --simulate` and by the integration tests.
 
-#![allow(dead_code, non_snake_case)]
+#![allow(non_snake_case)]
 
 use std::collections::HashMap;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};

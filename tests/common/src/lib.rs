@@ -1,5 +1,5 @@
-//! Shared helpers of the integration tests.
-#![allow(dead_code)]
+//! What the integration tests and the validation examples share: closed-form references, the
+//! plate scenes, the small beam, the unpacked FMU.
 
 pub mod euler_bernoulli;
 pub mod plate_theory;
@@ -59,7 +59,7 @@ pub fn small_beam() -> laminated_glass::scene::Scene {
 pub fn unpacked_fmu() -> std::path::PathBuf {
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target"));
+        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target"));
     target.join("fmu/unpacked")
 }
 
