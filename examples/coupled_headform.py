@@ -7,7 +7,7 @@ and velocity go to the glass FMU's `impactor_position` / `impactor_velocity`; th
 returns `mean_contact_force`, its impulse on the head over the step divided by h; the headform
 steps under that force held and returns its new surface. (The point value `contact_force` at
 the step's end, held over the next step, does not conserve momentum: with the plate ringing
-under the head it was off by 27% at h = 10 us and by 5% at 2.5 us on the README's plate.) The
+under the head it was off by 27% at h = 10 us and by 5% at 2.5 us on the plate of docs/head-injury.md.) The
 glass FMU's `hic15` is computed inside it at every internal step from `contact_force /
 impactor_mass` (motion mode), the headform's skull acceleration behind a massless skin.
 

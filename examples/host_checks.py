@@ -6,7 +6,7 @@ OMSimulator (where it is installed: `import OMSimulator`).
 
 The hosts form their communication times differently: fmpy's simulate_fmu as start + (n + 1) h,
 this script's fmpy master by repeated addition, libcosim from integer nanoseconds; the FMU
-snaps each point to its clock of whole nanoseconds (README, Hosts), so each case must give the
+snaps each point to its clock of whole nanoseconds (docs/hosts.md), so each case must give the
 same bits everywhere. Cases (`CASES`):
 
 * default: the default scene at r = 1 mm, 0.1 ms in steps of 1e-5 s;

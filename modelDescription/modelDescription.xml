@@ -132,11 +132,11 @@
       <Real unit="byte" start="0"/>
     </ScalarVariable>
     <!-- 28 -->
-    <ScalarVariable name="accuracy" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="draft, balanced or converged: a measured point of the accuracy-cost front (README, Accuracy and cost): the scene's resolution lengths (DE radius, FE sizes) at 2, 1 or 1/2 times balanced's (the presets' r = 0.5 mm), a scene file's fields taken as its own level's; the explicit parameters (de_radius, ...) are applied after the level and win; when not set, the scene's level (balanced for every preset)">
+    <ScalarVariable name="accuracy" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="draft, balanced or converged: a measured point of the accuracy-cost front (docs/accuracy-cost.md): the scene's resolution lengths (DE radius, FE sizes) at 2, 1 or 1/2 times balanced's (the presets' r = 0.5 mm), a scene file's fields taken as its own level's; the explicit parameters (de_radius, ...) are applied after the level and win; when not set, the scene's level (balanced for every preset)">
       <String start="balanced"/>
     </ScalarVariable>
     <!-- 29 -->
-    <ScalarVariable name="estimated_cost" valueReference="23" causality="output" variability="continuous" initial="calculated" description="wall seconds per simulated second on one core, estimated at initialisation from the element counts, the step and measured kernel costs (a scene above 1e5 is warned of)">
+    <ScalarVariable name="estimated_cost" valueReference="23" causality="output" variability="continuous" initial="calculated" description="wall seconds per simulated second on one core, estimated at initialisation from the element counts, the step and measured kernel costs (a scene above 1e5 is warned of, at fmi2OK)">
       <Real/>
     </ScalarVariable>
     <!-- 30 -->

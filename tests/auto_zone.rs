@@ -105,7 +105,7 @@ fn auto_zone_reproduces_whole_glass_de_and_costs_less() {
     );
     // Tolerances. Deflection 1% RMS and peak: FE and lattice discretisations of the same beam at
     // r = 1 mm each sit ~0.5% from Euler-Bernoulli on the cantilever (tests/cantilever.rs, the
-    // README), so two of them may differ by ~1%. Contact force 5% RMS, 2% peak: the penalty
+    // docs/scenes.md), so two of them may differ by ~1%. Contact force 5% RMS, 2% peak: the penalty
     // contact rings at a period of a few us, sampled here every 1 us, and the ringing's phase
     // differs between discretisations (FE only differs from whole-glass DE by ~2% too). Onset 5%:
     // refining r = 1 -> 0.5 mm moves it by 5% (93.6 -> 89.1 us, tests/fracture.rs), the model's

@@ -19,7 +19,7 @@ use laminated_glass::solver::Model;
 
 const R: f64 = 1e-3;
 /// gamma for (a): the smallest value of the sweep in (b) that is converged to 1% at r = 1 mm.
-/// At the paper's 0.015 the four-point model is still 4% more flexible (see the README).
+/// At the paper's 0.015 the four-point model is still 4% more flexible (see docs/validation.md).
 const GAMMA_CONVERGED: f64 = 0.1;
 
 struct History {
@@ -161,11 +161,11 @@ fn four_point_coupling_converges_in_the_penalty_scale() {
     }
     // Over four decades the error falls to within 1% at 0.1/mm (Fig. 9; measured 0.41%).
     // (Stiffer still, the links hold each interface face rigid with its DE, the paper's remark
-    // in 3.2: at 1/mm the model is a few per cent too stiff at r = 1 mm; the README's table
+    // in 3.2: at 1/mm the model is a few per cent too stiff at r = 1 mm; the table of docs/validation.md
     // `Convergence in gamma` shows it.)
     // Rate: the links are springs in series with the beam, so their extra compliance, and with
     // it the error, is proportional to 1/gamma once it is small: 10x per decade. The measured
-    // factors (README table, printed here) are 2.4x (1e-5 -> 1e-4), 7.3x, 6.4x and 12.8x. As
+    // factors (docs/validation.md's table, printed here) are 2.4x (1e-5 -> 1e-4), 7.3x, 6.4x and 12.8x. As
     // gamma -> 0 the error tends to the finite one of two FE layers sliding freely on the DE
     // layer, so the first decade only has to decrease; the last three must fall by 3x or more,
     // i.e. at least half the asymptotic order 1 on the log scale (10^0.5 = 3.2), which leaves the

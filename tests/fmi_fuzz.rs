@@ -20,7 +20,7 @@
 //! 3,000 sequences in the default suite (every model a sequence builds now measures its
 //! stability limit, 20-60 force evaluations, which made a sequence about 10x dearer: 3,000 keep
 //! the fuzzer near a minute); `FUZZ_SEQUENCES=1000000 cargo test --release --test fmi_fuzz` is
-//! the longer run (README).
+//! the longer run (docs/robustness.md).
 
 use lg_testkit as common;
 

@@ -219,7 +219,7 @@ fn stress_output_on_or_off_gives_bit_identical_trajectories() {
         // stress), so at the step of the largest von Mises stress the largest principal stress
         // is positive and equal to it within 10% (measured +0.3% elastic, +2.3% fracture; a
         // compressive uniaxial state would give about 0, a sign error -1). And it is tens of
-        // MPa (measured 22 and 87 MPa within 100 us; the README's elastic peak at the probe over
+        // MPa (measured 22 and 87 MPa within 100 us; docs/validation.md's elastic peak at the probe over
         // 5 ms is 47 MPa, and the fracture preset reaches the 100 MPa strength at the onset):
         // above 1e7 Pa, which a stress in MPa or that of a beam the impact has not loaded would
         // not reach.

@@ -4,7 +4,7 @@
 //!
 //! The paper's times are figures read off its Figs. 19 and 22 ("about 57 us"); our supports,
 //! impactor contact and interface penalty are not exactly the paper's (its Fig. 12 and the
-//! penalty scale's unit are not fully specified, README), and the onset falls on one of the
+//! penalty scale's unit are not fully specified, docs/validation.md), and the onset falls on one of the
 //! stress peaks of the beam's flexural response, so a small change of the peak stress moves the
 //! onset by a whole peak period (about 40-70 us here: the bottom stress peaks at 86% of sigma_t
 //! at 20 us, then rises again at 90 us). Against the paper we therefore assert the order and
@@ -211,7 +211,7 @@ fn c_mesh_size_onset_and_crack_position_close() {
     );
     let (tf, tc) = (f.onset_time.unwrap(), c.onset_time.unwrap());
     // the onset is a stress peak reaching sigma_t: the peak's time is a property of the beam's
-    // flexural response, which both meshes resolve (deflections agree to 2%, README), so the
+    // flexural response, which both meshes resolve (deflections agree to 2%, docs/validation.md), so the
     // onsets must agree to a fraction of the 40-70 us between peaks: 10%
     assert!((tf - tc).abs() <= 0.1 * tf, "onset r = 0.5 mm {} us, r = 1 mm {} us", tf / US, tc / US);
     // main cracks within 4 coarse cells (8 mm) of each other in their distance from the

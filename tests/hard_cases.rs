@@ -1,6 +1,6 @@
 //! Named hard cases (issue 10), each with its expected behaviour: finite outputs and a bounded
 //! energy balance, or a clean refusal (a validation error naming the field) / a divergence
-//! reported as such. Run with `--nocapture` for the table the README shows.
+//! reported as such. Run with `--nocapture` for the table docs/robustness.md shows.
 //!
 //! The energy balance E_kin + E_pot - W_ext + D_damping + D_fracture is evaluated every 20 steps;
 //! its drift is measured against the run's energy scale (the largest of the initial energy, the

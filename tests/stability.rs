@@ -112,7 +112,7 @@ fn automatic_step_is_below_the_stability_limit() {
     }
 }
 
-/// `STABILITY_STEPS` (default 20,000; the README's run: 10^5) steps of every scene of the suite
+/// `STABILITY_STEPS` (default 20,000; docs/engine.md's run: 10^5) steps of every scene of the suite
 /// (`STABILITY_SAFETY` another `time_step_safety` for all)
 /// at the automatic step, at r = 1 mm, on 2 threads. The balance
 /// E_kin + E_pot - W_ext + D, with the kinetic energy in the scheme's conserved form, stays
@@ -164,7 +164,7 @@ fn every_scene_runs_many_steps_with_a_bounded_balance() {
 /// of its initial value, the impactor's kinetic energy. The impact puts a small part of the
 /// energy into modes with w dt of order 1, where the balance is off by (w dt)^2 / 8 of their
 /// energy (module doc): measured 4.3e-4 of the total, over 20,000 steps (printed). 0.5% is the
-/// bound of every elastic run of the suite (README, hard cases): 12x the measurement, bounded by
+/// bound of every elastic run of the suite (docs/robustness.md, hard cases): 12x the measurement, bounded by
 /// the O((w dt)^2) argument independently of the run's length, while an instability or a
 /// missing work term exceeds it.
 #[test]

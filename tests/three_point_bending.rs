@@ -11,7 +11,7 @@
 //! rebound, and its rigid flight, sensitive to the last contact chatter, would dominate a
 //! 0-5 ms RMS. gamma = 1/mm: at r = 1 mm the paper's 0.013/mm leaves the DE zone's vertical
 //! interfaces (at 68% of the peak moment) so compliant that the four-point model is 17% more
-//! flexible than FE (README); 1/mm is converged (0.5%) and within the paper's time step.
+//! flexible than FE (docs/validation.md); 1/mm is converged (0.5%) and within the paper's time step.
 
 use lg_testkit as common;
 

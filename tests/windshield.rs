@@ -1,7 +1,7 @@
 //! The `windshield_headform` preset: what it builds (against the numbers its description
 //! implies), and its first 40 us, when the glass starts to break: the struck ply under the
 //! contact, then the inner ply in bending. The whole 10 ms run is the `windshield` example
-//! (README, Plates).
+//! (docs/plates.md).
 
 use laminated_glass::scene::{Scene, ZoneBox};
 use laminated_glass::solver::Model;

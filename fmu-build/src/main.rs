@@ -204,7 +204,7 @@ fn documentation() -> String {
     format!(
         "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>LaminatedGlass</title></head><body>\n\
          <h1>LaminatedGlass</h1><p>FMI 2.0 co-simulation FMU of laminated glass under impact: the four-point combined \
-         DE/FE model of Xu &amp; Zang (2014). Elastic solver; see the project README for its validation.</p>\n\
+         DE/FE model of Xu &amp; Zang (2014). See the project's README and docs/ for its validation.</p>\n\
          <table border=\"1\"><tr><th>name</th><th>causality</th><th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n{rows}</table></body></html>\n"
     )
 }

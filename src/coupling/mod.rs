@@ -10,7 +10,7 @@
 //! value depends on the length unit. The paper's statement that gamma = 0.013-0.015 is "large
 //! enough" for the results to converge to FE (Fig. 9) holds with gamma per millimetre: in SI,
 //! alpha = 0.015/mm * K = 1.85e12 Pa/m for glass, stiff enough that the interface slip of the
-//! cantilever changes its deflection by about 1% (our table in the README), whereas read per
+//! cantilever changes its deflection by about 1% (our table in docs/validation.md), whereas read per
 //! metre alpha is a thousand times softer and the two FE layers of the cantilever would slide
 //! over the DE layer almost freely. So `penalty_scale` is gamma per millimetre:
 //! alpha = penalty_scale * K / (1 mm), and the paper's numbers reproduce the paper.

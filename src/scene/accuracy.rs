@@ -1,4 +1,4 @@
-//! The `accuracy` level of a scene: a measured point of the accuracy-cost front (the README's
+//! The `accuracy` level of a scene: a measured point of the accuracy-cost front (docs/accuracy-cost.md's
 //! section *Accuracy and cost*, `examples/accuracy_cost`).
 //!
 //! A level is a length scale of the discretisation relative to `balanced`: `draft` doubles it,

@@ -903,7 +903,7 @@ impl Scene {
     /// broken; radial cracks run on beyond it and stop at the zone's edge (the FE plate beyond
     /// stays intact). A smaller zone is wrong, not only cheaper: at a = sqrt(2 R H) (67 mm for the
     /// windshield) the cracks reach the zone's edge within 0.3 ms and run along it, a square ring
-    /// that is not there in a 100 mm zone (README, Plates). None if the scene has no impact
+    /// that is not there in a 100 mm zone (docs/plates.md). None if the scene has no impact
     /// point.
     pub fn auto_zone(&self) -> Option<ZoneBox> {
         let (h, t) = (self.cell_size(), self.thickness());

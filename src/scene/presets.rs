@@ -13,7 +13,7 @@ const MM: f64 = 1e-3;
 impl Scene {
     /// The presets' penalty scale gamma, 1/mm: converged (the cantilever's peak deflection is
     /// within 0.5% of the FE-only model's at 0.1/mm, against +5% at 0.01/mm and -4% at 1/mm: the
-    /// README's gamma sweep) and nearly step-neutral (the links lower the measured stability
+    /// gamma sweep of docs/validation.md) and nearly step-neutral (the links lower the measured stability
     /// limit of the presets by 4% at 0.1/mm, by 37% at 1/mm). The paper's values are 0.015/mm
     /// (cantilever, section 4.1) and 0.013/mm (three-point bending, section 4.2): set
     /// `penalty_scale` to them to reproduce its runs.
@@ -168,7 +168,7 @@ impl Scene {
     /// Section 4.2, the fracture case (Figs. 18-19): the same beam hit by 1 kg at 3.13 m/s,
     /// cohesive fracture on with Table 1's strength and fracture energy, 300 us. The penalty
     /// scale is the presets' converged, step-neutral [`Scene::DEFAULT_PENALTY_SCALE`] (at the
-    /// paper's 0.013/mm our interface is too soft, see the README), so that the stresses that
+    /// paper's 0.013/mm our interface is too soft, see docs/validation.md), so that the stresses that
     /// start the cracks are the converged ones.
     pub fn three_point_bending_fracture() -> Scene {
         let mut s = Scene::three_point_bending();

@@ -74,7 +74,7 @@ def test_simulate_fmu_each_preset_and_input_mode(scene, mode):
     and the energy balance (kinetic + elastic - external work, at communication points) kept
     within 0.5% of the run's energy scale, the impactor's initial kinetic energy plus the largest
     |external_work|. 0.5% is the elastic bound of the Rust suite (tests/stability.rs,
-    tests/drive.rs, README hard cases); measured at most 0.24% (three_point_bending in motion
+    tests/drive.rs, docs/robustness.md, hard cases); measured at most 0.24% (three_point_bending in motion
     mode), 0.16% with the step load of force mode, 0.01% in free mode: the energy error of the
     central-difference scheme at contact events (supports and impactor), bounded and far below
     what an instability or a work term left out gives (100% or more)."""
