@@ -15,5 +15,5 @@ cargo run --release -p fmu-build -- --simulate --stop-time 1e-4
 cargo test --workspace
 venv=target/venv
 [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
-"$venv/bin/pip" install -q "fmpy==0.3.*" pytest "dask[distributed]" matplotlib tomli-w "pythonfmu==0.6.*" "fmu-manipulation-toolbox==2.0.*" "libcosimpy==0.0.6"
+"$venv/bin/pip" install -q "fmpy==0.3.*" pytest "dask[distributed]" matplotlib tomli-w "pythonfmu==0.6.*" "fmu-manipulation-toolbox==2.0.*" "libcosimpy==0.0.6" "vtk==9.*"
 "$venv/bin/python" -m pytest -q tests/python

@@ -1,6 +1,8 @@
-//! Field output for ParaView: legacy VTK files (through the `vtkio` crate) of the DE lattice, its
-//! bonds and the FE mesh at the current state. Written only when asked for; nothing here runs in
-//! the time step.
+//! Field output for ParaView: legacy VTK files of the DE lattice, its bonds and the FE mesh at the
+//! current state (binary, written here: the format is a line of header per section, and the
+//! vtkio crate we used pulled a parser the compiler will reject; `tests/python/test_fmu.py` reads
+//! the files with VTK's own reader). Written only when asked for; nothing here runs in the time
+//! step.
 //!
 //! Per frame `k`, in the directory given:
 //! * `de_k.vtk`: DE centres as vertices; point data `displacement` (m), `damage` (0 intact,
@@ -14,10 +16,8 @@
 use super::Model;
 use crate::de::stress::{max_principal, von_mises};
 use crate::de::BondState;
+use std::io::Write;
 use std::path::{Path, PathBuf};
-use vtkio::model::{
-    Attribute, Attributes, ByteOrder, CellType, Cells, DataSet, UnstructuredGridPiece, Version, VertexNumbers, Vtk,
-};
 
 /// A failed field output.
 #[derive(Debug, thiserror::Error)]
@@ -27,48 +27,93 @@ pub struct FieldOutputError {
     message: String,
 }
 
-fn write(path: PathBuf, title: &str, piece: UnstructuredGridPiece) -> Result<PathBuf, FieldOutputError> {
-    let vtk = Vtk {
-        version: Version::new((4, 2)),
-        title: title.to_string(),
-        byte_order: ByteOrder::BigEndian,
-        data: DataSet::inline(piece),
-        file_path: None,
-    };
-    vtk.export_be(&path).map_err(|e| FieldOutputError { path: path.clone(), message: format!("{e:?}") })?;
-    Ok(path)
+/// VTK cell types (VTK's `vtkCellType.h`).
+#[derive(Clone, Copy)]
+enum CellType {
+    Vertex = 1,
+    Line = 3,
+    Hexahedron = 12,
 }
 
-/// An unstructured grid of `x` with cells of one type, each of `per_cell` points listed in
-/// `connectivity`.
-fn grid(
-    x: &[crate::Vec3],
+/// One data array of a legacy VTK file: a vector (3 values per item) or a scalar field.
+enum Field {
+    Vectors(&'static str, Vec<f64>),
+    Scalars(&'static str, Vec<f64>),
+}
+
+fn vectors(name: &'static str, v: impl Iterator<Item = crate::Vec3>) -> Field {
+    Field::Vectors(name, v.flat_map(|p| [p.x, p.y, p.z]).collect())
+}
+
+/// An unstructured grid as a legacy VTK file (the "VTK file formats" of VTK's documentation,
+/// version 4.2, BINARY: big-endian f64 and i32): the points `x`, cells of one type of
+/// `per_cell` points each listed in `connectivity`, and point and cell data.
+struct Grid<'a> {
+    x: &'a [crate::Vec3],
     ty: CellType,
-    per_cell: u32,
+    per_cell: usize,
     connectivity: Vec<u32>,
-    data: Attributes,
-) -> UnstructuredGridPiece {
-    let cells = connectivity.len() / per_cell as usize;
-    let vertices = connectivity
-        .chunks(per_cell as usize)
-        .flat_map(|c| std::iter::once(per_cell).chain(c.iter().copied()))
-        .collect();
-    UnstructuredGridPiece {
-        points: x.iter().flat_map(|p| [p.x, p.y, p.z]).collect::<Vec<f64>>().into(),
-        cells: Cells {
-            cell_verts: VertexNumbers::Legacy { num_cells: cells as u32, vertices },
-            types: vec![ty; cells],
-        },
-        data,
+    point_data: Vec<Field>,
+    cell_data: Vec<Field>,
+}
+
+impl Grid<'_> {
+    fn write_to(&self, out: &mut impl Write, title: &str) -> std::io::Result<()> {
+        let cells = self.connectivity.len() / self.per_cell;
+        // a title is one line of at most 256 characters
+        let title: String = title.chars().filter(|c| *c != '\n').take(255).collect();
+        write!(out, "# vtk DataFile Version 4.2\n{title}\nBINARY\nDATASET UNSTRUCTURED_GRID\n")?;
+        write!(out, "POINTS {} double\n", self.x.len())?;
+        for p in self.x {
+            for v in [p.x, p.y, p.z] {
+                out.write_all(&v.to_be_bytes())?;
+            }
+        }
+        write!(out, "\nCELLS {cells} {}\n", cells * (self.per_cell + 1))?;
+        for c in self.connectivity.chunks(self.per_cell) {
+            out.write_all(&(self.per_cell as i32).to_be_bytes())?;
+            for &i in c {
+                out.write_all(&(i as i32).to_be_bytes())?;
+            }
+        }
+        write!(out, "\nCELL_TYPES {cells}\n")?;
+        for _ in 0..cells {
+            out.write_all(&(self.ty as i32).to_be_bytes())?;
+        }
+        out.write_all(b"\n")?;
+        for (section, n, fields) in
+            [("POINT_DATA", self.x.len(), &self.point_data), ("CELL_DATA", cells, &self.cell_data)]
+        {
+            if fields.is_empty() {
+                continue;
+            }
+            write!(out, "{section} {n}\n")?;
+            for f in fields {
+                let data = match f {
+                    Field::Vectors(name, d) => {
+                        write!(out, "VECTORS {name} double\n")?;
+                        d
+                    }
+                    Field::Scalars(name, d) => {
+                        write!(out, "SCALARS {name} double 1\nLOOKUP_TABLE default\n")?;
+                        d
+                    }
+                };
+                for v in data {
+                    out.write_all(&v.to_be_bytes())?;
+                }
+                out.write_all(b"\n")?;
+            }
+        }
+        Ok(())
     }
-}
 
-fn vectors(name: &str, v: impl Iterator<Item = crate::Vec3>) -> Attribute {
-    Attribute::vectors(name).with_data(v.flat_map(|p| [p.x, p.y, p.z]).collect::<Vec<f64>>())
-}
-
-fn scalars(name: &str, v: Vec<f64>) -> Attribute {
-    Attribute::scalars(name, 1).with_data(v)
+    fn write(&self, path: PathBuf, title: &str) -> Result<PathBuf, FieldOutputError> {
+        let fail = |e: std::io::Error| FieldOutputError { path: path.clone(), message: e.to_string() };
+        let mut out = std::io::BufWriter::new(std::fs::File::create(&path).map_err(fail)?);
+        self.write_to(&mut out, title).and_then(|_| out.flush()).map_err(fail)?;
+        Ok(path)
+    }
 }
 
 impl Model {
@@ -95,45 +140,62 @@ impl Model {
         let mut files = vec![];
         let nd = self.de_x.len();
         if nd > 0 {
-            let mut data = Attributes::new();
-            data.point.push(vectors("displacement", (0..nd).map(|d| self.de_x[d] - self.de_x0[d])));
-            data.point.push(scalars("damage", self.de_damage().iter().map(|&v| v as f64).collect()));
+            let mut data = vec![
+                vectors("displacement", (0..nd).map(|d| self.de_x[d] - self.de_x0[d])),
+                Field::Scalars("damage", self.de_damage().iter().map(|&v| v as f64).collect()),
+            ];
             if let Some(fr) = &self.fracture {
-                data.point.push(scalars("ply", (0..nd).map(|d| fr.ply_of(d) as f64).collect()));
+                data.push(Field::Scalars("ply", (0..nd).map(|d| fr.ply_of(d) as f64).collect()));
             }
             if stress {
                 let s: Vec<_> = (0..nd).map(|d| self.de_stress(d)).collect();
-                data.point.push(scalars("von_mises", s.iter().map(von_mises).collect()));
-                data.point.push(scalars("max_principal", s.iter().map(max_principal).collect()));
+                data.push(Field::Scalars("von_mises", s.iter().map(von_mises).collect()));
+                data.push(Field::Scalars("max_principal", s.iter().map(max_principal).collect()));
             }
-            let piece = grid(&self.de_x, CellType::Vertex, 1, (0..nd as u32).collect(), data);
-            files.push(write(dir.join(format!("de_{frame:05}.vtk")), &title, piece)?);
+            let des = Grid {
+                x: &self.de_x,
+                ty: CellType::Vertex,
+                per_cell: 1,
+                connectivity: (0..nd as u32).collect(),
+                point_data: data,
+                cell_data: vec![],
+            };
+            files.push(des.write(dir.join(format!("de_{frame:05}.vtk")), &title)?);
 
             let nb = self.bonds.len();
-            let mut data = Attributes::new();
             let (state, onset): (Vec<f64>, Vec<f64>) = match &self.fracture {
                 Some(fr) => (0..nb).map(|b| (fr.state[b] as u8 as f64, fr.onset_time[b])).unzip(),
                 None => (vec![BondState::Connective as u8 as f64; nb], vec![-1.0; nb]),
             };
-            data.cell.push(scalars("state", state));
-            data.cell.push(scalars("onset_time", onset));
-            let lines = (0..nb).flat_map(|b| [self.bonds.i[b], self.bonds.j[b]]).collect();
-            let piece = grid(&self.de_x, CellType::Line, 2, lines, data);
-            files.push(write(dir.join(format!("bonds_{frame:05}.vtk")), &title, piece)?);
+            let bonds = Grid {
+                x: &self.de_x,
+                ty: CellType::Line,
+                per_cell: 2,
+                connectivity: (0..nb).flat_map(|b| [self.bonds.i[b], self.bonds.j[b]]).collect(),
+                point_data: vec![],
+                cell_data: vec![Field::Scalars("state", state), Field::Scalars("onset_time", onset)],
+            };
+            files.push(bonds.write(dir.join(format!("bonds_{frame:05}.vtk")), &title)?);
         }
         let ne = self.hexes.nodes.len();
         if ne > 0 {
-            let mut data = Attributes::new();
-            data.point.push(vectors("displacement", (0..self.node_x.len()).map(|n| self.node_x[n] - self.node_x0[n])));
+            let mut cell_data = vec![];
             if stress {
-                data.cell.push(scalars(
-                    "von_mises",
-                    (0..ne).map(|e| von_mises(&self.hexes.stress(e, &self.node_x))).collect(),
-                ));
+                let s = (0..ne).map(|e| von_mises(&self.hexes.stress(e, &self.node_x))).collect();
+                cell_data.push(Field::Scalars("von_mises", s));
             }
-            let hexes = self.hexes.nodes.iter().flatten().copied().collect();
-            let piece = grid(&self.node_x, CellType::Hexahedron, 8, hexes, data);
-            files.push(write(dir.join(format!("fe_{frame:05}.vtk")), &title, piece)?);
+            let fe = Grid {
+                x: &self.node_x,
+                ty: CellType::Hexahedron,
+                per_cell: 8,
+                connectivity: self.hexes.nodes.iter().flatten().copied().collect(),
+                point_data: vec![vectors(
+                    "displacement",
+                    (0..self.node_x.len()).map(|n| self.node_x[n] - self.node_x0[n]),
+                )],
+                cell_data,
+            };
+            files.push(fe.write(dir.join(format!("fe_{frame:05}.vtk")), &title)?);
         }
         Ok(files)
     }

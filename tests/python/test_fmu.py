@@ -279,6 +279,49 @@ def test_fracture_outputs_through_fmpy():
     assert np.all(elastic["broken_bonds"] == 0) and np.all(elastic["fracture_energy"] == 0.0)
 
 
+def test_field_output_frames_read_by_vtk(tmp_path):
+    """The VTK frames the FMU writes (its own legacy writer, binary) read back by VTK's own
+    reader (vtkUnstructuredGridReader of the `vtk` wheel, ParaView's library): the fracture preset
+    at r = 1 mm to 120 us, a frame every 40 us. Each frame holds the DEs as vertices, the bonds
+    as lines between the same points and the hexahedra, every array finite; in the last frame
+    exactly the FMU's own `broken_bonds` output of bonds is in state 2, and every DE at the end
+    of a broken bond has damage 2."""
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    out = tmp_path / "frames"
+    r = simulate_fmu(FMU, start_values={"scene": "three_point_bending_fracture", "de_radius": 1e-3,
+                                        "field_output_directory": str(out), "field_output_interval": 4e-5},
+                     stop_time=1.2e-4, output_interval=H, output=["broken_bonds"])
+    broken = int(r["broken_bonds"][-1])
+    assert broken > 0
+
+    def read(name):
+        reader = vtk.vtkUnstructuredGridReader()
+        reader.SetFileName(str(out / name))
+        reader.ReadAllScalarsOn()
+        reader.ReadAllVectorsOn()
+        reader.Update()
+        return reader.GetOutput()
+
+    for frame in range(4):
+        de, bonds, fe = (read(f"{kind}_{frame:05}.vtk") for kind in ("de", "bonds", "fe"))
+        n = de.GetNumberOfPoints()
+        assert n > 0 and de.GetNumberOfCells() == n and bonds.GetNumberOfPoints() == n
+        for grid, cell_type in ((de, 1), (bonds, 3), (fe, 12)):
+            assert {grid.GetCellType(i) for i in range(grid.GetNumberOfCells())} == {cell_type}
+            for data in (grid.GetPointData(), grid.GetCellData()):
+                for k in range(data.GetNumberOfArrays()):
+                    assert np.all(np.isfinite(vtk_to_numpy(data.GetArray(k))))
+        assert fe.GetPointData().GetArray("displacement").GetNumberOfComponents() == 3
+    state = vtk_to_numpy(bonds.GetCellData().GetArray("state"))
+    damage = vtk_to_numpy(de.GetPointData().GetArray("damage"))
+    assert set(np.unique(state)) <= {0.0, 1.0, 2.0}
+    assert int(np.sum(state == 2.0)) == broken, (np.sum(state == 2.0), broken)
+    ends = vtk_to_numpy(bonds.GetCells().GetConnectivityArray()).reshape(-1, 2)
+    assert np.all(damage[ends[state == 2.0].ravel()] == 2.0)
+
+
 def test_multi_rate_parameter_through_fmpy():
     """multi_rate = 2 on the fracture preset at r = 1 mm: 3390 of its 3600 hexahedra (those off
     the links, supports and impactor) step at twice the fine step, step_ratio reports 2 and
