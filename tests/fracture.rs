@@ -173,7 +173,15 @@ fn check_bending_crack(p: &PlyCracks, bottom: f64, paper_onset: f64, paper_throu
     );
 }
 
+/// The three-point bending beam's runs at r = 0.5 and 1 mm are shared by three checks; one test
+/// makes them once (each test runs in a process of its own under cargo-nextest).
 #[test]
+fn bce_three_point_bending_crack_mesh_size_and_energy() {
+    b_three_point_bending_one_main_crack_from_the_bottom();
+    c_mesh_size_onset_and_crack_position_close();
+    e_energy_balance_within_two_percent_through_fracture();
+}
+
 fn b_three_point_bending_one_main_crack_from_the_bottom() {
     let run = three_point_bending(0.5 * MM);
     assert_eq!(run.plies.len(), 1);
@@ -193,7 +201,6 @@ fn b_three_point_bending_one_main_crack_from_the_bottom() {
     assert!(run.near_main[0] >= 0.5, "only {:.0}% of the broken bonds near the main crack", 100.0 * run.near_main[0]);
 }
 
-#[test]
 fn c_mesh_size_onset_and_crack_position_close() {
     let fine = three_point_bending(0.5 * MM);
     let coarse = three_point_bending(1.0 * MM);
@@ -224,7 +231,6 @@ fn c_mesh_size_onset_and_crack_position_close() {
     assert!((df - dc).abs() <= 8.0 * MM, "main crack r = 0.5 mm at {} mm, r = 1 mm at {} mm", xf / MM, xc / MM);
 }
 
-#[test]
 fn e_energy_balance_within_two_percent_through_fracture() {
     for r in [0.5 * MM, 1.0 * MM] {
         let run = three_point_bending(r);

@@ -119,14 +119,30 @@ fn automatic_step_is_below_the_stability_limit() {
 /// within 2% of the energy put in (the impactor's kinetic energy, or the load's largest work):
 /// the bound of the fracture runs (tests/fracture.rs: the state switches make their error first
 /// order in dt), measured below 0.5% for every elastic scene (printed). An instability grows
-/// without bound and leaves it within a few hundred steps.
+/// without bound and leaves it within a few hundred steps. The suite's scenes in three tests
+/// (every third scene each), which a parallel runner runs side by side.
 #[test]
-fn every_scene_runs_many_steps_with_a_bounded_balance() {
+fn every_scene_runs_many_steps_with_a_bounded_balance_first_third() {
+    many_steps_with_a_bounded_balance(0);
+}
+
+#[test]
+fn every_scene_runs_many_steps_with_a_bounded_balance_second_third() {
+    many_steps_with_a_bounded_balance(1);
+}
+
+#[test]
+fn every_scene_runs_many_steps_with_a_bounded_balance_last_third() {
+    many_steps_with_a_bounded_balance(2);
+}
+
+/// The scenes of the suite whose index is `third` modulo 3, many steps each (see above).
+fn many_steps_with_a_bounded_balance(third: usize) {
     let steps: u32 = std::env::var("STABILITY_STEPS").ok().and_then(|v| v.parse().ok()).unwrap_or(20_000);
     // `STABILITY_SAFETY`: another fraction of the limit for every scene (to see how a drift
     // depends on the step)
     let safety: Option<f64> = std::env::var("STABILITY_SAFETY").ok().and_then(|v| v.parse().ok());
-    for mut s in suite(1e-3) {
+    for mut s in suite(1e-3).into_iter().skip(third).step_by(3) {
         if let Some(f) = safety {
             s.time_step_safety = f;
         }
