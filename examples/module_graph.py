@@ -22,17 +22,21 @@ SRC = os.path.join(ROOT, "src")
 
 # Bottom up. A room not listed is reported.
 FLOORS = [
-    ["exec", "simd"],                      # threads, colouring, SIMD: no physics
-    ["material"],                          # material laws and constants
-    ["scene"],                             # the description of a run
+    ["exec"],                                        # threads, colouring, SIMD: no physics
+    ["material"],                                    # material laws and constants
     ["de", "fe", "coupling", "contact", "injury"],   # the physics rooms
-    ["mesh"],                              # scene -> discretisation
-    ["solver"],                            # the model and its step
-    ["fmi2"],                              # the FMU
+    ["scene"],                                       # the description of a run
+    ["mesh"],                                        # scene -> discretisation
+    ["solver"],                                      # the model and its step
+    ["fmi2"],                                        # the FMU
 ]
 
 # Arrows allowed within a floor (from, to).
-SIDEWAYS = {("exec", "simd"), ("coupling", "de"), ("contact", "de")}
+SIDEWAYS = {("coupling", "de"), ("contact", "de")}
+
+# Rooms that may depend on these rooms only: the scene is a description, read by the mesher, the
+# solver and the FMU, and itself reads only the materials (shared/ARCHITECTURE.md).
+ONLY = {"scene": {"material"}}
 
 
 def rooms():
@@ -67,6 +71,70 @@ def arrows():
             # `use super::super::x` style paths that leave the room are rare; `super::` inside a
             # room stays in it
     return names, found
+
+
+def modules():
+    """Every module of the crate that is a file: its path (`de::bond`) and its file."""
+    out = {}
+    for d, _, fs in os.walk(SRC):
+        for f in fs:
+            if not f.endswith(".rs"):
+                continue
+            rel = os.path.relpath(os.path.join(d, f), SRC)[:-3].split(os.sep)
+            if rel[-1] == "mod":
+                rel = rel[:-1]
+            if rel == ["lib"]:
+                rel = []
+            out["::".join(rel)] = os.path.join(d, f)
+    return out
+
+
+USE = re.compile(r"\b((?:crate|super|self)(?:::super)*)((?:::[a-z_0-9]+)*)(::\{([^}]*)\})?")
+
+
+def module_arrows():
+    """Arrows between modules: a path `crate::a::b`, `super::x` or `self::x` in a module's code,
+    resolved to the deepest module it names. A parent's own declarations and re-exports of its
+    children (`pub mod x;`, `pub use x::Y;`) are the room's header, not arrows; a child's
+    `super::Y` that the parent re-exports from a sibling is an arrow to that sibling."""
+    mods = modules()
+    reexports = {}
+    for m, f in mods.items():
+        for line in code(open(f).read()).splitlines():
+            r = re.match(r"\s*pub use (?:self::)?([a-z_0-9]+)::(?:\{([^}]*)\}|([A-Za-z_0-9]+))", line)
+            if r and (m + "::" + r.group(1) if m else r.group(1)) in mods:
+                names = [n.strip().split(" as ")[-1] for n in (r.group(2) or r.group(3)).split(",")]
+                for n in names:
+                    reexports[(m, n)] = (m + "::" if m else "") + r.group(1)
+    edges = {}
+    for m, f in mods.items():
+        here = m.split("::") if m else []
+        for mt in USE.finditer(code(open(f).read())):
+            head, tail, items = mt.group(1), [t for t in mt.group(2).split("::") if t], mt.group(4)
+            if head.startswith("crate"):
+                base = []
+            elif head.startswith("self"):
+                base = list(here)
+            else:
+                ups = head.count("super")
+                # a file module's `super` is its parent; mod.rs is the module itself
+                base = here[: len(here) - ups]
+            targets = []
+            for extra in ([n.strip().split(" as ")[0].split("::")[0] for n in items.split(",")] if items else [None]):
+                path = base + tail + ([extra] if extra else [])
+                # the deepest module the path names
+                k = len(path)
+                while k > 0 and "::".join(path[:k]) not in mods:
+                    k -= 1
+                target = "::".join(path[:k])
+                if k < len(path) and (target, path[k]) in reexports:
+                    target = reexports[(target, path[k])]
+                targets.append(target)
+            for t in targets:
+                if t == m or t == "" or (t.startswith(m + "::") if m else True):
+                    continue  # itself, the crate root, or its own child
+                edges.setdefault((m, t), set()).add(os.path.relpath(f, ROOT))
+    return mods, edges
 
 
 def floor_of(room):
@@ -115,7 +183,17 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--check", action="store_true", help="exit 1 if an arrow runs up or a cycle exists")
     p.add_argument("--dot", action="store_true", help="print the graph for Graphviz")
+    p.add_argument("--modules", action="store_true", help="the arrows between modules, and their cycles")
     a = p.parse_args(argv)
+    if a.modules:
+        mods, edges = module_arrows()
+        found = cycles(list(edges), sorted(mods))
+        for (x, y), files in sorted(edges.items()):
+            print(f"{x:>28} -> {y}")
+        print(f"\n{len(edges)} arrows between {len(mods)} modules; {len(found)} cycles")
+        for comp in found:
+            print("  cycle: " + " <-> ".join(comp))
+        return 1 if a.check and found else 0
     names, found = arrows()
     if a.dot:
         print("digraph rooms {\n  rankdir=BT;")
@@ -138,6 +216,8 @@ def main(argv=None):
                 kind = "UP"
             elif fy == fx and (x, y) not in SIDEWAYS:
                 kind = "SIDEWAYS"
+            elif x in ONLY and y not in ONLY[x]:
+                kind = "BEYOND"
         print(f"{x:>9} -> {y:<9} {kind:<8} {', '.join(sorted(files))}")
         if kind:
             problems.append(f"{x} -> {y} runs {kind.lower()} ({', '.join(sorted(files))})")

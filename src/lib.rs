@@ -15,12 +15,13 @@
 pub mod contact;
 pub mod coupling;
 pub mod de;
+pub mod exec;
 pub mod fe;
 pub mod fmi2;
 pub mod injury;
+pub mod material;
 pub mod mesh;
 pub mod scene;
-pub mod simd;
 pub mod solver;
 
 /// 3-vector of `f64`, the one vector type of the crate.

@@ -53,7 +53,7 @@ impl Pair {
             shear: vec![k.shear],
             ..Default::default()
         };
-        bonds.schedule(laminated_glass::simd::Isa::detect());
+        bonds.schedule(laminated_glass::exec::simd::Isa::detect());
         let law = CohesiveLaw { strength: 100e6, fracture_energy: 10.0, shear_factor };
         let fracture = Fracture::new(law, &bonds, vec![0, 0], &[Material::GLASS.youngs_modulus]);
         Pair {

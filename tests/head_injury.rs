@@ -107,7 +107,12 @@ fn hic15_of_half_sine_pulses_is_the_closed_form() {
         };
         let samples: Vec<f64> = (0..n).map(avg).collect();
         let direct = hic::brute_force(&samples, 0.5 * period, period, 15.0 * MS);
-        let mut head = HeadInjury::new(&HicSettings::DEFAULT, 1.0);
+        let mut head = HeadInjury::new(
+            HicSettings::DEFAULT.channel_class,
+            HicSettings::DEFAULT.sample_rate,
+            HicSettings::DEFAULT.window,
+            1.0,
+        );
         for k in 0..n {
             head.record((k + 1) as f64 * period, [0.0, avg(k) * G, 0.0]);
         }
@@ -207,7 +212,7 @@ fn the_growing_record_has_the_whole_records_hic_at_every_read() {
     ] {
         let period = 1.0 / settings.sample_rate;
         let all = signal.samples(period);
-        let mut head = HeadInjury::new(&settings, 1.0);
+        let mut head = HeadInjury::new(settings.channel_class, settings.sample_rate, settings.window, 1.0);
         let mut reads = 0;
         let mut next_read = 0.37 * MS;
         let mut last_t = 0.0;

@@ -16,8 +16,8 @@
 //! twice is an error of the order of the forces themselves, 1-1e4 N.
 
 use laminated_glass::de::bond_kernel::LatticeScratch;
+use laminated_glass::exec::simd::Isa;
 use laminated_glass::scene::Scene;
-use laminated_glass::simd::Isa;
 use lg_testkit as common;
 
 use laminated_glass::solver::Model;

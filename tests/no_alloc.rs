@@ -88,7 +88,7 @@ fn stepping_does_not_allocate() {
         c10: 8e6,
         c01: 0.0,
         bulk_modulus: 4e8,
-        prony: vec![laminated_glass::fe::visco_hyperelastic::PronyTerm { g: 0.5, tau: 1e-4 }],
+        prony: vec![laminated_glass::material::visco_hyperelastic::PronyTerm { g: 0.5, tau: 1e-4 }],
     });
     let mut m = Model::new(&s).unwrap();
     assert!(!m.hexes.visco.is_empty());

@@ -2,7 +2,7 @@
 //! allowed range, and a scene that fails one cannot be discretised (`Model::new` returns the same
 //! error, nothing panics). Each case changes one field of a valid preset.
 
-use laminated_glass::fe::visco_hyperelastic::PronyTerm;
+use laminated_glass::material::visco_hyperelastic::PronyTerm;
 use laminated_glass::scene::{
     DeZone, EdgeSupport, FeMesh, FieldOutput, ImpactorShape, Ply, Scene, SceneError, SupportMode,
     ViscoHyperelasticSettings, ZoneBox,

@@ -2,7 +2,7 @@
 //! uniaxial stretch to 200% against the principal-stretch solution, stress relaxation against the
 //! Prony series, a closed loop's dissipation against the loss modulus, the stress against the
 //! energy's finite-difference gradient, objectivity, and refusal of bad parameters by name.
-use laminated_glass::fe::visco_hyperelastic::{PronyTerm, ViscoHyperelastic, ViscoState};
+use laminated_glass::material::visco_hyperelastic::{PronyTerm, ViscoHyperelastic, ViscoState};
 use laminated_glass::Mat3;
 
 /// A test law of PVB's order of magnitude (not a characterisation: the closed forms hold for any

@@ -2,10 +2,10 @@
 //! `HexForces::visco_forces` and `solver::viscosity`): the element's forces against the law's
 //! stress and its energy's gradient, the small-strain limit against the St. Venant-Kirchhoff
 //! interlayer of the same moduli, and the energy balance with the viscosity's dissipation.
-use laminated_glass::fe::visco_hyperelastic::{PronyTerm, ViscoHyperelastic};
+use laminated_glass::exec::simd::Isa;
 use laminated_glass::fe::{ElementType, HexForces};
+use laminated_glass::material::visco_hyperelastic::{PronyTerm, ViscoHyperelastic};
 use laminated_glass::scene::{DeZone, Material, Scene, ViscoHyperelasticSettings};
-use laminated_glass::simd::Isa;
 use laminated_glass::solver::Model;
 use laminated_glass::{Mat3, Vec3};
 

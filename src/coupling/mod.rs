@@ -24,7 +24,7 @@
 pub mod face_point;
 pub mod four_point;
 
-use crate::scene::Material;
+use crate::material::Material;
 
 /// The length gamma is measured against: 1 mm.
 pub const PENALTY_REFERENCE_LENGTH: f64 = 1e-3;

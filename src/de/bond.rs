@@ -14,8 +14,8 @@
 //! at the centres.
 
 use super::bond_kernel::{self, Chunk, Group, LatticeScratch, Schedule};
-use crate::simd::Isa;
-use crate::solver::parallel::Team;
+use crate::exec::parallel::Team;
+use crate::exec::simd::Isa;
 use crate::{Mat3, Vec3};
 
 /// All bonds of a lattice, struct-of-arrays.

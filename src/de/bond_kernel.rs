@@ -27,12 +27,12 @@
 //! tile's blocks one after another, so the kernel sums a tile's i sides (forces and moments of
 //! DEs i0..i0 + L, one term per direction) in registers and adds them once per tile. Chunks
 //! that write no common DE (counting every lane of a strided group) share a colour; see
-//! [`crate::solver::colouring`] for why the sums are then the same for every thread count.
+//! [`crate::exec::colouring`] for why the sums are then the same for every thread count.
 
 use super::bond::Bonds;
 use super::fracture::BondState;
-use crate::simd::{isa_variants, Isa, Lanes};
-use crate::solver::parallel::{Scatter, SyncPtr, Team};
+use crate::exec::parallel::{Scatter, SyncPtr, Team};
+use crate::exec::simd::{isa_variants, Isa, Lanes};
 use crate::{Mat3, Vec3};
 
 /// Target number of bonds per chunk.
@@ -200,7 +200,7 @@ fn footprint(bonds: &Bonds, order: &[u32], groups: &[Group]) -> Vec<u32> {
 pub fn order(bonds: &Bonds) -> (Vec<u32>, Vec<Chunk>, Vec<Group>) {
     let local: Vec<(Vec<u32>, Vec<Group>)> =
         chunk_ranges(bonds.len()).into_iter().map(|r| chunk_groups(bonds, r)).collect();
-    let colour = crate::solver::colouring::colour_chunks(local.iter().map(|(o, g)| footprint(bonds, o, g)));
+    let colour = crate::exec::colouring::colour_chunks(local.iter().map(|(o, g)| footprint(bonds, o, g)));
     let n_colours = colour.iter().copied().max().map_or(0, |c| c + 1);
     let (mut perm, mut chunks, mut groups) = (Vec::with_capacity(bonds.len()), vec![], vec![]);
     for c in 0..n_colours {
@@ -883,7 +883,7 @@ pub(super) fn run(
     scratch.fit(x.len());
     scratch.pack(isa, team, x, rot);
     let (pose, out) = scratch.split();
-    let sum = crate::solver::parallel::colour_sum(team, &s.colour_start, partial, &|k| {
+    let sum = crate::exec::parallel::colour_sum(team, &s.colour_start, partial, &|k| {
         // SAFETY: chunks of one colour write disjoint DEs (every lane of their strided blocks);
         // colours run one after another
         let out = unsafe { Scatter::from_raw(out) };

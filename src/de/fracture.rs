@@ -16,7 +16,7 @@
 //! area through the cohesive law.
 //!
 //! Shear alone does not start a crack: glass fails in tension (mode I); once the bond is
-//! cohesive, the mixed-mode law of [`super::cohesive`] governs.
+//! cohesive, the mixed-mode law of [`crate::material::cohesive`] governs.
 //!
 //! # Energy
 //! The cohesive separation is measured from the onset (extrinsic law), so the connective spring's
@@ -37,10 +37,10 @@
 
 use super::bond::bond_forces;
 use super::bond_kernel::LatticeScratch;
-use super::cohesive::CohesiveLaw;
 use super::fragment_contact::contact_force;
 use super::Bonds;
-use crate::solver::parallel::{colour_sum, Scatter, SyncPtr, Team};
+use crate::exec::parallel::{colour_sum, Scatter, SyncPtr, Team};
+use crate::material::cohesive::CohesiveLaw;
 use crate::{Mat3, Vec3};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;

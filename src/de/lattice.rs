@@ -17,7 +17,7 @@
 //! C12 = lambda, C44 = mu exactly (see `tests/de_lattice.rs`). With the full constant on every
 //! kind-2 spring the lattice would be 5/3 too stiff at nu = 0 and anisotropic otherwise.
 
-use crate::scene::Material;
+use crate::material::Material;
 
 /// Normal and tangential stiffness of one spring, N/m.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -12,13 +12,12 @@
 
 pub mod bond;
 pub mod bond_kernel;
-pub mod cohesive;
 pub mod fracture;
 pub mod fragment_contact;
 pub mod lattice;
 pub mod rotation;
 pub mod stress;
 
+pub use crate::material::CohesiveLaw;
 pub use bond::Bonds;
-pub use cohesive::CohesiveLaw;
 pub use fracture::{BondState, Fracture};

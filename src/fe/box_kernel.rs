@@ -13,7 +13,7 @@
 //!   symmetries each hourglass mode couples with at most two others), so s = H p is 24 products.
 //!
 //! About 450 floating-point operations per element, done for L elements side by side
-//! ([`crate::simd`]): the elements of a block share one element kind, so the kind's constants are
+//! ([`crate::exec::simd`]): the elements of a block share one element kind, so the kind's constants are
 //! broadcast. Padding lanes repeat the block's last element and are never scattered.
 //!
 //! # Schedule: chunks and colours
@@ -25,8 +25,8 @@
 //! element) whatever the number of threads, so the sums are bit-identical.
 
 use super::hexahedron::ElementType;
-use crate::simd::{isa_variants, Isa, Lanes};
-use crate::solver::parallel::Scatter;
+use crate::exec::parallel::Scatter;
+use crate::exec::simd::{isa_variants, Isa, Lanes};
 use crate::Vec3;
 
 /// Non-zeros (row, column) of a box's 12 x 12 hourglass stiffness, indexed 3 alpha + i for mode
@@ -111,7 +111,7 @@ impl Schedule {
         // consecutive element ranges of near-equal size
         let ranges: Vec<std::ops::Range<usize>> =
             (0..n_chunks).map(|k| k * n / n_chunks..(k + 1) * n / n_chunks).collect();
-        let colour = crate::solver::colouring::colour_chunks(
+        let colour = crate::exec::colouring::colour_chunks(
             ranges.iter().map(|r| r.clone().flat_map(|e| nodes[e].iter().copied()).collect::<Vec<u32>>()),
         );
         let mut s = Schedule { isa: Some(isa), ..Default::default() };

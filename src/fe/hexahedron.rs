@@ -26,10 +26,10 @@
 use super::box_kernel::{Schedule, HOURGLASS_PATTERN};
 use super::incompatible_modes::{hourglass_stiffness, hourglass_vectors, NODE_SIGNS};
 use super::material::svk_energy_and_stress;
-use super::visco_hyperelastic::{StepFactors, ViscoHyperelastic, ViscoState};
-use crate::scene::Material;
-use crate::simd::Isa;
-use crate::solver::parallel::{colour_sum, Scatter, SyncPtr, Team};
+use crate::exec::parallel::{colour_sum, Scatter, SyncPtr, Team};
+use crate::exec::simd::Isa;
+use crate::material::visco_hyperelastic::{StepFactors, ViscoHyperelastic, ViscoState};
+use crate::material::Material;
 use crate::{Mat3, Vec3};
 use nalgebra::{SMatrix, SVector};
 

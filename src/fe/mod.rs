@@ -14,6 +14,5 @@ pub mod box_kernel;
 pub mod hexahedron;
 pub mod incompatible_modes;
 pub mod material;
-pub mod visco_hyperelastic;
 
 pub use hexahedron::{ElementType, HexForces};

@@ -449,7 +449,7 @@ impl Instance {
     fn model(&mut self) -> Res<&mut Model> {
         if self.run.model.is_none() {
             let scene = self.scene()?;
-            scene.validate().map_err(|e| e.to_string())?;
+            crate::mesh::check(&scene).map_err(|e| e.to_string())?;
             self.reserve_memory(&scene)?;
             let mut m = Model::new(&scene).map_err(|e| e.to_string())?;
             m.set_drive(self.drive(&scene)?).map_err(|e| e.to_string())?;

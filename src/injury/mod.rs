@@ -27,7 +27,6 @@
 pub mod channel_filter;
 pub mod hic;
 
-use crate::scene::HicSettings;
 use channel_filter::{ChannelFilter, PassState};
 use hic::{window_samples, window_value, Hic, G};
 
@@ -66,11 +65,13 @@ pub struct HeadInjury {
 }
 
 impl HeadInjury {
-    /// A channel of `settings` for a headform of `mass` kg, with its ring allocated.
-    pub fn new(settings: &HicSettings, mass: f64) -> HeadInjury {
-        let period = 1.0 / settings.sample_rate;
-        let filter = ChannelFilter::new(settings.channel_class, period);
-        let window = window_samples(settings.window, period);
+    /// A channel for a headform of `mass` kg, with its ring allocated: its filter's channel
+    /// frequency class (Hz; 1000 for head acceleration), its sample rate (Hz) and the longest
+    /// HIC window (s; 0.015 for HIC15), as a scene's `hic` settings give them.
+    pub fn new(channel_class: f64, sample_rate: f64, window: f64, mass: f64) -> HeadInjury {
+        let period = 1.0 / sample_rate;
+        let filter = ChannelFilter::new(channel_class, period);
+        let window = window_samples(window, period);
         let settle = filter.settling_samples();
         let ring = window + 2 * settle + 1;
         HeadInjury {

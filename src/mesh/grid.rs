@@ -8,7 +8,7 @@
 //! zone is a box of whole FE cells of its glass plies, which the lattice replaces.
 
 use super::grading::AxisGrading;
-use crate::scene::{FeMesh, Scene, ZoneBox};
+use crate::scene::{FeMesh, Scene};
 use crate::Vec3;
 
 /// The FE cell grid: nx x ny x nz boxes between the node lines.
@@ -253,19 +253,4 @@ pub fn in_plane_lines(scene: &Scene, fe: &FeMesh) -> (Vec<f64>, Vec<f64>) {
         AxisGrading { length, fine: f, lines: lines[d].clone(), size, growth: fe.growth, max }.coordinates()
     };
     (axis(0, scene.length), axis(1, scene.width))
-}
-
-/// The zone box of an `fe_mesh` scene snapped to the lattice: whole lattice cells of side h from
-/// the origin, the glass cells whose centre lies in the scene's box.
-pub fn snap_zone(b: &ZoneBox, h: f64, length: f64, width: f64) -> Option<ZoneBox> {
-    let tol = 1e-9 * h;
-    let range = |lo: f64, hi: f64, len: f64| {
-        let n = ((len + tol) / h).floor() as usize;
-        let inside: Vec<usize> =
-            (0..n).filter(|&i| (i as f64 + 0.5) * h >= lo - tol && (i as f64 + 0.5) * h < hi - tol).collect();
-        Some((*inside.first()? as f64 * h, (*inside.last()? + 1) as f64 * h))
-    };
-    let (x0, x1) = range(b.min[0], b.max[0], length)?;
-    let (z0, z1) = range(b.min[2], b.max[2], width)?;
-    Some(ZoneBox { min: [x0, b.min[1], z0], max: [x1, b.max[1], z1] })
 }

@@ -9,6 +9,7 @@
 //! falls on one (always, on the uniform grid), else to the face's bilinear interpolation
 //! ([`crate::coupling::face_point`]).
 
+pub mod estimate;
 pub mod grading;
 pub mod grid;
 pub mod lattice_cells;
@@ -18,8 +19,8 @@ use crate::coupling::face_point::FacePointLinks;
 use crate::coupling::four_point::FourPointLinks;
 use crate::coupling::link_stiffness;
 use crate::de::{lattice, Bonds};
-use crate::fe::visco_hyperelastic::ViscoHyperelastic;
 use crate::fe::{ElementType, HexForces};
+use crate::material::visco_hyperelastic::ViscoHyperelastic;
 use crate::scene::{Coupling, EdgeSupport, ImpactorShape, Material, Scene, SceneError, Side, SupportMode};
 use crate::Vec3;
 pub use grid::Grid;
@@ -138,10 +139,17 @@ impl Kinds {
     }
 }
 
-/// Discretises a scene (validated here; its `de_radius` is taken as the
+/// Checks a scene before it is discretised: its fields ([`Scene::validate`]) and what only the
+/// discretisation can see before building, its size ([`estimate::check_size`]).
+pub fn check(scene: &Scene) -> Result<(), SceneError> {
+    scene.validate()?;
+    estimate::check_size(scene)
+}
+
+/// Discretises a scene (checked here by [`check`]; its `de_radius` is taken as the
 /// [`Scene::lattice_radius`]).
 pub fn build(scene: &Scene) -> Result<Mesh, SceneError> {
-    scene.validate()?;
+    check(scene)?;
     let grid = Grid::new(scene);
     let cells = LatticeCells::new(scene, &grid);
     let h = cells.h;
@@ -234,7 +242,7 @@ pub fn build(scene: &Scene) -> Result<Mesh, SceneError> {
     build_supports(&ctx, &mut mesh, &mut kinds)?;
     build_bead(&ctx, &mut mesh)?;
     mesh.hexes.types = kinds.types;
-    mesh.hexes.schedule(crate::simd::Isa::detect());
+    mesh.hexes.schedule(crate::exec::simd::Isa::detect());
     build_impactor(&ctx, &mut mesh);
     build_patch(&ctx, &mut mesh);
     mesh.probe = point_probe(&ctx, &mesh, Vec3::from(scene.probe));
@@ -427,7 +435,7 @@ fn build_bonds(ctx: &Context, mesh: &mut Mesh) {
             mesh.bonds.shear.push(ks);
         }
     }
-    mesh.bonds.schedule(crate::simd::Isa::detect());
+    mesh.bonds.schedule(crate::exec::simd::Isa::detect());
     // CSR adjacency DE -> bonds
     let n = mesh.de_x.len();
     let mut count = vec![0u32; n + 1];

@@ -6,11 +6,10 @@
 //! All lengths in m, masses in kg, velocities in m/s, forces in N, times in s.
 
 mod accuracy;
-mod material;
 mod presets;
 
+pub use crate::material::Material;
 pub use accuracy::Accuracy;
-pub use material::Material;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -26,7 +25,7 @@ pub struct Ply {
     /// the 27-sphere shear spring of Eq. (2) is negative for nu > 0.25).
     pub glass: bool,
     /// An interlayer's finite-strain viscoelastic law (Mooney-Rivlin with a Prony series,
-    /// [`crate::fe::visco_hyperelastic`]); default none: St. Venant-Kirchhoff with `material`'s
+    /// [`crate::material::visco_hyperelastic`]); default none: St. Venant-Kirchhoff with `material`'s
     /// E and nu. With it the ply's elastic constants are the law's instantaneous small-strain
     /// ones ([`Ply::effective_material`]; `material` gives the density).
     /// (`serde(default)` only: a skipped field would break the state's postcard, which writes
@@ -35,7 +34,7 @@ pub struct Ply {
     pub visco_hyperelastic: Option<ViscoHyperelasticSettings>,
 }
 
-/// The parameters of an interlayer's [`crate::fe::visco_hyperelastic`] law. In TOML:
+/// The parameters of an interlayer's [`crate::material::visco_hyperelastic`] law. In TOML:
 /// `visco_hyperelastic = { c10 = 3.5e5, c01 = 1.5e5, bulk_modulus = 2e9, prony = [{ g = 0.5, tau = 1e-4 }] }`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -50,15 +49,16 @@ pub struct ViscoHyperelasticSettings {
     /// Prony terms { g (relative modulus, -), tau (s) } of the isochoric stress, at most 8;
     /// default none (hyperelastic).
     #[serde(default)]
-    pub prony: Vec<crate::fe::visco_hyperelastic::PronyTerm>,
+    pub prony: Vec<crate::material::visco_hyperelastic::PronyTerm>,
 }
 
 impl ViscoHyperelasticSettings {
     /// The law, or the parameter it refuses.
     pub fn law(
         &self,
-    ) -> Result<crate::fe::visco_hyperelastic::ViscoHyperelastic, crate::fe::visco_hyperelastic::LawError> {
-        crate::fe::visco_hyperelastic::ViscoHyperelastic::new(self.c10, self.c01, self.bulk_modulus, &self.prony)
+    ) -> Result<crate::material::visco_hyperelastic::ViscoHyperelastic, crate::material::visco_hyperelastic::LawError>
+    {
+        crate::material::visco_hyperelastic::ViscoHyperelastic::new(self.c10, self.c01, self.bulk_modulus, &self.prony)
     }
 }
 
@@ -90,6 +90,24 @@ pub struct ZoneBox {
     pub min: [f64; 3],
     /// Upper corner (x, y, z), m.
     pub max: [f64; 3],
+}
+
+impl ZoneBox {
+    /// The box snapped to a lattice of cells of side h from the origin, over a beam of `length`
+    /// (x) and `width` (z): the whole cells whose centre lies in it, in x and z (y as it is); None
+    /// if no cell centre does.
+    pub fn snapped(&self, h: f64, length: f64, width: f64) -> Option<ZoneBox> {
+        let tol = 1e-9 * h;
+        let range = |lo: f64, hi: f64, len: f64| {
+            let n = ((len + tol) / h).floor() as usize;
+            let inside: Vec<usize> =
+                (0..n).filter(|&i| (i as f64 + 0.5) * h >= lo - tol && (i as f64 + 0.5) * h < hi - tol).collect();
+            Some((*inside.first()? as f64 * h, (*inside.last()? + 1) as f64 * h))
+        };
+        let (x0, x1) = range(self.min[0], self.max[0], length)?;
+        let (z0, z1) = range(self.min[2], self.max[2], width)?;
+        Some(ZoneBox { min: [x0, self.min[1], z0], max: [x1, self.max[1], z1] })
+    }
 }
 
 /// Where glass is discretised by discrete elements. In TOML: `de_zone = "none"`, `"whole"`,
@@ -461,8 +479,8 @@ impl Default for FractureSettings {
 
 impl FractureSettings {
     /// The cohesive law of these settings.
-    pub fn law(&self) -> crate::de::CohesiveLaw {
-        crate::de::CohesiveLaw {
+    pub fn law(&self) -> crate::material::CohesiveLaw {
+        crate::material::CohesiveLaw {
             strength: self.tensile_strength,
             fracture_energy: self.fracture_energy,
             shear_factor: self.shear_factor,
@@ -759,10 +777,6 @@ impl Scene {
         self.plies.iter().map(|p| p.thickness).sum()
     }
 
-    /// The most cells a scene may have: about 1.2 kB each as DEs, 12 GB at this bound, half this
-    /// machine's memory.
-    pub const MAX_CELLS: f64 = 1e7;
-
     /// Cell size 2r of the DE lattice, m (r the [`Scene::lattice_radius`]).
     pub fn cell_size(&self) -> f64 {
         2.0 * self.lattice_radius()
@@ -823,12 +837,12 @@ impl Scene {
     }
 
     /// The DE zone of an `fe_mesh` scene, snapped to whole lattice cells (see
-    /// [`crate::mesh::grid::snap_zone`]); None without an `fe_mesh`, a zone or DE plies.
+    /// [`ZoneBox::snapped`]); None without an `fe_mesh`, a zone or DE plies.
     pub fn lattice_zone(&self) -> Option<ZoneBox> {
         self.fe_mesh.as_ref()?;
         self.de_ply_iter().next()?;
         let b = *self.de_boxes().first()?;
-        crate::mesh::grid::snap_zone(&b, self.cell_size(), self.length, self.width)
+        b.snapped(self.cell_size(), self.length, self.width)
     }
 
     /// Checks that `value` lies in its physical range [lo, hi] (lo excluded if `open`).
@@ -942,7 +956,7 @@ impl Scene {
     pub(crate) fn cells_in_box(&self, b: &ZoneBox, ply: Option<usize>) -> usize {
         let h = self.cell_size();
         if self.fe_mesh.is_some() {
-            let Some(z) = crate::mesh::grid::snap_zone(b, h, self.length, self.width) else { return 0 };
+            let Some(z) = b.snapped(h, self.length, self.width) else { return 0 };
             let n = |d: usize| ((z.max[d] - z.min[d]) / h).round() as usize;
             let layers: usize = self
                 .de_plies()
@@ -1044,18 +1058,6 @@ impl Scene {
         self.within("hic.window", hic.window, "s", 0.0, HicSettings::MAX_WINDOW, true)?;
         if hic.window * hic.sample_rate < 2.0 {
             return Err(self.invalid("hic.window", hic.window, "s", "at least two sample periods of hic.sample_rate"));
-        }
-        let (cells, _, _) = crate::solver::budget::item_counts(self);
-        if cells > Scene::MAX_CELLS {
-            return Err(self.invalid(
-                "de_radius",
-                self.de_radius,
-                "m",
-                format!(
-                    "large enough for at most {:e} cells, beam and supports (this gives {cells:e})",
-                    Scene::MAX_CELLS
-                ),
-            ));
         }
         if self.plies.is_empty() {
             return Err(SceneError::Invalid {

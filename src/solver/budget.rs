@@ -6,6 +6,7 @@
 //! step estimated to take more than [`MAX_STEP_WALL`].
 
 use super::Model;
+use crate::mesh::estimate::{graded_item_counts, item_counts};
 use crate::scene::Scene;
 
 /// The smallest internal step a model may have, s: 0.1 ns, 10^10 steps per simulated second.
@@ -35,7 +36,7 @@ pub const MAX_STEP_WALL: f64 = 1e6;
 /// the figures are of its quieter times); the study `examples/accuracy_cost` sets the estimate
 /// beside the measured cost of every point.
 pub mod kernel_cost {
-    use crate::simd::Isa;
+    use crate::exec::simd::Isa;
 
     /// The costs of one instruction set, s per item and step.
     #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,7 +44,7 @@ pub mod kernel_cost {
         /// One lane of a block of hexahedra (a block of one kind holds up to L elements, and a
         /// partly filled block costs as much as a full one: graded meshes fill 5-6 of 8).
         pub fe_lane: f64,
-        /// One hexahedron of a visco-hyperelastic ply (the scalar law, [`crate::fe::visco_hyperelastic`]).
+        /// One hexahedron of a visco-hyperelastic ply (the scalar law, [`crate::material::visco_hyperelastic`]).
         pub visco_element: f64,
         /// One DE bond, elastic.
         pub bond: f64,
@@ -147,47 +148,6 @@ pub mod item_bytes {
     pub const GROWTH: f64 = 2.0;
 }
 
-/// Counts of a scene's discretisation from its fields alone, upper bounds: (cells, FE nodes, DEs).
-pub fn item_counts(scene: &Scene) -> (f64, f64, f64) {
-    if let Some(fe) = &scene.fe_mesh {
-        return graded_item_counts(scene, &crate::mesh::grid::in_plane_lines(scene, fe), fe);
-    }
-    let h = scene.cell_size();
-    let n = |len: f64| (len / h).round();
-    let (nx, nz) = (n(scene.length), n(scene.width));
-    let ny: f64 = scene.plies.iter().map(|p| n(p.thickness)).sum();
-    let mut cells = nx * ny * nz;
-    let mut nodes = (nx + 1.0) * (ny + 1.0) * (nz + 1.0);
-    for s in &scene.supports {
-        let (sx, sy) = (n(s.x[1] - s.x[0]), n(s.height));
-        cells += sx * sy * nz;
-        nodes += (sx + 1.0) * (sy + 1.0) * (nz + 1.0);
-    }
-    // DE cells: those of each box (overlapping boxes counted twice: an upper bound), at most
-    // the glass
-    let glass: f64 = scene.plies.iter().filter(|p| p.glass).map(|p| nx * nz * n(p.thickness)).sum();
-    let de: f64 = scene.de_boxes().iter().map(|b| scene.cells_in_box(b, None) as f64).sum();
-    (cells, nodes, de.min(glass))
-}
-
-/// [`item_counts`] of a scene with an `fe_mesh`: its grid's cells and points (a uniform layer
-/// of cells of side 2r per support layer), the zone's lattice cells.
-fn graded_item_counts(scene: &Scene, (xs, zs): &(Vec<f64>, Vec<f64>), fe: &crate::scene::FeMesh) -> (f64, f64, f64) {
-    let (nx, nz) = ((xs.len() - 1) as f64, (zs.len() - 1) as f64);
-    let ny: f64 = (0..scene.plies.len()).map(|i| scene.fe_layers(fe, i) as f64).sum();
-    let mut cells = nx * ny * nz;
-    let mut nodes = (nx + 1.0) * (ny + 1.0) * (nz + 1.0);
-    let h = scene.cell_size();
-    for s in &scene.supports {
-        let sx = xs.iter().filter(|&&x| x >= s.x[0] - 1e-9 * h && x <= s.x[1] + 1e-9 * h).count() as f64;
-        let sy = (s.height / h).round().max(1.0);
-        cells += sx * sy * nz;
-        nodes += (sx + 1.0) * (sy + 1.0) * (nz + 1.0);
-    }
-    let de: f64 = scene.de_boxes().iter().map(|b| scene.cells_in_box(b, None) as f64).sum();
-    (cells, nodes, de)
-}
-
 /// What a scene with an `fe_mesh` needs beyond its counts, bytes: its element kinds (at most
 /// one per distinct in-plane width pair and ply layer: graded sizes repeat only by symmetry) and
 /// the face-point links of its zone's boundary faces (four per DE face, at most).
@@ -240,7 +200,7 @@ impl Model {
     /// step (the hexahedra's blocks, lanes included, the far field's at its rate; the
     /// visco-hyperelastic elements; bonds, links, nodes and DEs), divided by the step.
     pub fn estimated_cost(&self) -> f64 {
-        let isa = self.hexes.schedule.isa.unwrap_or_else(crate::simd::Isa::detect);
+        let isa = self.hexes.schedule.isa.unwrap_or_else(crate::exec::simd::Isa::detect);
         let k = kernel_cost::of(isa);
         let lanes = isa.lanes() as f64;
         let fe = |h: &crate::fe::HexForces| {

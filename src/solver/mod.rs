@@ -13,13 +13,11 @@
 
 pub mod budget;
 pub mod clock;
-pub mod colouring;
 pub mod crack_report;
 pub mod drive;
 pub mod energy;
 pub mod field_output;
 pub mod multi_rate;
-pub mod parallel;
 pub mod time_step;
 pub mod viscosity;
 
@@ -30,6 +28,7 @@ use crate::de::bond_kernel::LatticeScratch;
 use crate::de::fragment_contact::contact_force;
 use crate::de::stress::StressSum;
 use crate::de::{rotation, BondState, Bonds, Fracture};
+use crate::exec::parallel;
 use crate::fe::HexForces;
 use crate::injury::HeadInjury;
 use crate::mesh::{self, CellRef, Counts, Mesh, PointProbe};
@@ -298,7 +297,10 @@ impl Model {
             de_bond_list: Arc::new(m.de_bond_list),
             four_point: Arc::new(m.four_point),
             face_point: Arc::new(m.face_point),
-            head_injury: m.impactor.as_ref().map(|i| HeadInjury::new(&scene.hic, i.mass)),
+            head_injury: m
+                .impactor
+                .as_ref()
+                .map(|i| HeadInjury::new(scene.hic.channel_class, scene.hic.sample_rate, scene.hic.window, i.mass)),
             impactor: m.impactor,
             supports: Arc::new(m.supports),
             patch: scene.force_patch.clone(),

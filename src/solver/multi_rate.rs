@@ -156,7 +156,7 @@ impl FarField {
                     h.kind.push(kind);
                 }
             }
-            h.schedule(m.hexes.schedule.isa.unwrap_or_else(crate::simd::Isa::detect));
+            h.schedule(m.hexes.schedule.isa.unwrap_or_else(crate::exec::simd::Isa::detect));
             h
         };
         let coarse = pick(true);

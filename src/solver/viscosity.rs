@@ -1,5 +1,5 @@
 //! The interlayer's viscosity in the step: the histories of the visco-hyperelastic hexahedra
-//! ([`crate::fe::visco_hyperelastic`]), committed once per step, and the energy their
+//! ([`crate::material::visco_hyperelastic`]), committed once per step, and the energy their
 //! viscosity takes out of the balance.
 //!
 //! Each step evaluates the forces at x_n with the histories from t_{n-1} and dt_prev (the law's
@@ -10,7 +10,7 @@
 //! V (Q_n + Q_{n-1}) / 2 : (E_n - E_{n-1}), E the Green-Lagrange strain): it includes what the
 //! Maxwell branches still hold, which relaxation dissipates later.
 use crate::fe::hexahedron::{HexForces, StepWeights, ViscoHistory};
-use crate::fe::visco_hyperelastic::ViscoState;
+use crate::material::visco_hyperelastic::ViscoState;
 use crate::Mat3;
 
 /// The histories and the viscous dissipation of a model's visco-hyperelastic hexahedra (in

@@ -20,7 +20,7 @@
 //! summed afterwards in item order; chunks of one colour touch disjoint entities), so results
 //! are bit-identical for every thread count.
 
-use crate::simd::Lanes;
+use crate::exec::simd::Lanes;
 use std::marker::PhantomData;
 use std::ops::{AddAssign, SubAssign};
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};

@@ -1,0 +1,11 @@
+//! Materials, below the physics: the isotropic elastic constants of Table 1 ([`elastic`]), the
+//! extrinsic cohesive law of Eq. (3)-(7) ([`cohesive`]) and the interlayer's finite-strain
+//! viscoelastic law ([`visco_hyperelastic`]). The physics rooms (`de`, `fe`, `coupling`) and the
+//! scene take their laws and constants from here; nothing here depends on them.
+
+pub mod cohesive;
+pub mod elastic;
+pub mod visco_hyperelastic;
+
+pub use cohesive::CohesiveLaw;
+pub use elastic::Material;
