@@ -1,5 +1,5 @@
-//! modelDescription/modelDescription.xml is the one generated from the variable table, and the
-//! table honours the interface contract of ARCHITECTURE.md.
+//! modelDescription/modelDescription.xml is the one generated from the variable table, the
+//! table honours the interface contract of ARCHITECTURE.md, and the crate keeps its floors.
 
 use laminated_glass::fmi2::model_description_xml;
 use laminated_glass::fmi2::variables::{Causality, VarType, VARIABLES};
@@ -49,5 +49,18 @@ fn contract_variables_exist_with_their_causality_type_and_unit() {
         for b in &VARIABLES[i + 1..] {
             assert!(!(a.ty == b.ty && a.vr == b.vr), "{} and {} share a value reference", a.name, b.name);
         }
+    }
+}
+
+/// The crate keeps its floors (docs/architecture.md), as examples/module_graph.py measures them
+/// from the code: no arrow up a floor, none sideways where not allowed, none from the scene to
+/// anything but the materials, and no cycle between rooms or between modules. (The script fails
+/// on a break: shown by the seven breaks and three module cycles it found before issue 26.)
+#[test]
+fn the_module_graph_has_no_arrow_up_a_floor_and_no_cycle() {
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/module_graph.py");
+    for args in [&["--check"][..], &["--check", "--modules"]] {
+        let out = std::process::Command::new("python3").arg(script).args(args).output().expect("python3 runs");
+        assert!(out.status.success(), "module_graph.py {args:?}:\n{}", String::from_utf8_lossy(&out.stdout));
     }
 }

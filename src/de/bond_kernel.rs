@@ -29,8 +29,8 @@
 //! that write no common DE (counting every lane of a strided group) share a colour; see
 //! [`crate::exec::colouring`] for why the sums are then the same for every thread count.
 
-use super::bond::Bonds;
-use super::fracture::BondState;
+use super::bond::BondState;
+use super::bond::{Block, Bonds, Chunk, Group, Schedule};
 use crate::exec::parallel::{Scatter, SyncPtr, Team};
 use crate::exec::simd::{isa_variants, Isa, Lanes};
 use crate::{Mat3, Vec3};
@@ -51,83 +51,6 @@ pub const MIN_STRIDED: usize = 2;
 /// Entries of the struct-of-arrays copies past the last DE: the lanes of a strided group reach
 /// at most 7 past the last DE of a bond.
 pub const PAD: usize = GROUP_LANES;
-
-/// Up to 8 bonds of one lattice direction (host-independent; see [`order`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Group {
-    /// First bond.
-    pub start: u32,
-    /// Bonds in the group (<= 8).
-    pub count: u8,
-    /// Strided: the lanes with a bond (bit l: DE i0 + l to DE i0 + l + offset, the group's bonds
-    /// in lane order); 0 for a gathered group.
-    pub mask: u8,
-    /// Strided: DE of lane 0.
-    pub i0: u32,
-    /// Strided: j - i of every lane.
-    pub offset: u32,
-}
-
-/// A chunk of the kernel's order.
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Chunk {
-    /// Bonds.
-    pub bonds: u32,
-    /// Groups.
-    pub groups: u32,
-    /// Colour.
-    pub colour: u32,
-}
-
-/// L lanes of a group: up to L bonds of one lattice direction.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Block {
-    /// Strided: DE of lane 0 (lane l joins i0 + l to i0 + l + offset).
-    pub i0: u32,
-    /// Strided: j - i.
-    pub offset: u32,
-    /// Lanes with a bond.
-    pub mask: u8,
-    /// Whether the lanes are strided (else gathered, the bonds in lanes 0..count).
-    pub strided: bool,
-    /// Whether the half vector has two non-zero components.
-    pub edge: bool,
-    /// Axes of the half vector's non-zero components (the second repeats the first for a face
-    /// bond).
-    pub axes: [u8; 2],
-    /// The half vector's components along `axes`, m.
-    pub half: [f64; 2],
-    /// Whether every bond of the block has the stiffnesses `k`: its lanes' are then not read
-    /// (an interior block: 3 of 4 at r = 0.5 mm), which halves the memory the kernel streams.
-    pub uniform: bool,
-    /// k_n and k_s of every bond if `uniform`, N/m.
-    pub k: [f64; 2],
-}
-
-/// The bonds in blocks, chunks and colours, and their per-lane data.
-#[derive(Clone, Debug, Default)]
-pub struct Schedule {
-    /// Instruction set (and so lanes L).
-    pub isa: Option<Isa>,
-    /// Blocks, chunk by chunk.
-    pub blocks: Vec<Block>,
-    /// Bond of each lane (block b's lanes at `b L..(b + 1) L`; `u32::MAX`: none).
-    pub lane_bond: Vec<u32>,
-    /// DEs i and j of each lane (a lane with no bond repeats a neighbour's).
-    pub lane_i: Vec<u32>,
-    /// See `lane_i`.
-    pub lane_j: Vec<u32>,
-    /// Normal stiffness of each lane (0 where no bond), N/m.
-    pub lane_kn: Vec<f64>,
-    /// Tangential stiffness of each lane (0 where no bond), N/m.
-    pub lane_ks: Vec<f64>,
-    /// Blocks of chunk k: `chunk_start[k]..chunk_start[k + 1]`.
-    pub chunk_start: Vec<u32>,
-    /// Chunks of colour c: `colour_start[c]..colour_start[c + 1]`.
-    pub colour_start: Vec<u32>,
-    /// Bonds of chunk k: `bond_start[k]..bond_start[k + 1]`.
-    pub bond_start: Vec<u32>,
-}
 
 /// Chunk ranges of `n` bonds (independent of threads and lanes).
 fn chunk_ranges(n: usize) -> Vec<std::ops::Range<usize>> {
@@ -945,4 +868,48 @@ pub fn accumulate_connective<const ENERGY: bool>(
         flagged.set(k, n as u32);
         energy
     })
+}
+
+/// The kernel's side of [`Bonds`]: their order and layout, and their forces.
+impl Bonds {
+    /// Puts the bonds in the vectorised kernel's order ([`order`]) and lays them out
+    /// for `isa`. Call before anything refers to bonds by index.
+    pub fn schedule(&mut self, isa: Isa) {
+        let (perm, chunks, groups) = order(self);
+        self.chunks = chunks;
+        self.groups = groups;
+        let take = |v: &[u32]| perm.iter().map(|&b| v[b as usize]).collect::<Vec<u32>>();
+        let (i, j) = (take(&self.i), take(&self.j));
+        self.i = i;
+        self.j = j;
+        self.half = perm.iter().map(|&b| self.half[b as usize]).collect();
+        self.normal = perm.iter().map(|&b| self.normal[b as usize]).collect();
+        self.shear = perm.iter().map(|&b| self.shear[b as usize]).collect();
+        self.schedule = Schedule::new(self, isa);
+    }
+
+    /// Adds all bond forces and moments (the vectorised kernel, chunk by chunk); returns the
+    /// energy if `ENERGY`. Allocates its scratch: steppers call [`Bonds::accumulate_on`].
+    pub fn accumulate<const ENERGY: bool>(&self, x: &[Vec3], rot: &[Mat3], f: &mut [Vec3], m: &mut [Vec3]) -> f64 {
+        self.accumulate_on::<ENERGY>(None, x, rot, f, m, &mut [], &mut LatticeScratch::default())
+    }
+
+    /// [`Bonds::accumulate`] on a team (the chunks of each colour concurrently), `partial`
+    /// holding at least one value per chunk, `scratch` the kernel's copies of the DE state (sized
+    /// here if it is not). The same result for every team.
+    #[allow(clippy::too_many_arguments)]
+    pub fn accumulate_on<const ENERGY: bool>(
+        &self,
+        team: Option<&Team>,
+        x: &[Vec3],
+        rot: &[Mat3],
+        f: &mut [Vec3],
+        m: &mut [Vec3],
+        partial: &mut [f64],
+        scratch: &mut LatticeScratch,
+    ) -> f64 {
+        let s = &self.schedule;
+        assert!(s.isa.is_some() || self.is_empty(), "Bonds::schedule not called");
+        run(s, team, x, rot, f, m, partial, scratch, &|k, pose, out| elastic_chunk::<ENERGY>(s, k, pose, out))
+    }
 }

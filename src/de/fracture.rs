@@ -35,7 +35,7 @@
 //! forces of the work f . d(delta) with delta = gap - R_i delta_0, so the work above is the energy
 //! the bond takes from the DEs.
 
-use super::bond::bond_forces;
+use super::bond::{bond_forces, BondState};
 use super::bond_kernel::LatticeScratch;
 use super::fragment_contact::contact_force;
 use super::Bonds;
@@ -44,18 +44,6 @@ use crate::material::cohesive::CohesiveLaw;
 use crate::{Mat3, Vec3};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
-
-/// The joint model a bond is in (section 2.3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[repr(u8)]
-pub enum BondState {
-    /// Intact: the linear springs of Eq. (2).
-    Connective = 0,
-    /// Softening by the cohesive law, Eq. (3)-(7).
-    Cohesive = 1,
-    /// Separated beyond delta_c: contact only.
-    Broken = 2,
-}
 
 const NONE: u32 = u32::MAX;
 

@@ -19,5 +19,5 @@ pub mod rotation;
 pub mod stress;
 
 pub use crate::material::CohesiveLaw;
-pub use bond::Bonds;
-pub use fracture::{BondState, Fracture};
+pub use bond::{BondState, Bonds};
+pub use fracture::Fracture;

@@ -1,6 +1,6 @@
 //! The box hexahedron's internal forces, vectorised across elements.
 //!
-//! The same element as [`super::hexahedron::ElementType::forces`] (one-point SVK plus the
+//! The same element as [`super::element::ElementType::forces`] (one-point SVK plus the
 //! incompatible-mode hourglass stiffness), computed with the structure of an axis-aligned box:
 //!
 //! * Its centroid gradients b_a = (s_a0 / 4h_0, s_a1 / 4h_1, s_a2 / 4h_2) and hourglass vectors
@@ -24,40 +24,10 @@
 //! receives its contributions in the same order (colour by colour, within a chunk element by
 //! element) whatever the number of threads, so the sums are bit-identical.
 
-use super::hexahedron::ElementType;
+use super::element::{ElementType, HOURGLASS_PATTERN};
 use crate::exec::parallel::Scatter;
 use crate::exec::simd::{isa_variants, Isa, Lanes};
 use crate::Vec3;
-
-/// Non-zeros (row, column) of a box's 12 x 12 hourglass stiffness, indexed 3 alpha + i for mode
-/// alpha in direction i; every other entry vanishes by symmetry (checked when an element kind is
-/// built).
-pub const HOURGLASS_PATTERN: [(u8, u8); 24] = [
-    (0, 0),
-    (0, 5),
-    (1, 1),
-    (1, 8),
-    (2, 2),
-    (2, 3),
-    (2, 7),
-    (3, 2),
-    (3, 3),
-    (3, 7),
-    (4, 4),
-    (4, 6),
-    (5, 0),
-    (5, 5),
-    (6, 4),
-    (6, 6),
-    (7, 2),
-    (7, 3),
-    (7, 7),
-    (8, 1),
-    (8, 8),
-    (9, 9),
-    (10, 10),
-    (11, 11),
-];
 
 /// Node (in [`super::incompatible_modes::NODE_SIGNS`] order) at corner c = [s0 > 0] + 2 [s1 > 0]
 /// + 4 [s2 > 0].

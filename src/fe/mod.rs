@@ -11,8 +11,10 @@
 //!   tests/visco_hyperelastic.rs; not yet a scene's PVB).
 
 pub mod box_kernel;
+pub mod element;
 pub mod hexahedron;
 pub mod incompatible_modes;
 pub mod material;
 
-pub use hexahedron::{ElementType, HexForces};
+pub use element::ElementType;
+pub use hexahedron::HexForces;

@@ -4,7 +4,7 @@
 //! instance's, one already freed, garbage) is an error with a message, never a dereference.
 //! States still held when the instance is freed are freed with it.
 
-use super::instance::Snapshot;
+use super::snapshot::Snapshot;
 use super::types::fmi2FMUstate;
 
 /// The live FMU states of one instance.
