@@ -65,7 +65,7 @@ fn main() {
     let c = unsafe { fmi2Instantiate(name.as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &cb, 0, 0) };
     assert!(!c.is_null());
     let scene = CString::new(args.scene.clone()).unwrap();
-    let vr_scene = laminated_glass::fmi2::variables::vr::SCENE;
+    let vr_scene = laminated_glass::fmi2::variables::named("scene").expect("declared").vr;
     let ok = fmi2Status::fmi2OK;
     unsafe {
         assert_eq!(fmi2SetString(c, &vr_scene, 1, &scene.as_ptr()), ok);

@@ -29,19 +29,19 @@
     </ScalarVariable>
     <!-- 2 -->
     <ScalarVariable name="input_mode" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="0: the scene's input_mode (3 for the default scene, 1 for the cantilever); 1 force: impactor_force acts over the load patch; 2 motion: the rigid impactor follows impactor_position and impactor_velocity; 3 free: the impactor is integrated from impactor_mass and impactor_initial_velocity, impactor_force acting on it too">
-      <Integer start="0"/>
+      <Integer min="0" max="3" start="0"/>
     </ScalarVariable>
     <!-- 3 -->
     <ScalarVariable name="impactor_force" valueReference="0" causality="input" variability="continuous" description="y-force: on the load patch (force mode) or on the impactor (free mode); negative pushes down">
-      <Real unit="N" start="0"/>
+      <Real unit="N" min="-1000000000" max="1000000000" start="0"/>
     </ScalarVariable>
     <!-- 4 -->
     <ScalarVariable name="impactor_position" valueReference="1" causality="input" variability="continuous" description="y-displacement of the impactor from its start position (motion mode)">
-      <Real unit="m" start="0"/>
+      <Real unit="m" min="-10" max="10" start="0"/>
     </ScalarVariable>
     <!-- 5 -->
     <ScalarVariable name="impactor_velocity" valueReference="2" causality="input" variability="continuous" description="y-velocity of the impactor (motion mode)">
-      <Real unit="m/s" start="0"/>
+      <Real unit="m/s" min="-10000" max="10000" start="0"/>
     </ScalarVariable>
     <!-- 6 -->
     <ScalarVariable name="contact_force" valueReference="3" causality="output" variability="continuous" initial="calculated" description="y-force the glass exerts on the impactor (positive pushes it up)">
@@ -93,7 +93,7 @@
     </ScalarVariable>
     <!-- 18 -->
     <ScalarVariable name="field_output_interval" valueReference="20" causality="parameter" variability="fixed" initial="exact" description="simulated time between VTK frames; 0: the scene's (1e-5 s if the scene has no field output)">
-      <Real unit="s" start="0"/>
+      <Real unit="s" min="0" start="0"/>
     </ScalarVariable>
     <!-- 19 -->
     <ScalarVariable name="impactor_mass" valueReference="8" causality="parameter" variability="fixed" initial="exact" description="rigid impactor mass; overrides the scene's">
@@ -105,19 +105,19 @@
     </ScalarVariable>
     <!-- 21 -->
     <ScalarVariable name="time_step_safety" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="the internal step as a fraction of the stability limit 2 / omega_max measured at initialisation (Lanczos, capped by a Gershgorin bound), in (0, 1]; overrides the scene's (presets: 0.9, 0.5 with fracture)">
-      <Real start="0.9"/>
+      <Real max="1" start="0.9"/>
     </ScalarVariable>
     <!-- 22 -->
     <ScalarVariable name="do_step_time_limit" valueReference="21" causality="parameter" variability="fixed" initial="exact" description="wall-clock limit of one fmi2DoStep: reached, the step stops at the last internal step (fmi2Discard, fmi2LastSuccessfulTime); 0: no limit (progress is logged every 2 s in category logProgress)">
-      <Real unit="s" start="0"/>
+      <Real unit="s" min="0" start="0"/>
     </ScalarVariable>
     <!-- 23 -->
     <ScalarVariable name="max_internal_steps" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="the most internal steps one fmi2DoStep may take: a longer communication step is refused before it starts (fmi2Error, nothing computed); 0: no limit">
-      <Integer start="0"/>
+      <Integer min="0" start="0"/>
     </ScalarVariable>
     <!-- 24 -->
     <ScalarVariable name="multi_rate" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="0: the scene's multi_rate.max_ratio (presets: 1); 1: one step for the whole model; 2..16: the largest ratio of the FE far field's step (hexahedra with nothing but hexahedra on their nodes) to the fine step, taken as far as the hexahedra's own stability limit allows (the impulse method: symplectic, momentum exact)">
-      <Integer start="0"/>
+      <Integer min="0" max="16" start="0"/>
     </ScalarVariable>
     <!-- 25 -->
     <ScalarVariable name="step_ratio" valueReference="6" causality="output" variability="discrete" initial="calculated" description="fine steps per step of the FE far field (1: one step for the whole model); stable_time_step is the fine step">
@@ -125,11 +125,11 @@
     </ScalarVariable>
     <!-- 26 -->
     <ScalarVariable name="threads" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available; 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)">
-      <Integer start="0"/>
+      <Integer min="0" max="256" start="0"/>
     </ScalarVariable>
     <!-- 27 -->
     <ScalarVariable name="memory_limit" valueReference="22" causality="parameter" variability="fixed" initial="exact" description="a scene whose model would need more memory is refused at initialisation with the estimate; 0: a quarter of the machine's physical memory">
-      <Real unit="byte" start="0"/>
+      <Real unit="byte" min="0" start="0"/>
     </ScalarVariable>
     <!-- 28 -->
     <ScalarVariable name="accuracy" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="draft, balanced or converged: a measured point of the accuracy-cost front (docs/accuracy-cost.md): the scene's resolution lengths (DE radius, FE sizes) at 2, 1 or 1/2 times balanced's (the presets' r = 0.5 mm), a scene file's fields taken as its own level's; the explicit parameters (de_radius, ...) are applied after the level and win; when not set, the scene's level (balanced for every preset)">

@@ -598,7 +598,7 @@ impl Runner<'_> {
     /// Reads every output: OK means finite, and crack agrees with crack_time.
     fn read_outputs(&mut self) -> Result<(), TestCaseError> {
         let c = self.c;
-        for v in VARIABLES.iter().filter(|v| v.ty == VarType::Real) {
+        for v in VARIABLES.iter().filter(|v| v.ty() == VarType::Real) {
             let mut x = 0.0;
             let s = unsafe { fmi2GetReal(c, &v.vr, 1, &mut x) };
             check_status(s, "fmi2GetReal")?;

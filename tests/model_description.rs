@@ -39,7 +39,7 @@ fn contract_variables_exist_with_their_causality_type_and_unit() {
     ];
     for (name, causality, ty, unit) in contract {
         let v = VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("{name} missing"));
-        assert_eq!((v.causality, v.ty, v.unit), (causality, ty, unit), "{name}");
+        assert_eq!((v.causality, v.ty(), v.unit), (causality, ty, unit), "{name}");
     }
     // value references are unique per type, every variable is described, every parameter and
     // input has a start value
@@ -47,7 +47,7 @@ fn contract_variables_exist_with_their_causality_type_and_unit() {
         assert!(!a.description.is_empty(), "{}", a.name);
         assert_eq!(a.start.is_some(), a.causality != Output, "{}", a.name);
         for b in &VARIABLES[i + 1..] {
-            assert!(!(a.ty == b.ty && a.vr == b.vr), "{} and {} share a value reference", a.name, b.name);
+            assert!(!(a.ty() == b.ty() && a.vr == b.vr), "{} and {} share a value reference", a.name, b.name);
         }
     }
 }

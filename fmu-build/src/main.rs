@@ -195,7 +195,7 @@ fn documentation() -> String {
         rows.push_str(&format!(
             "<tr><td><code>{}</code></td><td>{caus}</td><td>{:?}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             v.name,
-            v.ty,
+            v.ty(),
             v.unit.unwrap_or("-"),
             v.start.unwrap_or(""),
             v.description.replace('<', "&lt;")

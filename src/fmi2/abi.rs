@@ -9,7 +9,7 @@
 use super::instance::{state::*, Instance, Snapshot};
 use super::logging::Logger;
 use super::types::*;
-use super::variables::GUID;
+use super::variables::{self, GUID};
 use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
@@ -271,7 +271,7 @@ pub unsafe extern "C" fn fmi2GetReal(
 ) -> fmi2Status {
     with_instance(c, "fmi2GetReal", GET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice_mut(value, n, "value")?) };
-        inst.get_real(vr, value)?;
+        variables::get_real(inst, vr, value)?;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -285,7 +285,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
 ) -> fmi2Status {
     with_instance(c, "fmi2GetInteger", GET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice_mut(value, n, "value")?) };
-        inst.get_integer(vr, value)?;
+        variables::get_integer(inst, vr, value)?;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -300,7 +300,7 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     with_instance(c, "fmi2GetBoolean", GET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice_mut(value, n, "value")?) };
         let mut b = vec![false; n];
-        inst.get_boolean(vr, &mut b)?;
+        variables::get_boolean(inst, vr, &mut b)?;
         for (o, v) in value.iter_mut().zip(b) {
             *o = if v { fmi2True } else { fmi2False };
         }
@@ -317,7 +317,7 @@ pub unsafe extern "C" fn fmi2GetString(
 ) -> fmi2Status {
     with_instance(c, "fmi2GetString", GET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice_mut(value, n, "value")?) };
-        let strings = inst.get_string(vr)?;
+        let strings = variables::get_string(inst, vr)?;
         inst.string_buffer = strings.into_iter().map(|s| std::ffi::CString::new(s).unwrap_or_default()).collect();
         for (o, s) in value.iter_mut().zip(&inst.string_buffer) {
             *o = s.as_ptr();
@@ -335,7 +335,7 @@ pub unsafe extern "C" fn fmi2SetReal(
 ) -> fmi2Status {
     with_instance(c, "fmi2SetReal", SET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice(value, n, "value")?) };
-        inst.set_real(vr, value)?;
+        variables::set_real(inst, vr, value)?;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -349,7 +349,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
 ) -> fmi2Status {
     with_instance(c, "fmi2SetInteger", SET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice(value, n, "value")?) };
-        inst.set_integer(vr, value)?;
+        variables::set_integer(inst, vr, value)?;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -364,7 +364,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     with_instance(c, "fmi2SetBoolean", SET, |inst| {
         let (vr, value) = unsafe { (slice(vr, n, "vr")?, slice(value, n, "value")?) };
         let b: Vec<bool> = value.iter().map(|&v| v != 0).collect();
-        inst.set_boolean(vr, &b)?;
+        variables::set_boolean(inst, vr, &b)?;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -382,7 +382,7 @@ pub unsafe extern "C" fn fmi2SetString(
         for &p in value {
             s.push(unsafe { string(p) }.ok_or("a string value is null or not UTF-8")?.to_string());
         }
-        inst.set_string(vr, &s)?;
+        variables::set_string(inst, vr, &s)?;
         Ok(fmi2Status::fmi2OK)
     })
 }

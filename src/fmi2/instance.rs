@@ -5,10 +5,8 @@ use super::fmu_states::FmuStates;
 use super::logging::Logger;
 pub use super::snapshot::{state, Outputs, Parameters, Snapshot};
 use super::types::fmi2Status;
-use super::variables::{find, vr, Causality, VarType};
-use crate::de::stress::{max_principal, von_mises};
 use crate::scene::{Accuracy, Coupling, DeZone, FieldOutput, Scene};
-use crate::solver::{budget, clock, Drive, DriveError, Inputs, Model, StepGuard};
+use crate::solver::{budget, clock, Drive, DriveError, Model, StepGuard};
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -42,7 +40,7 @@ fn default_memory_limit() -> f64 {
 }
 
 /// The `coupling` parameter's values.
-fn coupling_named(v: &str) -> Res<Coupling> {
+pub(crate) fn coupling_named(v: &str) -> Res<Coupling> {
     match v {
         "four_point" => Ok(Coupling::FourPoint),
         "surface_center" => Ok(Coupling::SurfaceCenter),
@@ -50,11 +48,11 @@ fn coupling_named(v: &str) -> Res<Coupling> {
     }
 }
 
-fn accuracy_named(v: &str) -> Res<Accuracy> {
+pub(crate) fn accuracy_named(v: &str) -> Res<Accuracy> {
     Accuracy::named(v).ok_or_else(|| format!("accuracy = '{v}' is not draft, balanced or converged"))
 }
 
-fn coupling_name(c: Coupling) -> &'static str {
+pub(crate) fn coupling_name(c: Coupling) -> &'static str {
     match c {
         Coupling::FourPoint => "four_point",
         Coupling::SurfaceCenter => "surface_center",
@@ -62,7 +60,7 @@ fn coupling_name(c: Coupling) -> &'static str {
 }
 
 /// The `de_zone` parameter's values; None for `scene` (the scene's own zone).
-fn de_zone_named(v: &str) -> Res<Option<DeZone>> {
+pub(crate) fn de_zone_named(v: &str) -> Res<Option<DeZone>> {
     match v {
         "scene" => Ok(None),
         "none" => Ok(Some(DeZone::None)),
@@ -190,8 +188,19 @@ impl Instance {
         Ok(self.run.model.as_mut().unwrap())
     }
 
+    /// The built model (built from the parameters on first need).
+    pub(crate) fn built(&mut self) -> Res<&Model> {
+        Ok(self.model()?)
+    }
+
+    /// The outputs at the last communication point (the model built on first need).
+    pub(crate) fn outputs(&mut self) -> Res<&Outputs> {
+        self.model()?;
+        Ok(&self.run.outputs)
+    }
+
     /// Starts the model's threads (0: the cores available) unless it has them already.
-    fn start_threads(m: &mut Model, threads: i32) -> Res {
+    pub(crate) fn start_threads(m: &mut Model, threads: i32) -> Res {
         let want =
             if threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads as usize };
         if m.threads() != want {
@@ -228,84 +237,6 @@ impl Instance {
         probe.try_reserve_exact(need as usize).map_err(|e| {
             format!("scene '{}' needs about {need:.3e} bytes, which could not be reserved: {e}", scene.label())
         })?;
-        Ok(())
-    }
-
-    fn refresh_outputs(&mut self) {
-        let Some(m) = self.run.model.as_mut() else { return };
-        // (re-evaluating the forces at the state the next step starts from changes nothing: bond
-        // state changes and the cohesive work depend on the configuration only)
-        let potential = m.compute_forces::<true>();
-        let kinetic = m.kinetic_energy_synchronized();
-        let elastic = potential.total();
-        let fracture = m.fracture.as_ref();
-        let fracture_energy = fracture.map_or(0.0, |fr| fr.dissipated(potential.cohesive));
-        self.run.outputs = Outputs {
-            contact_force: m.contact_force(),
-            deflection: m.deflection(),
-            stress: None,
-            kinetic,
-            elastic,
-            external_work: m.energy.external_work,
-            balance: kinetic + elastic - m.energy.external_work + m.energy.damping + fracture_energy,
-            stable_time_step: m.dt,
-            impactor_displacement: m.impactor.as_ref().map_or(0.0, |i| i.bottom - i.initial_bottom),
-            contact_force_xz: m.impactor.as_ref().map_or([0.0; 2], |i| i.lateral_force),
-            impactor_displacement_xz: m.impactor.as_ref().map_or([0.0; 2], |i| i.lateral),
-            fracture_energy,
-            impactor_acceleration: m.impactor_acceleration(),
-            mean_contact_force: self.run.outputs.mean_contact_force,
-            hic: None,
-            crack: fracture.is_some_and(|fr| fr.first_onset().is_some()),
-            // model time runs from 0 at the experiment's start time
-            crack_time: fracture.and_then(|fr| fr.first_onset()).map_or(-1.0, |t| self.run.start_time + t),
-            cracked_plies: fracture.map_or(0, |fr| fr.cracked_plies() as i32),
-            broken_bonds: fracture.map_or(0, |fr| fr.broken_bonds() as i32),
-        };
-    }
-
-    /// The probe's (von Mises, maximum principal) stress, evaluated on first request at this
-    /// communication point.
-    fn stress(&mut self) -> (f64, f64) {
-        if self.run.outputs.stress.is_none() {
-            let s = self.run.model.as_ref().and_then(|m| m.probe_stress()).unwrap_or_default();
-            self.run.outputs.stress = Some((von_mises(&s), max_principal(&s)));
-        }
-        self.run.outputs.stress.expect("set above")
-    }
-
-    /// The HIC so far in FMI time, evaluated on first request at this communication point.
-    fn hic(&mut self) -> crate::injury::hic::Hic {
-        use crate::injury::hic::Hic;
-        if self.run.outputs.hic.is_none() {
-            let start = self.run.start_time;
-            let hic = self.run.model.as_mut().and_then(|m| m.head_injury.as_mut()).map_or(Hic::NONE, |h| h.evaluate());
-            let shift = |t: f64| if hic.value > 0.0 { start + t } else { -1.0 };
-            self.run.outputs.hic = Some(Hic { value: hic.value, t1: shift(hic.t1), t2: shift(hic.t2) });
-        }
-        self.run.outputs.hic.expect("set above")
-    }
-
-    /// Writes a VTK frame if the scene asks for field output and one is due.
-    fn field_output(&mut self) -> Res {
-        let Some(m) = self.run.model.as_ref() else { return Ok(()) };
-        let Some(f) = m.scene.field_output.as_ref() else { return Ok(()) };
-        let (frame, due) = self.run.next_frame;
-        let t = self.run.time;
-        if t < due - 1e-9 * f.interval {
-            return Ok(());
-        }
-        let dir = std::path::Path::new(&f.directory);
-        let written = m.write_vtk(dir, frame as usize, f.stress).map_err(|e| e.to_string())?;
-        self.logger.log(
-            fmi2Status::fmi2OK,
-            "logEvents",
-            &format!("field output frame {frame} at t = {t:.6e} s: {} files in {}", written.len(), dir.display()),
-        );
-        // the next multiple of the interval after t
-        let start = self.run.start_time;
-        let next = start + (((t - start) / f.interval + 1e-9).floor() + 1.0) * f.interval;
-        self.run.next_frame = (frame + 1, next);
         Ok(())
     }
 
@@ -475,289 +406,10 @@ impl Instance {
         self.run.terminated
     }
 
-    fn check_settable(&self, name: &str, causality: Causality) -> Res {
-        let ok = match causality {
-            Causality::Parameter => self.run.state & (state::INSTANTIATED | state::INITIALIZATION_MODE) != 0,
-            Causality::Input => {
-                self.run.state & (state::INSTANTIATED | state::INITIALIZATION_MODE | state::STEP_COMPLETE) != 0
-            }
-            Causality::Output => false,
-        };
-        if ok {
-            Ok(())
-        } else if causality == Causality::Output {
-            Err(format!("variable {name} is an output and cannot be set"))
-        } else {
-            Err(format!("variable {name} ({causality:?}) cannot be set in state {}", state::name(self.run.state)))
-        }
-    }
-
-    fn variable(ty: VarType, r: u32) -> Res<&'static super::variables::Variable> {
-        find(ty, r).ok_or_else(|| format!("unknown value reference {r} for type {ty:?}"))
-    }
-
-    /// Sets Real variables; all or nothing.
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Res {
-        for (&r, &v) in vrs.iter().zip(values) {
-            let var = Self::variable(VarType::Real, r)?;
-            self.check_settable(var.name, var.causality)?;
-            if !v.is_finite() {
-                return Err(format!("{} = {v} is not finite", var.name));
-            }
-            let positive = matches!(r, vr::DE_RADIUS | vr::PENALTY_SCALE | vr::IMPACTOR_MASS | vr::TIME_STEP_SAFETY);
-            let zero_is_default = matches!(r, vr::FIELD_OUTPUT_INTERVAL | vr::DO_STEP_TIME_LIMIT | vr::MEMORY_LIMIT);
-            if zero_is_default && v < 0.0 {
-                return Err(format!("{} = {v:.16e} {} must be > 0 (0: the default)", var.name, var.unit.unwrap_or("")));
-            }
-            let range = match r {
-                vr::IMPACTOR_FORCE => Some(Inputs::FORCE_RANGE),
-                vr::IMPACTOR_POSITION => Some(Inputs::POSITION_RANGE),
-                vr::IMPACTOR_VELOCITY => Some(Inputs::VELOCITY_RANGE),
-                _ => None,
-            };
-            if let Some((lo, hi)) = range {
-                if !(lo..=hi).contains(&v) {
-                    return Err(format!(
-                        "{} = {v:.16e} {} is outside its physical range [{lo:e}, {hi:e}]",
-                        var.name,
-                        var.unit.unwrap_or("")
-                    ));
-                }
-            }
-            if positive && v <= 0.0 {
-                return Err(format!("{} = {v:.16e} {} must be > 0", var.name, var.unit.unwrap_or("")));
-            }
-            if r == vr::TIME_STEP_SAFETY && v > 1.0 {
-                return Err(format!("time_step_safety = {v:.16e} must be in (0, 1]"));
-            }
-        }
-        let before = self.run.params.clone();
-        for (&r, &v) in vrs.iter().zip(values) {
-            let p = &mut self.run.params;
-            match r {
-                vr::IMPACTOR_FORCE => self.run.inputs.force = v,
-                vr::IMPACTOR_POSITION => self.run.inputs.position = v,
-                vr::IMPACTOR_VELOCITY => self.run.inputs.velocity = v,
-                vr::DE_RADIUS => p.de_radius = Some(v),
-                vr::PENALTY_SCALE => p.penalty_scale = Some(v),
-                vr::IMPACTOR_MASS => p.impactor_mass = Some(v),
-                vr::IMPACTOR_INITIAL_VELOCITY => p.impactor_initial_velocity = Some(v),
-                vr::TIME_STEP_SAFETY => p.time_step_safety = Some(v),
-                vr::FIELD_OUTPUT_INTERVAL => p.field_output_interval = (v > 0.0).then_some(v),
-                vr::DO_STEP_TIME_LIMIT => p.do_step_time_limit = (v > 0.0).then_some(v),
-                vr::MEMORY_LIMIT => p.memory_limit = (v > 0.0).then_some(v),
-                _ => unreachable!("checked above"),
-            }
-        }
-        self.parameters_set(&before);
-        Ok(())
-    }
-
     /// After parameters were set: drops the built model if they describe another one.
-    fn parameters_set(&mut self, before: &Parameters) {
+    pub(crate) fn parameters_set(&mut self, before: &Parameters) {
         if !self.run.params.same_model(before) {
             self.run.model = None;
         }
-    }
-
-    /// Gets Real variables.
-    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Res {
-        for (&r, v) in vrs.iter().zip(values.iter_mut()) {
-            Self::variable(VarType::Real, r)?;
-            let needs_model = !matches!(r, vr::IMPACTOR_FORCE | vr::IMPACTOR_POSITION | vr::IMPACTOR_VELOCITY);
-            if needs_model {
-                self.model()?;
-            }
-            // parameters read back as the built model's scene has them
-            let scene = self.run.model.as_ref().map(|m| &m.scene);
-            let impactor = scene.and_then(|s| s.impactor.as_ref());
-            let o = &self.run.outputs;
-            *v = match r {
-                vr::IMPACTOR_FORCE => self.run.inputs.force,
-                vr::IMPACTOR_POSITION => self.run.inputs.position,
-                vr::IMPACTOR_VELOCITY => self.run.inputs.velocity,
-                vr::CONTACT_FORCE => o.contact_force,
-                vr::DEFLECTION => o.deflection,
-                vr::CRACK_TIME => o.crack_time,
-                vr::FRACTURE_ENERGY => o.fracture_energy,
-                vr::VON_MISES_STRESS => self.stress().0,
-                vr::MAX_PRINCIPAL_STRESS => self.stress().1,
-                vr::KINETIC_ENERGY => o.kinetic,
-                vr::ELASTIC_ENERGY => o.elastic,
-                vr::EXTERNAL_WORK => o.external_work,
-                vr::ENERGY_BALANCE => o.balance,
-                vr::STABLE_TIME_STEP => o.stable_time_step,
-                vr::IMPACTOR_DISPLACEMENT => o.impactor_displacement,
-                vr::CONTACT_FORCE_X => o.contact_force_xz[0],
-                vr::CONTACT_FORCE_Z => o.contact_force_xz[1],
-                vr::IMPACTOR_DISPLACEMENT_X => o.impactor_displacement_xz[0],
-                vr::IMPACTOR_DISPLACEMENT_Z => o.impactor_displacement_xz[1],
-                vr::IMPACTOR_ACCELERATION => o.impactor_acceleration,
-                vr::MEAN_CONTACT_FORCE => o.mean_contact_force,
-                vr::HIC15 => self.hic().value,
-                vr::HIC_T1 => self.hic().t1,
-                vr::HIC_T2 => self.hic().t2,
-                vr::DE_RADIUS => scene.map_or(0.0, |s| s.de_radius),
-                vr::PENALTY_SCALE => scene.map_or(0.0, |s| s.penalty_scale),
-                vr::TIME_STEP_SAFETY => scene.map_or(0.0, |s| s.time_step_safety),
-                vr::FIELD_OUTPUT_INTERVAL => self.run.params.field_output_interval.unwrap_or(0.0),
-                vr::DO_STEP_TIME_LIMIT => self.run.params.do_step_time_limit.unwrap_or(0.0),
-                vr::MEMORY_LIMIT => self.run.params.memory_limit.unwrap_or(0.0),
-                vr::ESTIMATED_COST => self.run.model.as_ref().map_or(0.0, |m| m.estimated_cost()),
-                vr::IMPACTOR_MASS => impactor.map_or(0.0, |i| i.mass),
-                vr::IMPACTOR_INITIAL_VELOCITY => impactor.map_or(0.0, |i| i.initial_velocity),
-                _ => unreachable!("checked above"),
-            };
-        }
-        Ok(())
-    }
-
-    /// Sets Integer variables.
-    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Res {
-        for (&r, &v) in vrs.iter().zip(values) {
-            let var = Self::variable(VarType::Integer, r)?;
-            self.check_settable(var.name, var.causality)?;
-            if r == vr::INPUT_MODE && !(0..=3).contains(&v) {
-                return Err(format!("input_mode = {v} is not 0 (the scene's), 1 (force), 2 (motion) or 3 (free)"));
-            }
-            if r == vr::MAX_INTERNAL_STEPS && v < 0 {
-                return Err(format!("max_internal_steps = {v} must be >= 0 (0: no limit)"));
-            }
-            if r == vr::THREADS && !(0..=256).contains(&v) {
-                return Err(format!("threads = {v} must be in 0..=256 (0: the cores available)"));
-            }
-            let most = crate::scene::MultiRate::MAX_RATIO as i32;
-            if r == vr::MULTI_RATE && !(0..=most).contains(&v) {
-                return Err(format!(
-                    "multi_rate = {v} must be in 0..={most} (0: the scene's, 1: one step for the whole model)"
-                ));
-            }
-        }
-        let before = self.run.params.clone();
-        for (&r, &v) in vrs.iter().zip(values) {
-            match r {
-                vr::INPUT_MODE => self.run.params.input_mode = (v != 0).then_some(v),
-                vr::MAX_INTERNAL_STEPS => self.run.params.max_internal_steps = (v != 0).then_some(v),
-                vr::MULTI_RATE => self.run.params.multi_rate = (v != 0).then_some(v as u32),
-                vr::THREADS => {
-                    self.run.params.threads = v;
-                    if let Some(m) = self.run.model.as_mut() {
-                        Self::start_threads(m, v)?;
-                    }
-                }
-                _ => unreachable!("checked above: the settable Integers"),
-            }
-        }
-        self.parameters_set(&before);
-        Ok(())
-    }
-
-    /// Gets Integer variables.
-    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Res {
-        for (&r, v) in vrs.iter().zip(values.iter_mut()) {
-            Self::variable(VarType::Integer, r)?;
-            self.model()?;
-            *v = match r {
-                // as set; 0: the scene's input_mode
-                vr::INPUT_MODE => self.run.params.input_mode.unwrap_or(0),
-                vr::CRACKED_PLIES => self.run.outputs.cracked_plies,
-                vr::BROKEN_BONDS => self.run.outputs.broken_bonds,
-                vr::MAX_INTERNAL_STEPS => self.run.params.max_internal_steps.unwrap_or(0),
-                vr::THREADS => self.run.params.threads,
-                vr::MULTI_RATE => self.run.params.multi_rate.map_or(0, |r| r as i32),
-                vr::STEP_RATIO => self.model()?.step_ratio() as i32,
-                _ => unreachable!("checked above"),
-            };
-        }
-        Ok(())
-    }
-
-    /// Sets Boolean variables.
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Res {
-        for &r in vrs.iter().take(values.len()) {
-            let var = Self::variable(VarType::Boolean, r)?;
-            self.check_settable(var.name, var.causality)?;
-        }
-        let before = self.run.params.clone();
-        for (&r, &v) in vrs.iter().zip(values) {
-            match r {
-                vr::FRACTURE => self.run.params.fracture = Some(v),
-                _ => unreachable!("checked above: the settable Booleans"),
-            }
-        }
-        self.parameters_set(&before);
-        Ok(())
-    }
-
-    /// Gets Boolean variables.
-    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Res {
-        for (&r, v) in vrs.iter().zip(values.iter_mut()) {
-            Self::variable(VarType::Boolean, r)?;
-            self.model()?;
-            let m = self.run.model.as_ref().expect("built above");
-            *v = match r {
-                // read back as the built model's scene has it
-                vr::FRACTURE => m.scene.fracture.enabled,
-                vr::CRACK => self.run.outputs.crack,
-                _ => unreachable!("checked above"),
-            };
-        }
-        Ok(())
-    }
-
-    /// Sets String variables.
-    pub fn set_string(&mut self, vrs: &[u32], values: &[String]) -> Res {
-        for (&r, v) in vrs.iter().zip(values) {
-            let var = Self::variable(VarType::String, r)?;
-            self.check_settable(var.name, var.causality)?;
-            if r == vr::COUPLING {
-                coupling_named(v)?;
-            }
-            if r == vr::DE_ZONE {
-                de_zone_named(v)?;
-            }
-            if r == vr::SCENE {
-                Scene::resolve(v, self.resources.as_deref()).map_err(|e| format!("scene = '{v}': {e}"))?;
-            }
-            if r == vr::ACCURACY {
-                accuracy_named(v)?;
-            }
-        }
-        let before = self.run.params.clone();
-        for (&r, v) in vrs.iter().zip(values) {
-            match r {
-                vr::SCENE => self.run.params.scene = v.clone(),
-                vr::COUPLING => self.run.params.coupling = Some(v.clone()),
-                vr::DE_ZONE => self.run.params.de_zone = v.clone(),
-                vr::ACCURACY => self.run.params.accuracy = Some(accuracy_named(v)?),
-                _ => self.run.params.field_output_directory = v.clone(),
-            }
-        }
-        self.parameters_set(&before);
-        Ok(())
-    }
-
-    /// Gets String variables.
-    pub fn get_string(&mut self, vrs: &[u32]) -> Res<Vec<String>> {
-        vrs.iter()
-            .map(|&r| {
-                Self::variable(VarType::String, r)?;
-                if r == vr::COUPLING && self.run.params.coupling.is_none() {
-                    // read back as the built model's scene has it
-                    return Ok(coupling_name(self.model()?.scene.coupling).to_string());
-                }
-                if r == vr::ACCURACY && self.run.params.accuracy.is_none() {
-                    return Ok(self.model()?.scene.accuracy.name().to_string());
-                }
-                let p = &self.run.params;
-                Ok(match r {
-                    vr::SCENE => p.scene.clone(),
-                    vr::COUPLING => p.coupling.clone().expect("set: checked above"),
-                    vr::DE_ZONE => p.de_zone.clone(),
-                    vr::ACCURACY => p.accuracy.expect("set: checked above").name().to_string(),
-                    _ => p.field_output_directory.clone(),
-                })
-            })
-            .collect()
     }
 }

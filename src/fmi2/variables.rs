@@ -1,8 +1,17 @@
-//! The variable table: the one source of the FMU's interface. `modelDescription.xml` is
-//! generated from it ([`model_description_xml`]) and a test checks the committed file against
-//! it, so the two cannot drift. Names are the contract of `ARCHITECTURE.md`.
+//! The variable table: the one declaration of each FMU variable. A row holds the variable's
+//! name, value reference, causality, unit, start value, range, description, and how it reads
+//! and writes the instance ([`Access`]); `modelDescription.xml` is generated from the table
+//! ([`model_description_xml`], a test checks the committed file against it) and `fmi2Get*` /
+//! `fmi2Set*` go through it ([`get_real`], [`set_real`], ...). Adding a variable is adding a row.
+//! Names are the contract of `ARCHITECTURE.md`.
 
+use super::instance::{accuracy_named, coupling_name, coupling_named, de_zone_named, state, Instance};
+use crate::scene::{MultiRate, Scene};
+use crate::solver::Inputs;
+use std::borrow::Borrow;
 use std::fmt::Write;
+
+type Res<T = ()> = Result<T, String>;
 
 /// FMI base type of a variable.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -21,138 +30,549 @@ pub enum Causality {
     Output,
 }
 
+/// The values a Real or Integer variable may be set to (checked before anything is set; the
+/// bounds appear as `min` / `max` in modelDescription.xml where FMI can say them).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Range {
+    /// Any finite value.
+    Any,
+    /// [lo, hi], with what the values mean (Integers).
+    Within(f64, f64, &'static str),
+    /// Above 0.
+    Positive,
+    /// In (0, hi].
+    PositiveAtMost(f64),
+    /// 0 or more, with what 0 means.
+    ZeroOrMore(&'static str),
+}
+
+/// What checks and then applies a new value of a variable (all values of a call are checked
+/// before any is applied: a call is all or nothing).
+pub struct Setter<T: ?Sized + 'static> {
+    /// Refuses a value beyond what [`Range`] says (a scene that does not resolve, an unknown
+    /// name), without changing the instance.
+    pub check: fn(&Instance, &T) -> Res,
+    /// Sets the value.
+    pub apply: fn(&mut Instance, &T) -> Res,
+}
+
+impl<T: ?Sized> Setter<T> {
+    /// A setter whose values need no check beyond the variable's [`Range`].
+    pub const fn unchecked(apply: fn(&mut Instance, &T) -> Res) -> Setter<T> {
+        Setter { check: |_, _| Ok(()), apply }
+    }
+}
+
+/// How a variable reads and writes the instance: its FMI type and, for parameters and inputs,
+/// its setter.
+pub enum Access {
+    Real { get: fn(&mut Instance) -> Res<f64>, set: Option<Setter<f64>> },
+    Integer { get: fn(&mut Instance) -> Res<i32>, set: Option<Setter<i32>> },
+    Boolean { get: fn(&mut Instance) -> Res<bool>, set: Option<Setter<bool>> },
+    String { get: fn(&mut Instance) -> Res<String>, set: Option<Setter<str>> },
+}
+
 /// One scalar variable.
-#[derive(Clone, Copy, Debug)]
 pub struct Variable {
     pub name: &'static str,
+    /// Value reference (per type, as FMI 2.0 allows).
     pub vr: u32,
-    pub ty: VarType,
     pub causality: Causality,
     /// Unit (declared in UnitDefinitions), if any.
     pub unit: Option<&'static str>,
     /// Start value (parameters and inputs).
     pub start: Option<&'static str>,
+    pub range: Range,
     pub description: &'static str,
+    pub access: Access,
 }
 
-macro_rules! var {
-    ($name:literal, $vr:expr, $ty:ident, $caus:ident, $unit:expr, $start:expr, $desc:literal) => {
-        Variable {
-            name: $name,
-            vr: $vr,
-            ty: VarType::$ty,
-            causality: Causality::$caus,
-            unit: $unit,
-            start: $start,
-            description: $desc,
+impl Variable {
+    /// Its FMI base type.
+    pub fn ty(&self) -> VarType {
+        match self.access {
+            Access::Real { .. } => VarType::Real,
+            Access::Integer { .. } => VarType::Integer,
+            Access::Boolean { .. } => VarType::Boolean,
+            Access::String { .. } => VarType::String,
         }
-    };
+    }
 }
 
-/// Value references (per type, as FMI 2.0 allows).
-pub mod vr {
-    // Real
-    pub const IMPACTOR_FORCE: u32 = 0;
-    pub const IMPACTOR_POSITION: u32 = 1;
-    pub const IMPACTOR_VELOCITY: u32 = 2;
-    pub const CONTACT_FORCE: u32 = 3;
-    pub const DEFLECTION: u32 = 4;
-    pub const CRACK_TIME: u32 = 5;
-    pub const DE_RADIUS: u32 = 6;
-    pub const PENALTY_SCALE: u32 = 7;
-    pub const IMPACTOR_MASS: u32 = 8;
-    pub const IMPACTOR_INITIAL_VELOCITY: u32 = 9;
-    pub const VON_MISES_STRESS: u32 = 10;
-    pub const MAX_PRINCIPAL_STRESS: u32 = 11;
-    pub const KINETIC_ENERGY: u32 = 12;
-    pub const ELASTIC_ENERGY: u32 = 13;
-    pub const EXTERNAL_WORK: u32 = 14;
-    pub const ENERGY_BALANCE: u32 = 15;
-    pub const STABLE_TIME_STEP: u32 = 16;
-    pub const IMPACTOR_DISPLACEMENT: u32 = 17;
-    pub const TIME_STEP_SAFETY: u32 = 18;
-    pub const FRACTURE_ENERGY: u32 = 19;
-    pub const FIELD_OUTPUT_INTERVAL: u32 = 20;
-    pub const DO_STEP_TIME_LIMIT: u32 = 21;
-    pub const MEMORY_LIMIT: u32 = 22;
-    pub const ESTIMATED_COST: u32 = 23;
-    pub const CONTACT_FORCE_X: u32 = 24;
-    pub const CONTACT_FORCE_Z: u32 = 25;
-    pub const IMPACTOR_DISPLACEMENT_X: u32 = 26;
-    pub const IMPACTOR_DISPLACEMENT_Z: u32 = 27;
-    pub const IMPACTOR_ACCELERATION: u32 = 28;
-    pub const HIC15: u32 = 29;
-    pub const HIC_T1: u32 = 30;
-    pub const HIC_T2: u32 = 31;
-    pub const MEAN_CONTACT_FORCE: u32 = 32;
-    // Integer
-    pub const INPUT_MODE: u32 = 0;
-    pub const CRACKED_PLIES: u32 = 1;
-    pub const BROKEN_BONDS: u32 = 2;
-    pub const MAX_INTERNAL_STEPS: u32 = 3;
-    pub const THREADS: u32 = 4;
-    pub const MULTI_RATE: u32 = 5;
-    pub const STEP_RATIO: u32 = 6;
-    // Boolean
-    pub const CRACK: u32 = 0;
-    pub const FRACTURE: u32 = 1;
-    // String
-    pub const SCENE: u32 = 0;
-    pub const COUPLING: u32 = 1;
-    pub const DE_ZONE: u32 = 2;
-    pub const FIELD_OUTPUT_DIRECTORY: u32 = 3;
-    pub const ACCURACY: u32 = 4;
-}
-
-/// All variables, in the order of ModelVariables.
-pub const VARIABLES: &[Variable] = &[
-    var!("scene", vr::SCENE, String, Parameter, None, Some("three_point_bending"), "Scene preset (three_point_bending, three_point_bending_fracture, laminated_beam, cantilever, windshield_headform) or a scene file (.toml), absolute or relative to resources/ (which holds the presets as files)"),
-    var!("input_mode", vr::INPUT_MODE, Integer, Parameter, None, Some("0"), "0: the scene's input_mode (3 for the default scene, 1 for the cantilever); 1 force: impactor_force acts over the load patch; 2 motion: the rigid impactor follows impactor_position and impactor_velocity; 3 free: the impactor is integrated from impactor_mass and impactor_initial_velocity, impactor_force acting on it too"),
-    var!("impactor_force", vr::IMPACTOR_FORCE, Real, Input, Some("N"), Some("0"), "y-force: on the load patch (force mode) or on the impactor (free mode); negative pushes down"),
-    var!("impactor_position", vr::IMPACTOR_POSITION, Real, Input, Some("m"), Some("0"), "y-displacement of the impactor from its start position (motion mode)"),
-    var!("impactor_velocity", vr::IMPACTOR_VELOCITY, Real, Input, Some("m/s"), Some("0"), "y-velocity of the impactor (motion mode)"),
-    var!("contact_force", vr::CONTACT_FORCE, Real, Output, Some("N"), None, "y-force the glass exerts on the impactor (positive pushes it up)"),
-    var!("deflection", vr::DEFLECTION, Real, Output, Some("m"), None, "y-displacement of the scene's probe point (negative = downward)"),
-    var!("crack", vr::CRACK, Boolean, Output, None, None, "true once any glass bond has left the intact (connective) state"),
-    var!("crack_time", vr::CRACK_TIME, Real, Output, Some("s"), None, "time at which crack first became true, in FMI time (startTime must be >= 0); -1 before that"),
-    var!("cracked_plies", vr::CRACKED_PLIES, Integer, Output, None, None, "number of glass plies with at least one fully broken bond"),
-    var!("broken_bonds", vr::BROKEN_BONDS, Integer, Output, None, None, "number of fully broken DE bonds"),
-    var!("de_radius", vr::DE_RADIUS, Real, Parameter, Some("m"), Some("0.0005"), "DE sphere radius r (cell and FE size 2r); overrides the scene's"),
-    var!("penalty_scale", vr::PENALTY_SCALE, Real, Parameter, Some("1/mm"), Some("0.1"), "gamma of Eq. (17) per mm: alpha = gamma K / 1 mm; overrides the scene's (presets: 0.1, converged and nearly step-neutral; the paper's 0.015 and 0.013 reproduce its runs)"),
-    var!("coupling", vr::COUPLING, String, Parameter, None, Some("four_point"), "DE/FE coupling: four_point or surface_center; when not set, the scene's (four_point for every preset)"),
-    var!("fracture", vr::FRACTURE, Boolean, Parameter, None, Some("false"), "cohesive fracture of the DE bonds (Eq. 3-7, with contact of fragments) or elastic bonds only; when not set, the scene's own setting applies (the start value is the default scene's)"),
-    var!("de_zone", vr::DE_ZONE, String, Parameter, None, Some("scene"), "where glass is DE: scene (the scene's zone), none (FE only), whole (DE only) or auto (a box around the impact point, one thickness beyond the footprint)"),
-    var!("field_output_directory", vr::FIELD_OUTPUT_DIRECTORY, String, Parameter, None, Some(""), "directory for VTK frames (DEs with Eq. 9 stress, bonds, FE mesh), written at communication points; empty: the scene's field output (none for the presets)"),
-    var!("field_output_interval", vr::FIELD_OUTPUT_INTERVAL, Real, Parameter, Some("s"), Some("0"), "simulated time between VTK frames; 0: the scene's (1e-5 s if the scene has no field output)"),
-    var!("impactor_mass", vr::IMPACTOR_MASS, Real, Parameter, Some("kg"), Some("0.125"), "rigid impactor mass; overrides the scene's"),
-    var!("impactor_initial_velocity", vr::IMPACTOR_INITIAL_VELOCITY, Real, Parameter, Some("m/s"), Some("-1"), "impactor y-velocity at t = 0 (negative = downward); overrides the scene's"),
-    var!("time_step_safety", vr::TIME_STEP_SAFETY, Real, Parameter, None, Some("0.9"), "the internal step as a fraction of the stability limit 2 / omega_max measured at initialisation (Lanczos, capped by a Gershgorin bound), in (0, 1]; overrides the scene's (presets: 0.9, 0.5 with fracture)"),
-    var!("do_step_time_limit", vr::DO_STEP_TIME_LIMIT, Real, Parameter, Some("s"), Some("0"), "wall-clock limit of one fmi2DoStep: reached, the step stops at the last internal step (fmi2Discard, fmi2LastSuccessfulTime); 0: no limit (progress is logged every 2 s in category logProgress)"),
-    var!("max_internal_steps", vr::MAX_INTERNAL_STEPS, Integer, Parameter, None, Some("0"), "the most internal steps one fmi2DoStep may take: a longer communication step is refused before it starts (fmi2Error, nothing computed); 0: no limit"),
-    var!("multi_rate", vr::MULTI_RATE, Integer, Parameter, None, Some("0"), "0: the scene's multi_rate.max_ratio (presets: 1); 1: one step for the whole model; 2..16: the largest ratio of the FE far field's step (hexahedra with nothing but hexahedra on their nodes) to the fine step, taken as far as the hexahedra's own stability limit allows (the impulse method: symplectic, momentum exact)"),
-    var!("step_ratio", vr::STEP_RATIO, Integer, Output, None, None, "fine steps per step of the FE far field (1: one step for the whole model); stable_time_step is the fine step"),
-    var!("threads", vr::THREADS, Integer, Parameter, None, Some("0"), "worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available; 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)"),
-    var!("memory_limit", vr::MEMORY_LIMIT, Real, Parameter, Some("byte"), Some("0"), "a scene whose model would need more memory is refused at initialisation with the estimate; 0: a quarter of the machine's physical memory"),
-    var!("accuracy", vr::ACCURACY, String, Parameter, None, Some("balanced"), "draft, balanced or converged: a measured point of the accuracy-cost front (docs/accuracy-cost.md): the scene's resolution lengths (DE radius, FE sizes) at 2, 1 or 1/2 times balanced's (the presets' r = 0.5 mm), a scene file's fields taken as its own level's; the explicit parameters (de_radius, ...) are applied after the level and win; when not set, the scene's level (balanced for every preset)"),
-    var!("estimated_cost", vr::ESTIMATED_COST, Real, Output, None, None, "wall seconds per simulated second on one core, estimated at initialisation from the element counts, the step and measured kernel costs (a scene above 1e5 is warned of, at fmi2OK)"),
-    var!("von_mises_stress", vr::VON_MISES_STRESS, Real, Output, Some("Pa"), None, "von Mises stress of the scene's stress-probe cell (Eq. 9 for a DE)"),
-    var!("max_principal_stress", vr::MAX_PRINCIPAL_STRESS, Real, Output, Some("Pa"), None, "largest principal stress of the stress-probe cell"),
-    var!("kinetic_energy", vr::KINETIC_ENERGY, Real, Output, Some("J"), None, "kinetic energy (translation and DE rotation; the impactor unless prescribed)"),
-    var!("elastic_energy", vr::ELASTIC_ENERGY, Real, Output, Some("J"), None, "elastic energy of hexahedra, bonds (incl. the recoverable cohesive part), links and contacts"),
-    var!("external_work", vr::EXTERNAL_WORK, Real, Output, Some("J"), None, "work done by the inputs on the model"),
-    var!("energy_balance", vr::ENERGY_BALANCE, Real, Output, Some("J"), None, "kinetic + elastic - external work + damping + fracture_energy: constant in a correct run"),
-    var!("stable_time_step", vr::STABLE_TIME_STEP, Real, Output, Some("s"), None, "internal step: time_step_safety x the measured stability limit 2 / omega_max"),
-    var!("fracture_energy", vr::FRACTURE_ENERGY, Real, Output, Some("J"), None, "energy dissipated by fracture: connective bond energy at onset and irrecoverable cohesive work (Eq. 3-7)"),
-    var!("impactor_displacement", vr::IMPACTOR_DISPLACEMENT, Real, Output, Some("m"), None, "y-displacement of the impactor from its start position"),
-    var!("contact_force_x", vr::CONTACT_FORCE_X, Real, Output, Some("N"), None, "x-force the glass exerts on the impactor (a sphere's; 0 for a block)"),
-    var!("contact_force_z", vr::CONTACT_FORCE_Z, Real, Output, Some("N"), None, "z-force the glass exerts on the impactor (a sphere's; 0 for a block)"),
-    var!("impactor_displacement_x", vr::IMPACTOR_DISPLACEMENT_X, Real, Output, Some("m"), None, "x-displacement of the impactor from its start position (a sphere moves in x, y and z)"),
-    var!("impactor_displacement_z", vr::IMPACTOR_DISPLACEMENT_Z, Real, Output, Some("m"), None, "z-displacement of the impactor from its start position"),
-    var!("impactor_acceleration", vr::IMPACTOR_ACCELERATION, Real, Output, Some("m/s2"), None, "y-acceleration of the impactor, unfiltered, at the instant of contact_force (positive = up, the glass decelerating a falling head): contact_force (free mode: plus impactor_force) over impactor_mass; force mode: -impactor_force over the scene's impactor mass; 0 without an impactor"),
-    var!("mean_contact_force", vr::MEAN_CONTACT_FORCE, Real, Output, Some("N"), None, "mean y-force of the glass on the impactor over the last communication step: its impulse (the contact forces times the scheme's kicks) over the step's length; the momentum-exact force for a partner that holds its force input over a step (0 before the first step)"),
-    var!("hic15", vr::HIC15, Real, Output, None, None, "head injury criterion of the impactor's resultant acceleration (in g) over the record so far (filtered as a record ending now: later samples may still change its last ~4 ms), sampled at the scene's hic.sample_rate (1e5 Hz) at every internal step and filtered CFC 1000 (SAE J211-1 / ISO 6487, phaseless), over windows up to the scene's hic.window (15 ms); 0 without an impactor or before contact"),
-    var!("hic_t1", vr::HIC_T1, Real, Output, Some("s"), None, "start of the window of hic15, FMI time; -1 while hic15 is 0"),
-    var!("hic_t2", vr::HIC_T2, Real, Output, Some("s"), None, "end of the window of hic15, FMI time; -1 while hic15 is 0"),
+/// All variables, in the order of ModelVariables. Parameters read back as the built model's
+/// scene has them (the model is built on the first read that needs it); a String parameter left
+/// unset reads the scene's value.
+pub static VARIABLES: &[Variable] = &[
+    Variable {
+        name: "scene",
+        vr: 0,
+        causality: Causality::Parameter,
+        unit: None,
+        start: Some("three_point_bending"),
+        range: Range::Any,
+        description: "Scene preset (three_point_bending, three_point_bending_fracture, laminated_beam, cantilever, windshield_headform) or a scene file (.toml), absolute or relative to resources/ (which holds the presets as files)",
+        access: Access::String { get: |i| Ok(i.run.params.scene.clone()), set: Some(Setter { check: |i, v| Scene::resolve(v, i.resources.as_deref()).map(|_| ()).map_err(|e| format!("scene = '{v}': {e}")), apply: |i, v| { i.run.params.scene = v.to_string(); Ok(()) } }) },
+    },
+    Variable {
+        name: "input_mode",
+        vr: 0,
+        causality: Causality::Parameter,
+        unit: None,
+        start: Some("0"),
+        range: Range::Within(0.0, 3.0, "0: the scene's, 1: force, 2: motion, 3: free"),
+        description: "0: the scene's input_mode (3 for the default scene, 1 for the cantilever); 1 force: impactor_force acts over the load patch; 2 motion: the rigid impactor follows impactor_position and impactor_velocity; 3 free: the impactor is integrated from impactor_mass and impactor_initial_velocity, impactor_force acting on it too",
+        access: Access::Integer { get: |i| { i.built()?; Ok(i.run.params.input_mode.unwrap_or(0)) }, set: Some(Setter::unchecked(|i, &v| { i.run.params.input_mode = (v != 0).then_some(v); Ok(()) })) },
+    },
+    Variable {
+        name: "impactor_force",
+        vr: 0,
+        causality: Causality::Input,
+        unit: Some("N"),
+        start: Some("0"),
+        range: Range::Within(Inputs::FORCE_RANGE.0, Inputs::FORCE_RANGE.1, ""),
+        description: "y-force: on the load patch (force mode) or on the impactor (free mode); negative pushes down",
+        access: Access::Real { get: |i| Ok(i.run.inputs.force), set: Some(Setter::unchecked(|i, &v| { i.run.inputs.force = v; Ok(()) })) },
+    },
+    Variable {
+        name: "impactor_position",
+        vr: 1,
+        causality: Causality::Input,
+        unit: Some("m"),
+        start: Some("0"),
+        range: Range::Within(Inputs::POSITION_RANGE.0, Inputs::POSITION_RANGE.1, ""),
+        description: "y-displacement of the impactor from its start position (motion mode)",
+        access: Access::Real { get: |i| Ok(i.run.inputs.position), set: Some(Setter::unchecked(|i, &v| { i.run.inputs.position = v; Ok(()) })) },
+    },
+    Variable {
+        name: "impactor_velocity",
+        vr: 2,
+        causality: Causality::Input,
+        unit: Some("m/s"),
+        start: Some("0"),
+        range: Range::Within(Inputs::VELOCITY_RANGE.0, Inputs::VELOCITY_RANGE.1, ""),
+        description: "y-velocity of the impactor (motion mode)",
+        access: Access::Real { get: |i| Ok(i.run.inputs.velocity), set: Some(Setter::unchecked(|i, &v| { i.run.inputs.velocity = v; Ok(()) })) },
+    },
+    Variable {
+        name: "contact_force",
+        vr: 3,
+        causality: Causality::Output,
+        unit: Some("N"),
+        start: None,
+        range: Range::Any,
+        description: "y-force the glass exerts on the impactor (positive pushes it up)",
+        access: Access::Real { get: |i| Ok(i.outputs()?.contact_force), set: None },
+    },
+    Variable {
+        name: "deflection",
+        vr: 4,
+        causality: Causality::Output,
+        unit: Some("m"),
+        start: None,
+        range: Range::Any,
+        description: "y-displacement of the scene's probe point (negative = downward)",
+        access: Access::Real { get: |i| Ok(i.outputs()?.deflection), set: None },
+    },
+    Variable {
+        name: "crack",
+        vr: 0,
+        causality: Causality::Output,
+        unit: None,
+        start: None,
+        range: Range::Any,
+        description: "true once any glass bond has left the intact (connective) state",
+        access: Access::Boolean { get: |i| Ok(i.outputs()?.crack), set: None },
+    },
+    Variable {
+        name: "crack_time",
+        vr: 5,
+        causality: Causality::Output,
+        unit: Some("s"),
+        start: None,
+        range: Range::Any,
+        description: "time at which crack first became true, in FMI time (startTime must be >= 0); -1 before that",
+        access: Access::Real { get: |i| Ok(i.outputs()?.crack_time), set: None },
+    },
+    Variable {
+        name: "cracked_plies",
+        vr: 1,
+        causality: Causality::Output,
+        unit: None,
+        start: None,
+        range: Range::Any,
+        description: "number of glass plies with at least one fully broken bond",
+        access: Access::Integer { get: |i| Ok(i.outputs()?.cracked_plies), set: None },
+    },
+    Variable {
+        name: "broken_bonds",
+        vr: 2,
+        causality: Causality::Output,
+        unit: None,
+        start: None,
+        range: Range::Any,
+        description: "number of fully broken DE bonds",
+        access: Access::Integer { get: |i| Ok(i.outputs()?.broken_bonds), set: None },
+    },
+    Variable {
+        name: "de_radius",
+        vr: 6,
+        causality: Causality::Parameter,
+        unit: Some("m"),
+        start: Some("0.0005"),
+        range: Range::Positive,
+        description: "DE sphere radius r (cell and FE size 2r); overrides the scene's",
+        access: Access::Real { get: |i| Ok(i.built()?.scene.de_radius), set: Some(Setter::unchecked(|i, &v| { i.run.params.de_radius = Some(v); Ok(()) })) },
+    },
+    Variable {
+        name: "penalty_scale",
+        vr: 7,
+        causality: Causality::Parameter,
+        unit: Some("1/mm"),
+        start: Some("0.1"),
+        range: Range::Positive,
+        description: "gamma of Eq. (17) per mm: alpha = gamma K / 1 mm; overrides the scene's (presets: 0.1, converged and nearly step-neutral; the paper's 0.015 and 0.013 reproduce its runs)",
+        access: Access::Real { get: |i| Ok(i.built()?.scene.penalty_scale), set: Some(Setter::unchecked(|i, &v| { i.run.params.penalty_scale = Some(v); Ok(()) })) },
+    },
+    Variable {
+        name: "coupling",
+        vr: 1,
+        causality: Causality::Parameter,
+        unit: None,
+        start: Some("four_point"),
+        range: Range::Any,
+        description: "DE/FE coupling: four_point or surface_center; when not set, the scene's (four_point for every preset)",
+        access: Access::String { get: |i| match &i.run.params.coupling { Some(c) => Ok(c.clone()), None => Ok(coupling_name(i.built()?.scene.coupling).to_string()) }, set: Some(Setter { check: |_, v| coupling_named(v).map(|_| ()), apply: |i, v| { i.run.params.coupling = Some(v.to_string()); Ok(()) } }) },
+    },
+    Variable {
+        name: "fracture",
+        vr: 1,
+        causality: Causality::Parameter,
+        unit: None,
+        start: Some("false"),
+        range: Range::Any,
+        description: "cohesive fracture of the DE bonds (Eq. 3-7, with contact of fragments) or elastic bonds only; when not set, the scene's own setting applies (the start value is the default scene's)",
+        access: Access::Boolean { get: |i| Ok(i.built()?.scene.fracture.enabled), set: Some(Setter::unchecked(|i, &v| { i.run.params.fracture = Some(v); Ok(()) })) },
+    },
+    Variable {
+        name: "de_zone",
+        vr: 2,
+        causality: Causality::Parameter,
+        unit: None,
+        start: Some("scene"),
+        range: Range::Any,
+        description: "where glass is DE: scene (the scene's zone), none (FE only), whole (DE only) or auto (a box around the impact point, one thickness beyond the footprint)",
+        access: Access::String { get: |i| Ok(i.run.params.de_zone.clone()), set: Some(Setter { check: |_, v| de_zone_named(v).map(|_| ()), apply: |i, v| { i.run.params.de_zone = v.to_string(); Ok(()) } }) },
+    },
+    Variable {
+        name: "field_output_directory",
+        vr: 3,
+        causality: Causality::Parameter,
+        unit: None,
+        start: Some(""),
+        range: Range::Any,
+        description: "directory for VTK frames (DEs with Eq. 9 stress, bonds, FE mesh), written at communication points; empty: the scene's field output (none for the presets)",
+        access: Access::String { get: |i| Ok(i.run.params.field_output_directory.clone()), set: Some(Setter::unchecked(|i, v| { i.run.params.field_output_directory = v.to_string(); Ok(()) })) },
+    },
+    Variable {
+        name: "field_output_interval",
+        vr: 20,
+        causality: Causality::Parameter,
+        unit: Some("s"),
+        start: Some("0"),
+        range: Range::ZeroOrMore("0: the default"),
+        description: "simulated time between VTK frames; 0: the scene's (1e-5 s if the scene has no field output)",
+        access: Access::Real { get: |i| { i.built()?; Ok(i.run.params.field_output_interval.unwrap_or(0.0)) }, set: Some(Setter::unchecked(|i, &v| { i.run.params.field_output_interval = (v > 0.0).then_some(v); Ok(()) })) },
+    },
+    Variable {
+        name: "impactor_mass",
+        vr: 8,
+        causality: Causality::Parameter,
+        unit: Some("kg"),
+        start: Some("0.125"),
+        range: Range::Positive,
+        description: "rigid impactor mass; overrides the scene's",
+        access: Access::Real { get: |i| Ok(i.built()?.scene.impactor.as_ref().map_or(0.0, |m| m.mass)), set: Some(Setter::unchecked(|i, &v| { i.run.params.impactor_mass = Some(v); Ok(()) })) },
+    },
+    Variable {
+        name: "impactor_initial_velocity",
+        vr: 9,
+        causality: Causality::Parameter,
+        unit: Some("m/s"),
+        start: Some("-1"),
+        range: Range::Any,
+        description: "impactor y-velocity at t = 0 (negative = downward); overrides the scene's",
+        access: Access::Real { get: |i| Ok(i.built()?.scene.impactor.as_ref().map_or(0.0, |m| m.initial_velocity)), set: Some(Setter::unchecked(|i, &v| { i.run.params.impactor_initial_velocity = Some(v); Ok(()) })) },
+    },
+    Variable {
+        name: "time_step_safety",
+        vr: 18,
+        causality: Causality::Parameter,
+        unit: None,
+        start: Some("0.9"),
+        range: Range::PositiveAtMost(1.0),
+        description: "the internal step as a fraction of the stability limit 2 / omega_max measured at initialisation (Lanczos, capped by a Gershgorin bound), in (0, 1]; overrides the scene's (presets: 0.9, 0.5 with fracture)",
+        access: Access::Real { get: |i| Ok(i.built()?.scene.time_step_safety), set: Some(Setter::unchecked(|i, &v| { i.run.params.time_step_safety = Some(v); Ok(()) })) },
+    },
+    Variable {
+        name: "do_step_time_limit",
+        vr: 21,
+        causality: Causality::Parameter,
+        unit: Some("s"),
+        start: Some("0"),
+        range: Range::ZeroOrMore("0: the default"),
+        description: "wall-clock limit of one fmi2DoStep: reached, the step stops at the last internal step (fmi2Discard, fmi2LastSuccessfulTime); 0: no limit (progress is logged every 2 s in category logProgress)",
+        access: Access::Real { get: |i| { i.built()?; Ok(i.run.params.do_step_time_limit.unwrap_or(0.0)) }, set: Some(Setter::unchecked(|i, &v| { i.run.params.do_step_time_limit = (v > 0.0).then_some(v); Ok(()) })) },
+    },
+    Variable {
+        name: "max_internal_steps",
+        vr: 3,
+        causality: Causality::Parameter,
+        unit: None,
+        start: Some("0"),
+        range: Range::ZeroOrMore("0: no limit"),
+        description: "the most internal steps one fmi2DoStep may take: a longer communication step is refused before it starts (fmi2Error, nothing computed); 0: no limit",
+        access: Access::Integer { get: |i| { i.built()?; Ok(i.run.params.max_internal_steps.unwrap_or(0)) }, set: Some(Setter::unchecked(|i, &v| { i.run.params.max_internal_steps = (v != 0).then_some(v); Ok(()) })) },
+    },
+    Variable {
+        name: "multi_rate",
+        vr: 5,
+        causality: Causality::Parameter,
+        unit: None,
+        start: Some("0"),
+        range: Range::Within(0.0, MultiRate::MAX_RATIO as f64, "0: the scene's, 1: one step for the whole model"),
+        description: "0: the scene's multi_rate.max_ratio (presets: 1); 1: one step for the whole model; 2..16: the largest ratio of the FE far field's step (hexahedra with nothing but hexahedra on their nodes) to the fine step, taken as far as the hexahedra's own stability limit allows (the impulse method: symplectic, momentum exact)",
+        access: Access::Integer { get: |i| { i.built()?; Ok(i.run.params.multi_rate.map_or(0, |r| r as i32)) }, set: Some(Setter::unchecked(|i, &v| { i.run.params.multi_rate = (v != 0).then_some(v as u32); Ok(()) })) },
+    },
+    Variable {
+        name: "step_ratio",
+        vr: 6,
+        causality: Causality::Output,
+        unit: None,
+        start: None,
+        range: Range::Any,
+        description: "fine steps per step of the FE far field (1: one step for the whole model); stable_time_step is the fine step",
+        access: Access::Integer { get: |i| Ok(i.built()?.step_ratio() as i32), set: None },
+    },
+    Variable {
+        name: "threads",
+        vr: 4,
+        causality: Causality::Parameter,
+        unit: None,
+        start: Some("0"),
+        range: Range::Within(0.0, 256.0, "0: the cores available"),
+        description: "worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available; 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)",
+        access: Access::Integer { get: |i| { i.built()?; Ok(i.run.params.threads) }, set: Some(Setter::unchecked(|i, &v| { i.run.params.threads = v; match i.run.model.as_mut() { Some(m) => Instance::start_threads(m, v), None => Ok(()) } })) },
+    },
+    Variable {
+        name: "memory_limit",
+        vr: 22,
+        causality: Causality::Parameter,
+        unit: Some("byte"),
+        start: Some("0"),
+        range: Range::ZeroOrMore("0: the default"),
+        description: "a scene whose model would need more memory is refused at initialisation with the estimate; 0: a quarter of the machine's physical memory",
+        access: Access::Real { get: |i| { i.built()?; Ok(i.run.params.memory_limit.unwrap_or(0.0)) }, set: Some(Setter::unchecked(|i, &v| { i.run.params.memory_limit = (v > 0.0).then_some(v); Ok(()) })) },
+    },
+    Variable {
+        name: "accuracy",
+        vr: 4,
+        causality: Causality::Parameter,
+        unit: None,
+        start: Some("balanced"),
+        range: Range::Any,
+        description: "draft, balanced or converged: a measured point of the accuracy-cost front (docs/accuracy-cost.md): the scene's resolution lengths (DE radius, FE sizes) at 2, 1 or 1/2 times balanced's (the presets' r = 0.5 mm), a scene file's fields taken as its own level's; the explicit parameters (de_radius, ...) are applied after the level and win; when not set, the scene's level (balanced for every preset)",
+        access: Access::String { get: |i| match i.run.params.accuracy { Some(a) => Ok(a.name().to_string()), None => Ok(i.built()?.scene.accuracy.name().to_string()) }, set: Some(Setter { check: |_, v| accuracy_named(v).map(|_| ()), apply: |i, v| { i.run.params.accuracy = Some(accuracy_named(v)?); Ok(()) } }) },
+    },
+    Variable {
+        name: "estimated_cost",
+        vr: 23,
+        causality: Causality::Output,
+        unit: None,
+        start: None,
+        range: Range::Any,
+        description: "wall seconds per simulated second on one core, estimated at initialisation from the element counts, the step and measured kernel costs (a scene above 1e5 is warned of, at fmi2OK)",
+        access: Access::Real { get: |i| Ok(i.built()?.estimated_cost()), set: None },
+    },
+    Variable {
+        name: "von_mises_stress",
+        vr: 10,
+        causality: Causality::Output,
+        unit: Some("Pa"),
+        start: None,
+        range: Range::Any,
+        description: "von Mises stress of the scene's stress-probe cell (Eq. 9 for a DE)",
+        access: Access::Real { get: |i| { i.built()?; Ok(i.stress().0) }, set: None },
+    },
+    Variable {
+        name: "max_principal_stress",
+        vr: 11,
+        causality: Causality::Output,
+        unit: Some("Pa"),
+        start: None,
+        range: Range::Any,
+        description: "largest principal stress of the stress-probe cell",
+        access: Access::Real { get: |i| { i.built()?; Ok(i.stress().1) }, set: None },
+    },
+    Variable {
+        name: "kinetic_energy",
+        vr: 12,
+        causality: Causality::Output,
+        unit: Some("J"),
+        start: None,
+        range: Range::Any,
+        description: "kinetic energy (translation and DE rotation; the impactor unless prescribed)",
+        access: Access::Real { get: |i| Ok(i.outputs()?.kinetic), set: None },
+    },
+    Variable {
+        name: "elastic_energy",
+        vr: 13,
+        causality: Causality::Output,
+        unit: Some("J"),
+        start: None,
+        range: Range::Any,
+        description: "elastic energy of hexahedra, bonds (incl. the recoverable cohesive part), links and contacts",
+        access: Access::Real { get: |i| Ok(i.outputs()?.elastic), set: None },
+    },
+    Variable {
+        name: "external_work",
+        vr: 14,
+        causality: Causality::Output,
+        unit: Some("J"),
+        start: None,
+        range: Range::Any,
+        description: "work done by the inputs on the model",
+        access: Access::Real { get: |i| Ok(i.outputs()?.external_work), set: None },
+    },
+    Variable {
+        name: "energy_balance",
+        vr: 15,
+        causality: Causality::Output,
+        unit: Some("J"),
+        start: None,
+        range: Range::Any,
+        description: "kinetic + elastic - external work + damping + fracture_energy: constant in a correct run",
+        access: Access::Real { get: |i| Ok(i.outputs()?.balance), set: None },
+    },
+    Variable {
+        name: "stable_time_step",
+        vr: 16,
+        causality: Causality::Output,
+        unit: Some("s"),
+        start: None,
+        range: Range::Any,
+        description: "internal step: time_step_safety x the measured stability limit 2 / omega_max",
+        access: Access::Real { get: |i| Ok(i.outputs()?.stable_time_step), set: None },
+    },
+    Variable {
+        name: "fracture_energy",
+        vr: 19,
+        causality: Causality::Output,
+        unit: Some("J"),
+        start: None,
+        range: Range::Any,
+        description: "energy dissipated by fracture: connective bond energy at onset and irrecoverable cohesive work (Eq. 3-7)",
+        access: Access::Real { get: |i| Ok(i.outputs()?.fracture_energy), set: None },
+    },
+    Variable {
+        name: "impactor_displacement",
+        vr: 17,
+        causality: Causality::Output,
+        unit: Some("m"),
+        start: None,
+        range: Range::Any,
+        description: "y-displacement of the impactor from its start position",
+        access: Access::Real { get: |i| Ok(i.outputs()?.impactor_displacement), set: None },
+    },
+    Variable {
+        name: "contact_force_x",
+        vr: 24,
+        causality: Causality::Output,
+        unit: Some("N"),
+        start: None,
+        range: Range::Any,
+        description: "x-force the glass exerts on the impactor (a sphere's; 0 for a block)",
+        access: Access::Real { get: |i| Ok(i.outputs()?.contact_force_xz[0]), set: None },
+    },
+    Variable {
+        name: "contact_force_z",
+        vr: 25,
+        causality: Causality::Output,
+        unit: Some("N"),
+        start: None,
+        range: Range::Any,
+        description: "z-force the glass exerts on the impactor (a sphere's; 0 for a block)",
+        access: Access::Real { get: |i| Ok(i.outputs()?.contact_force_xz[1]), set: None },
+    },
+    Variable {
+        name: "impactor_displacement_x",
+        vr: 26,
+        causality: Causality::Output,
+        unit: Some("m"),
+        start: None,
+        range: Range::Any,
+        description: "x-displacement of the impactor from its start position (a sphere moves in x, y and z)",
+        access: Access::Real { get: |i| Ok(i.outputs()?.impactor_displacement_xz[0]), set: None },
+    },
+    Variable {
+        name: "impactor_displacement_z",
+        vr: 27,
+        causality: Causality::Output,
+        unit: Some("m"),
+        start: None,
+        range: Range::Any,
+        description: "z-displacement of the impactor from its start position",
+        access: Access::Real { get: |i| Ok(i.outputs()?.impactor_displacement_xz[1]), set: None },
+    },
+    Variable {
+        name: "impactor_acceleration",
+        vr: 28,
+        causality: Causality::Output,
+        unit: Some("m/s2"),
+        start: None,
+        range: Range::Any,
+        description: "y-acceleration of the impactor, unfiltered, at the instant of contact_force (positive = up, the glass decelerating a falling head): contact_force (free mode: plus impactor_force) over impactor_mass; force mode: -impactor_force over the scene's impactor mass; 0 without an impactor",
+        access: Access::Real { get: |i| Ok(i.outputs()?.impactor_acceleration), set: None },
+    },
+    Variable {
+        name: "mean_contact_force",
+        vr: 32,
+        causality: Causality::Output,
+        unit: Some("N"),
+        start: None,
+        range: Range::Any,
+        description: "mean y-force of the glass on the impactor over the last communication step: its impulse (the contact forces times the scheme's kicks) over the step's length; the momentum-exact force for a partner that holds its force input over a step (0 before the first step)",
+        access: Access::Real { get: |i| Ok(i.outputs()?.mean_contact_force), set: None },
+    },
+    Variable {
+        name: "hic15",
+        vr: 29,
+        causality: Causality::Output,
+        unit: None,
+        start: None,
+        range: Range::Any,
+        description: "head injury criterion of the impactor's resultant acceleration (in g) over the record so far (filtered as a record ending now: later samples may still change its last ~4 ms), sampled at the scene's hic.sample_rate (1e5 Hz) at every internal step and filtered CFC 1000 (SAE J211-1 / ISO 6487, phaseless), over windows up to the scene's hic.window (15 ms); 0 without an impactor or before contact",
+        access: Access::Real { get: |i| { i.built()?; Ok(i.hic().value) }, set: None },
+    },
+    Variable {
+        name: "hic_t1",
+        vr: 30,
+        causality: Causality::Output,
+        unit: Some("s"),
+        start: None,
+        range: Range::Any,
+        description: "start of the window of hic15, FMI time; -1 while hic15 is 0",
+        access: Access::Real { get: |i| { i.built()?; Ok(i.hic().t1) }, set: None },
+    },
+    Variable {
+        name: "hic_t2",
+        vr: 31,
+        causality: Causality::Output,
+        unit: Some("s"),
+        start: None,
+        range: Range::Any,
+        description: "end of the window of hic15, FMI time; -1 while hic15 is 0",
+        access: Access::Real { get: |i| { i.built()?; Ok(i.hic().t2) }, set: None },
+    },
 ];
 
 /// Parameters that bound, place or spread a run without changing any value it computes: how
@@ -188,7 +608,188 @@ pub const GUID: &str = "{7c1e5b1a-9f0e-4d3a-8c55-2a6f3e0b1d06}";
 
 /// Looks up a variable by type and value reference.
 pub fn find(ty: VarType, vr: u32) -> Option<&'static Variable> {
-    VARIABLES.iter().find(|v| v.ty == ty && v.vr == vr)
+    VARIABLES.iter().find(|v| v.ty() == ty && v.vr == vr)
+}
+
+/// Looks up a variable by name.
+pub fn named(name: &str) -> Option<&'static Variable> {
+    VARIABLES.iter().find(|v| v.name == name)
+}
+
+fn variable(ty: VarType, r: u32) -> Res<&'static Variable> {
+    find(ty, r).ok_or_else(|| format!("unknown value reference {r} for type {ty:?}"))
+}
+
+/// Whether the instance's state lets `v` be set (FMI 2.0 section 4.2.4 table: parameters in
+/// Instantiated and InitializationMode, inputs also in StepComplete, outputs never).
+fn settable(inst: &Instance, v: &Variable) -> Res {
+    let s = inst.run.state;
+    let ok = match v.causality {
+        Causality::Parameter => s & (state::INSTANTIATED | state::INITIALIZATION_MODE) != 0,
+        Causality::Input => s & (state::INSTANTIATED | state::INITIALIZATION_MODE | state::STEP_COMPLETE) != 0,
+        Causality::Output => return Err(format!("variable {} is an output and cannot be set", v.name)),
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(format!("variable {} ({:?}) cannot be set in state {}", v.name, v.causality, state::name(s)))
+    }
+}
+
+impl Range {
+    /// Refuses a Real outside the range, naming the variable, its value, unit and range.
+    fn check_real(&self, v: &Variable, x: f64) -> Res {
+        let (name, unit) = (v.name, v.unit.unwrap_or(""));
+        if !x.is_finite() {
+            return Err(format!("{name} = {x} is not finite"));
+        }
+        match *self {
+            Range::Any => Ok(()),
+            Range::Within(lo, hi, _) if !(lo..=hi).contains(&x) => {
+                Err(format!("{name} = {x:.16e} {unit} is outside its physical range [{lo:e}, {hi:e}]"))
+            }
+            Range::Positive if x <= 0.0 => Err(format!("{name} = {x:.16e} {unit} must be > 0")),
+            Range::PositiveAtMost(hi) if !(x > 0.0 && x <= hi) => {
+                Err(format!("{name} = {x:.16e} {unit} must be in (0, {hi}]"))
+            }
+            Range::ZeroOrMore(zero) if x < 0.0 => Err(format!("{name} = {x:.16e} {unit} must be >= 0 ({zero})")),
+            _ => Ok(()),
+        }
+    }
+
+    /// Refuses an Integer outside the range, naming the variable, its value and range.
+    fn check_integer(&self, v: &Variable, x: i32) -> Res {
+        let name = v.name;
+        match *self {
+            Range::Within(lo, hi, meaning) if !(lo..=hi).contains(&(x as f64)) => {
+                Err(format!("{name} = {x} must be in {lo}..={hi} ({meaning})"))
+            }
+            Range::Positive if x <= 0 => Err(format!("{name} = {x} must be > 0")),
+            Range::PositiveAtMost(hi) if !(x > 0 && x as f64 <= hi) => Err(format!("{name} = {x} must be in 1..={hi}")),
+            Range::ZeroOrMore(zero) if x < 0 => Err(format!("{name} = {x} must be >= 0 ({zero})")),
+            _ => Ok(()),
+        }
+    }
+
+    /// The bounds as modelDescription attributes.
+    fn attributes(&self) -> String {
+        match *self {
+            Range::Within(lo, hi, _) => format!(r#" min="{lo}" max="{hi}""#),
+            Range::ZeroOrMore(_) => r#" min="0""#.to_string(),
+            Range::PositiveAtMost(hi) => format!(r#" max="{hi}""#),
+            Range::Any | Range::Positive => String::new(),
+        }
+    }
+}
+
+/// Sets variables of one type, all or nothing: every value is checked (the state allows it,
+/// finite, in range, the setter's own check) before any is applied; the built model is dropped
+/// only if the parameters now describe another one.
+fn set_all<T: ?Sized + 'static, V: Borrow<T>>(
+    inst: &mut Instance,
+    ty: VarType,
+    vrs: &[u32],
+    values: &[V],
+    setter: fn(&'static Access) -> Option<&'static Setter<T>>,
+    in_range: fn(&Variable, &T) -> Res,
+) -> Res {
+    for (&r, x) in vrs.iter().zip(values) {
+        let var = variable(ty, r)?;
+        settable(inst, var)?;
+        let s = setter(&var.access).ok_or_else(|| format!("variable {} cannot be set", var.name))?;
+        in_range(var, x.borrow())?;
+        (s.check)(inst, x.borrow())?;
+    }
+    let before = inst.run.params.clone();
+    let mut result = Ok(());
+    for (&r, x) in vrs.iter().zip(values) {
+        let s = setter(&variable(ty, r)?.access).expect("checked above");
+        result = (s.apply)(inst, x.borrow());
+        if result.is_err() {
+            break;
+        }
+    }
+    inst.parameters_set(&before);
+    result
+}
+
+/// fmi2SetReal.
+pub fn set_real(inst: &mut Instance, vrs: &[u32], values: &[f64]) -> Res {
+    let setter = |a: &'static Access| match a {
+        Access::Real { set, .. } => set.as_ref(),
+        _ => None,
+    };
+    set_all(inst, VarType::Real, vrs, values, setter, |v, &x| v.range.check_real(v, x))
+}
+
+/// fmi2SetInteger.
+pub fn set_integer(inst: &mut Instance, vrs: &[u32], values: &[i32]) -> Res {
+    let setter = |a: &'static Access| match a {
+        Access::Integer { set, .. } => set.as_ref(),
+        _ => None,
+    };
+    set_all(inst, VarType::Integer, vrs, values, setter, |v, &x| v.range.check_integer(v, x))
+}
+
+/// fmi2SetBoolean.
+pub fn set_boolean(inst: &mut Instance, vrs: &[u32], values: &[bool]) -> Res {
+    let setter = |a: &'static Access| match a {
+        Access::Boolean { set, .. } => set.as_ref(),
+        _ => None,
+    };
+    set_all(inst, VarType::Boolean, vrs, values, setter, |_, _| Ok(()))
+}
+
+/// fmi2SetString.
+pub fn set_string(inst: &mut Instance, vrs: &[u32], values: &[String]) -> Res {
+    let setter = |a: &'static Access| match a {
+        Access::String { set, .. } => set.as_ref(),
+        _ => None,
+    };
+    set_all::<str, String>(inst, VarType::String, vrs, values, setter, |_, _| Ok(()))
+}
+
+/// fmi2GetReal.
+pub fn get_real(inst: &mut Instance, vrs: &[u32], values: &mut [f64]) -> Res {
+    for (&r, x) in vrs.iter().zip(values.iter_mut()) {
+        let Access::Real { get, .. } = variable(VarType::Real, r)?.access else { unreachable!("found as Real") };
+        *x = get(inst)?;
+    }
+    Ok(())
+}
+
+/// fmi2GetInteger.
+pub fn get_integer(inst: &mut Instance, vrs: &[u32], values: &mut [i32]) -> Res {
+    for (&r, x) in vrs.iter().zip(values.iter_mut()) {
+        let Access::Integer { get, .. } = variable(VarType::Integer, r)?.access else {
+            unreachable!("found as Integer")
+        };
+        *x = get(inst)?;
+    }
+    Ok(())
+}
+
+/// fmi2GetBoolean.
+pub fn get_boolean(inst: &mut Instance, vrs: &[u32], values: &mut [bool]) -> Res {
+    for (&r, x) in vrs.iter().zip(values.iter_mut()) {
+        let Access::Boolean { get, .. } = variable(VarType::Boolean, r)?.access else {
+            unreachable!("found as Boolean")
+        };
+        *x = get(inst)?;
+    }
+    Ok(())
+}
+
+/// fmi2GetString.
+pub fn get_string(inst: &mut Instance, vrs: &[u32]) -> Res<Vec<String>> {
+    vrs.iter()
+        .map(|&r| {
+            let Access::String { get, .. } = variable(VarType::String, r)?.access else {
+                unreachable!("found as String")
+            };
+            get(inst)
+        })
+        .collect()
 }
 
 fn escape(s: &str) -> String {
@@ -230,7 +831,7 @@ pub fn model_description_xml() -> String {
     let _ = writeln!(x, r#"  <DefaultExperiment startTime="0" stopTime="0.005" stepSize="1e-05"/>"#);
     let _ = writeln!(x, "  <ModelVariables>");
     for (i, v) in VARIABLES.iter().enumerate() {
-        let (causality, variability, initial) = match (v.causality, v.ty) {
+        let (causality, variability, initial) = match (v.causality, v.ty()) {
             (Causality::Parameter, _) => ("parameter", "fixed", r#" initial="exact""#),
             (Causality::Input, VarType::Real) => ("input", "continuous", ""),
             (Causality::Input, _) => ("input", "discrete", ""),
@@ -245,7 +846,7 @@ pub fn model_description_xml() -> String {
             v.vr,
             escape(v.description)
         );
-        let ty = match v.ty {
+        let ty = match v.ty() {
             VarType::Real => "Real",
             VarType::Integer => "Integer",
             VarType::Boolean => "Boolean",
@@ -254,6 +855,9 @@ pub fn model_description_xml() -> String {
         let mut attrs = String::new();
         if let Some(u) = v.unit {
             let _ = write!(attrs, r#" unit="{}""#, escape(u));
+        }
+        if v.causality != Causality::Output {
+            attrs.push_str(&v.range.attributes());
         }
         if let Some(s) = v.start {
             let _ = write!(attrs, r#" start="{}""#, escape(s));
