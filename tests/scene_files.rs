@@ -149,3 +149,55 @@ fn a_scene_files_accuracy_sets_its_default_radius() {
     let e = odd.at_accuracy(Accuracy::Draft).validate().unwrap_err().to_string();
     assert!(e.starts_with("scene 'cantilever at accuracy draft': length = 1.205e-1 m is invalid"), "{e}");
 }
+
+/// A minimal scene file (issue 26: the required `length`, `width`, `plies` and what makes the
+/// scene, 15 lines) reads with every other field at its default, the defaults that depend on
+/// other fields included: the name from the file, the `auto` zone and the lower step safety
+/// because fracture is on, the probes under the impactor; it validates and builds. Every preset
+/// written by `to_minimal_toml` reads back as the preset, field for field, in fewer lines than
+/// with every field written.
+#[test]
+fn a_minimal_scene_file_takes_the_defaults() {
+    use laminated_glass::scene::{Coupling, DeZone, FractureSettings, Material};
+    let dir = std::env::temp_dir().join(format!("lg-scene-minimal-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("minimal_beam.toml");
+    let text = r#"
+length = 0.2
+width = 0.01
+[[plies]]
+thickness = 0.01
+glass = true
+material = { density = 2500.0, youngs_modulus = 7.409e10, poissons_ratio = 0.2 }
+[impactor]
+center_x = 0.1
+mass = 1.0
+initial_velocity = -3.0
+shape = { sphere = { radius = 0.01 } }
+[fracture]
+enabled = true
+"#;
+    std::fs::write(&path, text).unwrap();
+    let s = Scene::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.name, "minimal_beam");
+    assert_eq!(s.de_zone, DeZone::Auto);
+    assert_eq!(s.time_step_safety, Scene::FRACTURE_TIME_STEP_SAFETY);
+    assert_eq!((s.probe, s.stress_probe), ([0.1, 0.0, 0.005], [0.1, 0.0, 0.005]));
+    assert_eq!((s.coupling, s.penalty_scale, s.de_radius), (Coupling::FourPoint, Scene::DEFAULT_PENALTY_SCALE, 0.5e-3));
+    assert_eq!((s.support_material, s.duration, s.contact_stiffness_scale), (Material::SUPPORT, 1e-3, 1.0));
+    assert_eq!(s.fracture, FractureSettings { enabled: true, ..FractureSettings::default() });
+    let mut coarse = s.clone();
+    coarse.de_radius = 1e-3;
+    laminated_glass::solver::Model::new(&coarse).unwrap_or_else(|e| panic!("{e}"));
+    // without fracture: no DE zone, the intact step safety
+    std::fs::write(&path, text.replace("enabled = true", "enabled = false")).unwrap();
+    let s = Scene::from_file(&path).unwrap();
+    assert_eq!((s.de_zone, s.time_step_safety), (DeZone::None, Scene::DEFAULT_TIME_STEP_SAFETY));
+    for name in Scene::PRESETS {
+        let preset = Scene::preset(name).unwrap();
+        let minimal = preset.to_minimal_toml();
+        let back = Scene::from_table(toml::from_str(&minimal).unwrap(), "unused").unwrap();
+        assert_eq!(back, preset, "{name}:\n{minimal}");
+        assert!(minimal.lines().count() < preset.to_toml().lines().count(), "{name}");
+    }
+}

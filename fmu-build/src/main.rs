@@ -221,7 +221,7 @@ fn package(so: &Path, xml: &str, out: &Path) -> Result<(), String> {
     add("binaries/linux64/LaminatedGlass.so", &std::fs::read(so).map_err(|e| e.to_string())?)?;
     for name in laminated_glass::scene::Scene::PRESETS {
         let scene = laminated_glass::scene::Scene::preset(name).map_err(|e| e.to_string())?;
-        add(&format!("resources/{name}.toml"), scene.to_toml().as_bytes())?;
+        add(&format!("resources/{name}.toml"), scene.to_minimal_toml().as_bytes())?;
     }
     add("documentation/index.html", documentation().as_bytes())?;
     zip.finish().map_err(|e| e.to_string())?;

@@ -129,7 +129,8 @@ impl Instance {
             scene.de_zone = z;
         }
         if !p.field_output_directory.is_empty() {
-            let (interval, stress) = scene.field_output.as_ref().map_or((1e-5, true), |f| (f.interval, f.stress));
+            let (interval, stress) =
+                scene.field_output.as_ref().map_or((FieldOutput::DEFAULT_INTERVAL, true), |f| (f.interval, f.stress));
             scene.field_output = Some(FieldOutput { directory: p.field_output_directory.clone(), interval, stress });
         }
         if let (Some(dt), Some(f)) = (p.field_output_interval, scene.field_output.as_mut()) {

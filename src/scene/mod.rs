@@ -7,6 +7,7 @@
 
 mod accuracy;
 mod presets;
+mod validate;
 
 pub use crate::material::Material;
 pub use accuracy::Accuracy;
@@ -142,10 +143,12 @@ pub enum ImpactorShape {
 }
 
 /// DE/FE coupling variant (section 3.2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Coupling {
-    /// Four linked points per interface face, at the face corners (the paper's method).
+    /// Four linked points per interface face, at the face corners (the paper's method). The
+    /// default.
+    #[default]
     FourPoint,
     /// One linked point at the face centre (Yu et al. 2010; for comparison).
     SurfaceCenter,
@@ -179,11 +182,12 @@ pub enum InputMode {
 }
 
 /// How supports act.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum SupportMode {
     /// FE blocks of the support material in frictionless penalty contact with the beam; their
-    /// far face is fixed.
+    /// far face is fixed. The default.
+    #[default]
     Contact,
     /// The beam's surface nodes over the footprint are fixed in y.
     Fixed,
@@ -319,7 +323,7 @@ pub struct EdgeSupports {
 /// Defaults: a polyurethane direct-glazing bead (see [`Bead::DEFAULT`] for the numbers and
 /// their source).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct Bead {
     /// Stiffness normal to the plate per unit length of edge, N/m per m (Pa).
     pub normal_stiffness: f64,
@@ -350,7 +354,7 @@ impl Bead {
 /// `ratio = min(max_ratio, floor(safety x limit_fe / dt))`, limit_fe the stability limit of the
 /// hexahedra alone (measured) and dt the fine step. A ratio below 2 steps everything at dt.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct MultiRate {
     /// The largest ratio of the far field's step to the fine step, an integer in 1..=16;
     /// default 1 (off).
@@ -457,7 +461,7 @@ impl ForcePatch {
 
 /// The fracture model of the DE subdomain (section 2.3), Table 1's glass by default.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct FractureSettings {
     /// Cohesive fracture on (bonds connective -> cohesive -> broken, contact of fragments) or
     /// elastic bonds only. Default off.
@@ -497,7 +501,8 @@ pub struct FieldOutput {
     /// importer's working directory.
     pub directory: String,
     /// Simulated time between frames, s (a frame at the first communication point at or after
-    /// each multiple).
+    /// each multiple); default [`FieldOutput::DEFAULT_INTERVAL`].
+    #[serde(default = "FieldOutput::default_interval")]
     pub interval: f64,
     /// Include the averaged DE stress of Eq. (9) and the FE element stress. Default true.
     #[serde(default = "yes")]
@@ -506,6 +511,14 @@ pub struct FieldOutput {
 
 fn yes() -> bool {
     true
+}
+
+impl FieldOutput {
+    /// 10 us between frames: a hundred frames over a millisecond of impact.
+    pub const DEFAULT_INTERVAL: f64 = 1e-5;
+    fn default_interval() -> f64 {
+        FieldOutput::DEFAULT_INTERVAL
+    }
 }
 
 /// A finite-element mesh sized on its own, not on the DE lattice (plates): each ply meshed
@@ -571,7 +584,8 @@ impl FeMesh {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
-    /// Preset or file name, for messages.
+    /// Preset or file name, for messages; default (in a file) the file's name without `.toml`.
+    #[serde(default)]
     pub name: String,
     /// Beam length in x, m.
     pub length: f64,
@@ -583,44 +597,61 @@ pub struct Scene {
     /// leave it out: [`Scene::DEFAULT_DE_RADIUS`] (0.5 mm) scaled by the `accuracy` level.
     #[serde(default = "Scene::default_de_radius")]
     pub de_radius: f64,
-    /// Where glass is DE.
+    /// Where glass is DE; default (in a file) `auto` with fracture on and a load to place it
+    /// around, else `none` (FE only).
+    #[serde(default = "Scene::default_de_zone")]
     pub de_zone: DeZone,
-    /// DE/FE coupling variant.
+    /// DE/FE coupling variant; default `four_point`.
+    #[serde(default)]
     pub coupling: Coupling,
     /// gamma of Eq. (17), read in the paper's millimetre units: the interface penalty is
     /// alpha = gamma K / (1 mm), K = min(K_d, K_f), and each link gets K_c = alpha r^2 (see
     /// [`crate::coupling`]). Default [`Scene::DEFAULT_PENALTY_SCALE`] = 0.1 (converged and nearly
     /// step-neutral; the paper's values are 0.015 and 0.013).
+    #[serde(default = "Scene::default_penalty_scale")]
     pub penalty_scale: f64,
-    /// Clamp the beam's x = 0 end face (cantilever).
+    /// Clamp the beam's x = 0 end face (cantilever); default false.
+    #[serde(default)]
     pub clamp_left_end: bool,
-    /// Support blocks.
+    /// Support blocks; default none.
+    #[serde(default)]
     pub supports: Vec<Support>,
-    /// How the supports act.
+    /// How the supports act; default `contact`.
+    #[serde(default)]
     pub support_mode: SupportMode,
-    /// Material of the support blocks (Table 1).
+    /// Material of the support blocks; default Table 1's ([`Material::SUPPORT`]).
+    #[serde(default = "Scene::default_support_material")]
     pub support_material: Material,
-    /// The rigid impactor, if any.
+    /// The rigid impactor, if any; default none.
+    #[serde(default)]
     pub impactor: Option<Impactor>,
-    /// The force patch, if any.
+    /// The force patch, if any; default none.
+    #[serde(default)]
     pub force_patch: Option<ForcePatch>,
     /// How the FMU's inputs drive the run; default `free`.
     #[serde(default)]
     pub input_mode: InputMode,
-    /// Material point whose y-displacement is the `deflection` output, m.
+    /// Material point whose y-displacement is the `deflection` output, m; default (in a file)
+    /// the point of the bottom surface under the impact point ([`Scene::impact_point`]).
+    #[serde(default)]
     pub probe: [f64; 3],
     /// Material point whose cell's stress is reported (Eq. 9 for a DE, the element stress for
-    /// an FE), m.
+    /// an FE), m; default (in a file) the `probe`'s default.
+    #[serde(default)]
     pub stress_probe: [f64; 3],
-    /// Simulated duration of a stand-alone run, s.
+    /// Simulated duration of a stand-alone run, s; default [`Scene::DEFAULT_DURATION`].
+    #[serde(default = "Scene::default_duration")]
     pub duration: f64,
     /// The fraction of the measured stability limit 2 / omega_max the step is; default 0.9, 0.5
-    /// with fracture ([`Scene::FRACTURE_TIME_STEP_SAFETY`] says why; see
+    /// with fracture (in a file; [`Scene::FRACTURE_TIME_STEP_SAFETY`] says why; see
     /// [`crate::solver::time_step`]).
+    #[serde(default = "Scene::default_time_step_safety")]
     pub time_step_safety: f64,
     /// Contact penalty per unit area = scale * E / (2r) of the softer body; default 1.
+    #[serde(default = "Scene::default_contact_stiffness_scale")]
     pub contact_stiffness_scale: f64,
     /// Mass-proportional damping coefficient, 1/s; default 0 (undamped).
+    #[serde(default)]
     pub mass_damping: f64,
     /// Brittle fracture of the DE subdomain; default off (Table 1's values when on).
     #[serde(default)]
@@ -737,16 +768,106 @@ impl Scene {
     pub fn read_file(path: &std::path::Path) -> Result<Scene, SceneError> {
         let err = |message: String| SceneError::File { path: path.display().to_string(), message };
         let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
-        let mut scene: Scene = toml::from_str(&text).map_err(|e| err(e.to_string()))?;
         let table: toml::Table = toml::from_str(&text).map_err(|e| err(e.to_string()))?;
-        if !table.contains_key("de_radius") {
+        let stem = path.file_stem().map_or(String::new(), |s| s.to_string_lossy().into_owned());
+        Scene::from_table(table, &stem).map_err(|e| err(e.to_string()))
+    }
+
+    /// A scene from a parsed scene file (`name`: the file's name, for a table without one), the
+    /// defaults that depend on other fields filled in where the table leaves them out: the
+    /// name, `de_radius` (the level's), `de_zone` (`auto` with fracture on and a load to place
+    /// it), `time_step_safety` (lower with fracture), `probe` and `stress_probe` (under the impact
+    /// point).
+    pub fn from_table(table: toml::Table, name: &str) -> Result<Scene, toml::de::Error> {
+        let given = |k: &str| table.contains_key(k);
+        let (has_name, has_radius, has_zone, has_safety) =
+            (given("name"), given("de_radius"), given("de_zone"), given("time_step_safety"));
+        let (has_probe, has_stress_probe) = (given("probe"), given("stress_probe"));
+        let mut scene: Scene = table.try_into()?;
+        if !has_name {
+            scene.name = name.to_string();
+        }
+        if !has_radius {
             scene.de_radius = Scene::DEFAULT_DE_RADIUS * scene.accuracy.length_factor();
+        }
+        if !has_zone && scene.fracture.enabled && scene.impact_point().is_some() {
+            scene.de_zone = DeZone::Auto;
+        }
+        if !has_safety && scene.fracture.enabled {
+            scene.time_step_safety = Scene::FRACTURE_TIME_STEP_SAFETY;
+        }
+        let (x, z) = scene.impact_point().unwrap_or((0.5 * scene.length, 0.5 * scene.width));
+        if !has_probe {
+            scene.probe = [x, 0.0, z];
+        }
+        if !has_stress_probe {
+            scene.stress_probe = [x, 0.0, z];
         }
         Ok(scene)
     }
 
+    /// The scene as the shortest TOML that reads back as it ([`Scene::from_table`]): the fields
+    /// at their defaults left out, top-level and one table down (the FMU's resources/ holds the
+    /// presets so).
+    pub fn to_minimal_toml(&self) -> String {
+        let full = toml::Table::try_from(self).expect("a scene is representable in TOML");
+        let same = |t: &toml::Table| Scene::from_table(t.clone(), &self.name).is_ok_and(|s| s == *self);
+        let mut t = full.clone();
+        for (key, value) in &full {
+            if key == "name" {
+                continue;
+            }
+            let mut trial = t.clone();
+            trial.remove(key);
+            if same(&trial) {
+                t = trial;
+                continue;
+            }
+            if let toml::Value::Table(sub) = value {
+                for k in sub.keys() {
+                    let mut trial = t.clone();
+                    if let Some(toml::Value::Table(s)) = trial.get_mut(key) {
+                        s.remove(k);
+                    }
+                    if same(&trial) {
+                        t = trial;
+                    }
+                }
+            }
+        }
+        toml::to_string(&t).expect("a scene is representable in TOML")
+    }
+
+    /// (x, z) of the impact point: the impactor's centre, else the force patch's; None without
+    /// either, m.
+    pub fn impact_point(&self) -> Option<(f64, f64)> {
+        match (&self.impactor, &self.force_patch) {
+            (Some(imp), _) => Some((imp.center_x, imp.z(self.width))),
+            (None, Some(p)) => Some((p.x, p.z(self.width))),
+            (None, None) => None,
+        }
+    }
+
     fn default_de_radius() -> f64 {
         Scene::DEFAULT_DE_RADIUS
+    }
+    fn default_de_zone() -> DeZone {
+        DeZone::None
+    }
+    fn default_penalty_scale() -> f64 {
+        Scene::DEFAULT_PENALTY_SCALE
+    }
+    fn default_support_material() -> Material {
+        Material::SUPPORT
+    }
+    fn default_duration() -> f64 {
+        Scene::DEFAULT_DURATION
+    }
+    fn default_time_step_safety() -> f64 {
+        Scene::DEFAULT_TIME_STEP_SAFETY
+    }
+    fn default_contact_stiffness_scale() -> f64 {
+        1.0
     }
 
     /// The scene as TOML (the format of [`Scene::from_file`]).
@@ -845,66 +966,6 @@ impl Scene {
         b.snapped(self.cell_size(), self.length, self.width)
     }
 
-    /// Checks that `value` lies in its physical range [lo, hi] (lo excluded if `open`).
-    fn within(
-        &self,
-        field: &str,
-        value: f64,
-        unit: &'static str,
-        lo: f64,
-        hi: f64,
-        open: bool,
-    ) -> Result<(), SceneError> {
-        let above = if open { value > lo } else { value >= lo };
-        if above && value <= hi {
-            Ok(())
-        } else {
-            let left = if open { "(" } else { "[" };
-            Err(self.invalid(field, value, unit, format!("in its physical range {left}{lo:e}, {hi:e}] {unit}")))
-        }
-    }
-
-    fn invalid(&self, field: &str, value: f64, unit: &'static str, allowed: impl Into<String>) -> SceneError {
-        self.invalid_text(field, format!("{value:e}"), unit, allowed)
-    }
-
-    fn invalid_text(
-        &self,
-        field: &str,
-        value: impl Into<String>,
-        unit: &'static str,
-        allowed: impl Into<String>,
-    ) -> SceneError {
-        SceneError::Invalid {
-            scene: self.label(),
-            field: field.to_string(),
-            value: value.into(),
-            unit,
-            allowed: allowed.into(),
-        }
-    }
-
-    /// A bead's stiffnesses are positive and its strip fits the plate: narrower than half the
-    /// plate's length and width, so the strips of two opposite edges never overlap.
-    fn validate_bead(&self) -> Result<(), SceneError> {
-        let b = &self.bead;
-        for (field, v) in
-            [("bead.normal_stiffness", b.normal_stiffness), ("bead.tangential_stiffness", b.tangential_stiffness)]
-        {
-            self.within(field, v, "N/m per m", ranges::BEAD_STIFFNESS.0, ranges::BEAD_STIFFNESS.1, true)?;
-        }
-        let half = 0.5 * self.length.min(self.width);
-        if !(b.width.is_finite() && b.width > 0.0 && b.width < half) {
-            return Err(self.invalid(
-                "bead.width",
-                b.width,
-                "m",
-                format!("in (0, {half:e}) m: positive and below half the plate's shorter side"),
-            ));
-        }
-        Ok(())
-    }
-
     /// The box of the `auto` DE zone: centred on the impact point (the impactor's centre, else
     /// the force patch's line), over the full height, extending one total thickness H beyond the
     /// footprint on each side in x and z (a line load spans the width), snapped outward to the
@@ -980,392 +1041,5 @@ impl Scene {
             y0 += p.thickness;
         }
         count(0) * count(2) * layers
-    }
-
-    /// Checks a DE zone box: ordered, inside the beam and holding at least one glass cell.
-    fn validate_zone_box(&self, field: &str, b: &ZoneBox) -> Result<(), SceneError> {
-        let ext = [self.length, self.thickness(), self.width];
-        let tol = 1e-9 * self.cell_size();
-        let text = format!("{{ min = {:?}, max = {:?} }}", b.min, b.max);
-        for d in 0..3 {
-            let ok = b.min[d].is_finite() && b.max[d].is_finite() && b.min[d] < b.max[d];
-            if !ok || b.min[d] < -tol || b.max[d] > ext[d] + tol {
-                return Err(self.invalid_text(
-                    field,
-                    text,
-                    "m",
-                    format!(
-                        "min < max inside the glass [0, {:e}] x [0, {:e}] x [0, {:e}] m (x, y, z)",
-                        ext[0], ext[1], ext[2]
-                    ),
-                ));
-            }
-        }
-        if self.cells_in_box(b, None) == 0 {
-            let h = self.cell_size();
-            return Err(self.invalid_text(
-                field,
-                text,
-                "m",
-                format!("a box holding the centre of at least one glass cell (cell size 2r = {h:e} m)"),
-            ));
-        }
-        Ok(())
-    }
-
-    /// Checks what the discretisation and the solver rely on.
-    pub fn validate(&self) -> Result<(), SceneError> {
-        use ranges::*;
-        let finite_pos = |v: f64| v.is_finite() && v > 0.0;
-        self.within("de_radius", self.de_radius, "m", DE_RADIUS.0, DE_RADIUS.1, false)?;
-        let h = self.cell_size();
-        let divides = |len: f64| {
-            let n = len / h;
-            n.round() >= 1.0 && (n - n.round()).abs() < 1e-6
-        };
-        let graded = self.fe_mesh.is_some();
-        for (name, v) in [("length", self.length), ("width", self.width)] {
-            self.within(name, v, "m", 0.0, LENGTH, true)?;
-            if !graded && !divides(v) {
-                return Err(self.invalid(name, v, "m", format!("a positive multiple of the cell size 2r = {h:e} m")));
-            }
-        }
-        for (i, p) in self.plies.iter().enumerate() {
-            self.within(&format!("plies[{i}].thickness"), p.thickness, "m", 0.0, THICKNESS, true)?;
-        }
-        for (i, s) in self.supports.iter().enumerate() {
-            self.within(&format!("supports[{i}].height"), s.height, "m", 0.0, LENGTH, true)?;
-        }
-        if let Some(fe) = &self.fe_mesh {
-            self.validate_fe_mesh(fe)?;
-        }
-        if self.edges.edges().iter().any(|e| e.3 == EdgeSupport::Bead) {
-            self.validate_bead()?;
-        }
-        let mr = &self.multi_rate;
-        if !(1..=MultiRate::MAX_RATIO).contains(&mr.max_ratio) {
-            return Err(self.invalid_text(
-                "multi_rate.max_ratio",
-                mr.max_ratio.to_string(),
-                "-",
-                format!("an integer in 1..={} (1: one step for the whole model)", MultiRate::MAX_RATIO),
-            ));
-        }
-        self.within("multi_rate.safety", mr.safety, "-", 0.0, 1.0, true)?;
-        let hic = &self.hic;
-        self.within("hic.channel_class", hic.channel_class, "Hz", 10.0, 1e4, false)?;
-        self.within("hic.sample_rate", hic.sample_rate, "Hz", 10.0 * hic.channel_class, 1e6, false)?;
-        self.within("hic.window", hic.window, "s", 0.0, HicSettings::MAX_WINDOW, true)?;
-        if hic.window * hic.sample_rate < 2.0 {
-            return Err(self.invalid("hic.window", hic.window, "s", "at least two sample periods of hic.sample_rate"));
-        }
-        if self.plies.is_empty() {
-            return Err(SceneError::Invalid {
-                scene: self.label(),
-                field: "plies".into(),
-                value: "[]".into(),
-                unit: "-",
-                allowed: "at least one ply".into(),
-            });
-        }
-        let de_plies = self.de_plies();
-        for (i, p) in self.plies.iter().enumerate() {
-            if !finite_pos(p.thickness) || ((!graded || de_plies.contains(&i)) && !divides(p.thickness)) {
-                let what = if graded {
-                    format!(
-                        "a positive multiple of the DE cell size 2r = {h:e} m (a DE ply's lattice fills its thickness; the lowest DE ply sets r)"
-                    )
-                } else {
-                    format!("a positive multiple of the cell size 2r = {h:e} m")
-                };
-                return Err(self.invalid(&format!("plies[{i}].thickness"), p.thickness, "m", what));
-            }
-            self.validate_material(&format!("plies[{i}].material"), &p.material)?;
-            if let Some(v) = &p.visco_hyperelastic {
-                let field = format!("plies[{i}].visco_hyperelastic");
-                if p.glass {
-                    return Err(self.invalid_text(&field, "set", "-", "only on an interlayer (glass = false)"));
-                }
-                v.law().map_err(|e| self.invalid(&format!("{field}.{}", e.name), e.value, e.unit, e.reason))?;
-            }
-        }
-        self.validate_material("support_material", &self.support_material)?;
-        self.within("penalty_scale", self.penalty_scale, "1/mm", PENALTY_SCALE.0, PENALTY_SCALE.1, false)?;
-        self.within("time_step_safety", self.time_step_safety, "-", TIME_STEP_SAFETY.0, 1.0, false)?;
-        let (lo, hi) = CONTACT_STIFFNESS_SCALE;
-        self.within("contact_stiffness_scale", self.contact_stiffness_scale, "-", lo, hi, false)?;
-        self.within("mass_damping", self.mass_damping, "1/s", 0.0, MASS_DAMPING, false)?;
-        let fr = &self.fracture;
-        let (lo, hi) = TENSILE_STRENGTH;
-        self.within("fracture.tensile_strength", fr.tensile_strength, "Pa", lo, hi, false)?;
-        let (lo, hi) = FRACTURE_ENERGY;
-        self.within("fracture.fracture_energy", fr.fracture_energy, "N/m", lo, hi, false)?;
-        let (lo, hi) = SHEAR_FACTOR;
-        self.within("fracture.shear_factor", fr.shear_factor, "-", lo, hi, false)?;
-        self.within("duration", self.duration, "s", 0.0, DURATION, true)?;
-        if let Some(imp) = &self.impactor {
-            self.within("impactor.mass", imp.mass, "kg", IMPACTOR_MASS.0, IMPACTOR_MASS.1, false)?;
-            let v = SPEED;
-            self.within("impactor.initial_velocity", imp.initial_velocity, "m/s", -v, v, false)?;
-            for (d, &vt) in imp.initial_tangential_velocity.iter().enumerate() {
-                let field = format!("impactor.initial_tangential_velocity[{d}]");
-                self.within(&field, vt, "m/s", -v, v, false)?;
-                if vt != 0.0 && matches!(imp.shape, ImpactorShape::Block { .. }) {
-                    return Err(self.invalid(
-                        &field,
-                        vt,
-                        "m/s",
-                        "0 for a block (it moves in y only; a sphere moves in x, y and z)",
-                    ));
-                }
-            }
-            if let Some(z) = imp.center_z {
-                if !(z.is_finite() && (0.0..=self.width).contains(&z)) {
-                    return Err(self.invalid(
-                        "impactor.center_z",
-                        z,
-                        "m",
-                        format!("in [0, width = {:e}] m", self.width),
-                    ));
-                }
-            }
-            if !(imp.gap.is_finite() && imp.gap >= 0.0) {
-                return Err(self.invalid(
-                    "impactor.gap",
-                    imp.gap,
-                    "m",
-                    "finite and >= 0 (an impactor starts on or above the glass; in motion mode a position input may push it in)",
-                ));
-            }
-            self.within("impactor.gap", imp.gap, "m", 0.0, LENGTH, false)?;
-            match imp.shape {
-                ImpactorShape::Block { size } => {
-                    for (d, axis) in ["x", "y", "z"].iter().enumerate() {
-                        if !(finite_pos(size[d]) && size[d] <= LENGTH) {
-                            return Err(self.invalid(
-                                &format!("impactor.shape.block.size[{d}]"),
-                                size[d],
-                                "m",
-                                format!("in (0, {LENGTH:e}] m (the block's {axis} size)"),
-                            ));
-                        }
-                    }
-                    let zc = imp.z(self.width);
-                    if zc - 0.5 * size[2] < -1e-12 || zc + 0.5 * size[2] > self.width * (1.0 + 1e-12) {
-                        return Err(self.invalid(
-                            "impactor.shape.block.size[2]",
-                            size[2],
-                            "m",
-                            format!("a footprint inside the beam width {:e} m around z = {zc:e} m", self.width),
-                        ));
-                    }
-                }
-                ImpactorShape::Sphere { radius } => {
-                    self.within("impactor.shape.sphere.radius", radius, "m", 0.0, LENGTH, true)?;
-                }
-            }
-            let half = imp.half_footprint().0;
-            if !(imp.center_x - half >= -1e-12 && imp.center_x + half <= self.length + 1e-12) {
-                return Err(self.invalid(
-                    "impactor.center_x",
-                    imp.center_x,
-                    "m",
-                    format!("footprint inside the beam length [0, {:e}] m", self.length),
-                ));
-            }
-        }
-        if graded {
-            self.validate_graded_zone()?;
-        }
-        match &self.de_zone {
-            DeZone::Box { min, max } => self.validate_zone_box("de_zone.box", &ZoneBox { min: *min, max: *max })?,
-            DeZone::Boxes(boxes) => {
-                if boxes.is_empty() {
-                    return Err(self.invalid_text(
-                        "de_zone.boxes",
-                        "[]",
-                        "m",
-                        "at least one box (or de_zone = \"none\")",
-                    ));
-                }
-                for (i, b) in boxes.iter().enumerate() {
-                    self.validate_zone_box(&format!("de_zone.boxes[{i}]"), b)?;
-                }
-            }
-            DeZone::Auto => {
-                if self.clamp_left_end {
-                    return Err(self.invalid_text(
-                        "de_zone",
-                        "auto",
-                        "-",
-                        "a scene without clamp_left_end (auto places the zone under the load; a clamped beam's peak tension is at the clamp: give a box there)",
-                    ));
-                }
-                let b = self.auto_zone().ok_or_else(|| {
-                    self.invalid_text(
-                        "de_zone",
-                        "auto",
-                        "-",
-                        "an impactor or a force patch to place the auto zone around",
-                    )
-                })?;
-                self.validate_zone_box("de_zone (auto)", &b)?;
-            }
-            DeZone::None | DeZone::Whole => {}
-        }
-        let boxes = self.de_boxes();
-        for (i, p) in self.plies.iter().enumerate() {
-            let de = p.glass && boxes.iter().any(|b| self.cells_in_box(b, Some(i)) > 0);
-            if de && p.material.poissons_ratio >= 0.25 {
-                return Err(self.invalid(
-                    &format!("plies[{i}].material.poissons_ratio"),
-                    p.material.poissons_ratio,
-                    "-",
-                    "< 0.25 for a ply with DE cells (the 27-sphere shear spring of Eq. (2) is proportional to 1 - 4 nu)",
-                ));
-            }
-        }
-        let ext = [self.length, self.thickness(), self.width];
-        for (name, p) in [("probe", self.probe), ("stress_probe", self.stress_probe)] {
-            if (0..3).any(|d| !(p[d] >= -1e-12 && p[d] <= ext[d] + 1e-12)) {
-                return Err(self.invalid_text(
-                    name,
-                    format!("{p:?}"),
-                    "m",
-                    format!("a point of the beam [0, {:e}] x [0, {:e}] x [0, {:e}] m", ext[0], ext[1], ext[2]),
-                ));
-            }
-        }
-        if let Some(f) = &self.field_output {
-            self.within("field_output.interval", f.interval, "s", FIELD_OUTPUT_INTERVAL, DURATION, false)?;
-            if f.directory.is_empty() {
-                return Err(self.invalid_text("field_output.directory", "\"\"", "-", "a directory path"));
-            }
-        }
-        if let Some(p) = &self.force_patch {
-            if !(p.x >= 0.0 && p.x <= self.length) {
-                return Err(self.invalid("force_patch.x", p.x, "m", format!("in [0, {:e}] m", self.length)));
-            }
-            if let Some(z) = p.z {
-                if !(z.is_finite() && (0.0..=self.width).contains(&z)) {
-                    return Err(self.invalid("force_patch.z", z, "m", format!("in [0, width = {:e}] m", self.width)));
-                }
-            }
-            if let Some(size) = p.size {
-                for (d, v) in size.iter().enumerate() {
-                    self.within(&format!("force_patch.size[{d}]"), *v, "m", 0.0, LENGTH, true)?;
-                }
-            }
-            self.within("force_patch.rise_time", p.rise_time, "s", RISE_TIME, DURATION, false)?;
-            self.within("force_patch.peak", p.peak, "N", -FORCE, FORCE, false)?;
-        }
-        for (i, s) in self.supports.iter().enumerate() {
-            for (e, x) in s.x.iter().enumerate() {
-                if !(x.is_finite() && *x >= -1e-12 && *x <= self.length + 1e-12)
-                    || !(graded || *x < 1e-12 || divides(*x))
-                {
-                    return Err(self.invalid(
-                        &format!("supports[{i}].x[{e}]"),
-                        *x,
-                        "m",
-                        format!("a multiple of the cell size 2r = {h:e} m in [0, length = {:e}] m", self.length),
-                    ));
-                }
-            }
-            if s.x[1] - s.x[0] < h * (1.0 - 1e-9) {
-                return Err(self.invalid(
-                    &format!("supports[{i}].x[1]"),
-                    s.x[1],
-                    "m",
-                    format!("at least one cell (2r = {h:e} m) beyond x[0] = {:e} m", s.x[0]),
-                ));
-            }
-            if !finite_pos(s.height) || !(graded || divides(s.height)) {
-                return Err(self.invalid(&format!("supports[{i}].height"), s.height, "m", "a positive multiple of 2r"));
-            }
-        }
-        Ok(())
-    }
-
-    /// Checks the fields of an `fe_mesh`.
-    fn validate_fe_mesh(&self, fe: &FeMesh) -> Result<(), SceneError> {
-        use ranges::*;
-        if !fe.layers.is_empty() && fe.layers.len() != self.plies.len() {
-            return Err(self.invalid_text(
-                "fe_mesh.layers",
-                format!("{:?}", fe.layers),
-                "-",
-                format!("one count per ply ({} plies), or empty for the defaults", self.plies.len()),
-            ));
-        }
-        for (i, &n) in fe.layers.iter().enumerate() {
-            if !(1..=FE_LAYERS).contains(&n) {
-                return Err(self.invalid_text(
-                    &format!("fe_mesh.layers[{i}]"),
-                    n.to_string(),
-                    "-",
-                    format!("an element count in [1, {FE_LAYERS}]"),
-                ));
-            }
-        }
-        if let Some(v) = fe.fine_size {
-            self.within("fe_mesh.fine_size", v, "m", DE_RADIUS.0, LENGTH, false)?;
-        }
-        if let Some(v) = fe.fine_margin {
-            self.within("fe_mesh.fine_margin", v, "m", 0.0, LENGTH, false)?;
-        }
-        self.within("fe_mesh.growth", fe.growth, "-", 1.0, FeMesh::MAX_GROWTH, false)?;
-        let fine = fe.fine_size.unwrap_or(self.cell_size());
-        if let Some(v) = fe.max_size {
-            if !(v.is_finite() && v >= fine && v <= LENGTH) {
-                return Err(self.invalid("fe_mesh.max_size", v, "m", format!("in [fine size {fine:e}, {LENGTH:e}] m")));
-            }
-        }
-        Ok(())
-    }
-
-    /// The DE zone of an `fe_mesh` scene: one box whose y-range covers each glass ply whole or
-    /// not at all (a DE ply's lattice fills its thickness).
-    fn validate_graded_zone(&self) -> Result<(), SceneError> {
-        if let DeZone::Boxes(b) = &self.de_zone {
-            if b.len() > 1 {
-                return Err(self.invalid_text(
-                    "de_zone.boxes",
-                    format!("{} boxes", b.len()),
-                    "m",
-                    "one box in a scene with an fe_mesh",
-                ));
-            }
-        }
-        let Some((lo, hi)) = self.zone_y_range() else { return Ok(()) };
-        let tol = 1e-9 * self.thickness();
-        let mut y0 = 0.0;
-        for (i, p) in self.plies.iter().enumerate() {
-            let y1 = y0 + p.thickness;
-            let cuts = |y: f64| y > y0 + tol && y < y1 - tol;
-            if p.glass && (cuts(lo) || cuts(hi)) {
-                return Err(self.invalid_text(
-                    "de_zone",
-                    format!("y-range [{lo:e}, {hi:e}]"),
-                    "m",
-                    format!(
-                        "a y-range covering glass ply {i} ([{y0:e}, {y1:e}] m) whole or not at all in a scene with an fe_mesh"
-                    ),
-                ));
-            }
-            y0 = y1;
-        }
-        Ok(())
-    }
-
-    fn validate_material(&self, field: &str, m: &Material) -> Result<(), SceneError> {
-        use ranges::*;
-        self.within(&format!("{field}.density"), m.density, "kg/m^3", DENSITY.0, DENSITY.1, false)?;
-        let (lo, hi) = YOUNGS_MODULUS;
-        self.within(&format!("{field}.youngs_modulus"), m.youngs_modulus, "Pa", lo, hi, false)?;
-        if !(m.poissons_ratio > -1.0 && m.poissons_ratio < 0.5) {
-            return Err(self.invalid(&format!("{field}.poissons_ratio"), m.poissons_ratio, "-", "in (-1, 0.5)"));
-        }
-        Ok(())
     }
 }

@@ -23,6 +23,9 @@ impl Scene {
     /// ([`crate::solver::time_step`]).
     pub const DEFAULT_TIME_STEP_SAFETY: f64 = 0.9;
 
+    /// Simulated duration of a stand-alone run without its own, s.
+    pub const DEFAULT_DURATION: f64 = 1e-3;
+
     /// The fraction for scenes with fracture: the limit is measured on the intact lattice, and a
     /// cohesive bond that unloads does so along the secant to the origin, of stiffness
     /// A sigma_c (1 - delta_max / delta_c) / delta_max: 7-100 times the intact bond's k_n at these
@@ -67,7 +70,7 @@ impl Scene {
             input_mode: InputMode::Free,
             probe: [0.0; 3],
             stress_probe: [0.0; 3],
-            duration: 1e-3,
+            duration: Scene::DEFAULT_DURATION,
             time_step_safety: Scene::DEFAULT_TIME_STEP_SAFETY,
             contact_stiffness_scale: 1.0,
             mass_damping: 0.0,
