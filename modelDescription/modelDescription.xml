@@ -124,90 +124,94 @@
       <Integer/>
     </ScalarVariable>
     <!-- 26 -->
+    <ScalarVariable name="internal_steps" valueReference="7" causality="output" variability="discrete" initial="calculated" description="internal (fine) steps taken since the start, the work behind the outputs: wall time per step x this is the run's cost (saturates at 2147483647)">
+      <Integer/>
+    </ScalarVariable>
+    <!-- 27 -->
     <ScalarVariable name="threads" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available; 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)">
       <Integer min="0" max="256" start="0"/>
     </ScalarVariable>
-    <!-- 27 -->
+    <!-- 28 -->
     <ScalarVariable name="memory_limit" valueReference="22" causality="parameter" variability="fixed" initial="exact" description="a scene whose model would need more memory is refused at initialisation with the estimate; 0: a quarter of the machine's physical memory">
       <Real unit="byte" min="0" start="0"/>
     </ScalarVariable>
-    <!-- 28 -->
+    <!-- 29 -->
     <ScalarVariable name="accuracy" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="draft, balanced or converged: a measured point of the accuracy-cost front (docs/accuracy-cost.md): the scene's resolution lengths (DE radius, FE sizes) at 2, 1 or 1/2 times balanced's (the presets' r = 0.5 mm), a scene file's fields taken as its own level's; the explicit parameters (de_radius, ...) are applied after the level and win; when not set, the scene's level (balanced for every preset)">
       <String start="balanced"/>
     </ScalarVariable>
-    <!-- 29 -->
+    <!-- 30 -->
     <ScalarVariable name="estimated_cost" valueReference="23" causality="output" variability="continuous" initial="calculated" description="wall seconds per simulated second on one core, estimated at initialisation from the element counts, the step and measured kernel costs (a scene above 1e5 is warned of, at fmi2OK)">
       <Real/>
     </ScalarVariable>
-    <!-- 30 -->
+    <!-- 31 -->
     <ScalarVariable name="von_mises_stress" valueReference="10" causality="output" variability="continuous" initial="calculated" description="von Mises stress of the scene's stress-probe cell (Eq. 9 for a DE)">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- 31 -->
+    <!-- 32 -->
     <ScalarVariable name="max_principal_stress" valueReference="11" causality="output" variability="continuous" initial="calculated" description="largest principal stress of the stress-probe cell">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <!-- 32 -->
+    <!-- 33 -->
     <ScalarVariable name="kinetic_energy" valueReference="12" causality="output" variability="continuous" initial="calculated" description="kinetic energy (translation and DE rotation; the impactor unless prescribed)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 33 -->
+    <!-- 34 -->
     <ScalarVariable name="elastic_energy" valueReference="13" causality="output" variability="continuous" initial="calculated" description="elastic energy of hexahedra, bonds (incl. the recoverable cohesive part), links and contacts">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 34 -->
+    <!-- 35 -->
     <ScalarVariable name="external_work" valueReference="14" causality="output" variability="continuous" initial="calculated" description="work done by the inputs on the model">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 35 -->
+    <!-- 36 -->
     <ScalarVariable name="energy_balance" valueReference="15" causality="output" variability="continuous" initial="calculated" description="kinetic + elastic - external work + damping + fracture_energy: constant in a correct run">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 36 -->
+    <!-- 37 -->
     <ScalarVariable name="stable_time_step" valueReference="16" causality="output" variability="continuous" initial="calculated" description="internal step: time_step_safety x the measured stability limit 2 / omega_max">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- 37 -->
+    <!-- 38 -->
     <ScalarVariable name="fracture_energy" valueReference="19" causality="output" variability="continuous" initial="calculated" description="energy dissipated by fracture: connective bond energy at onset and irrecoverable cohesive work (Eq. 3-7)">
       <Real unit="J"/>
     </ScalarVariable>
-    <!-- 38 -->
+    <!-- 39 -->
     <ScalarVariable name="impactor_displacement" valueReference="17" causality="output" variability="continuous" initial="calculated" description="y-displacement of the impactor from its start position">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 39 -->
+    <!-- 40 -->
     <ScalarVariable name="contact_force_x" valueReference="24" causality="output" variability="continuous" initial="calculated" description="x-force the glass exerts on the impactor (a sphere's; 0 for a block)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 40 -->
+    <!-- 41 -->
     <ScalarVariable name="contact_force_z" valueReference="25" causality="output" variability="continuous" initial="calculated" description="z-force the glass exerts on the impactor (a sphere's; 0 for a block)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 41 -->
+    <!-- 42 -->
     <ScalarVariable name="impactor_displacement_x" valueReference="26" causality="output" variability="continuous" initial="calculated" description="x-displacement of the impactor from its start position (a sphere moves in x, y and z)">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 42 -->
+    <!-- 43 -->
     <ScalarVariable name="impactor_displacement_z" valueReference="27" causality="output" variability="continuous" initial="calculated" description="z-displacement of the impactor from its start position">
       <Real unit="m"/>
     </ScalarVariable>
-    <!-- 43 -->
+    <!-- 44 -->
     <ScalarVariable name="impactor_acceleration" valueReference="28" causality="output" variability="continuous" initial="calculated" description="y-acceleration of the impactor, unfiltered, at the instant of contact_force (positive = up, the glass decelerating a falling head): contact_force (free mode: plus impactor_force) over impactor_mass; force mode: -impactor_force over the scene's impactor mass; 0 without an impactor">
       <Real unit="m/s2"/>
     </ScalarVariable>
-    <!-- 44 -->
+    <!-- 45 -->
     <ScalarVariable name="mean_contact_force" valueReference="32" causality="output" variability="continuous" initial="calculated" description="mean y-force of the glass on the impactor over the last communication step: its impulse (the contact forces times the scheme's kicks) over the step's length; the momentum-exact force for a partner that holds its force input over a step (0 before the first step)">
       <Real unit="N"/>
     </ScalarVariable>
-    <!-- 45 -->
+    <!-- 46 -->
     <ScalarVariable name="hic15" valueReference="29" causality="output" variability="continuous" initial="calculated" description="head injury criterion of the impactor's resultant acceleration (in g) over the record so far (filtered as a record ending now: later samples may still change its last ~4 ms), sampled at the scene's hic.sample_rate (1e5 Hz) at every internal step and filtered CFC 1000 (SAE J211-1 / ISO 6487, phaseless), over windows up to the scene's hic.window (15 ms); 0 without an impactor or before contact">
       <Real/>
     </ScalarVariable>
-    <!-- 46 -->
+    <!-- 47 -->
     <ScalarVariable name="hic_t1" valueReference="30" causality="output" variability="continuous" initial="calculated" description="start of the window of hic15, FMI time; -1 while hic15 is 0">
       <Real unit="s"/>
     </ScalarVariable>
-    <!-- 47 -->
+    <!-- 48 -->
     <ScalarVariable name="hic_t2" valueReference="31" causality="output" variability="continuous" initial="calculated" description="end of the window of hic15, FMI time; -1 while hic15 is 0">
       <Real unit="s"/>
     </ScalarVariable>
@@ -221,7 +225,7 @@
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="25" dependencies=""/>
-      <Unknown index="29" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
       <Unknown index="30" dependencies=""/>
       <Unknown index="31" dependencies=""/>
       <Unknown index="32" dependencies=""/>
@@ -240,34 +244,36 @@
       <Unknown index="45" dependencies=""/>
       <Unknown index="46" dependencies=""/>
       <Unknown index="47" dependencies=""/>
+      <Unknown index="48" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="6" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="7" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="8" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="9" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="10" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="11" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="25" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="29" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="30" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="31" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="32" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="33" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="34" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="35" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="36" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="37" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="38" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="39" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="40" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="41" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="42" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="43" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="44" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="45" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="46" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
-      <Unknown index="47" dependencies="1 2 12 13 14 15 16 19 20 21 24 28"/>
+      <Unknown index="6" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="7" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="8" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="9" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="10" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="11" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="25" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="26" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="30" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="31" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="32" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="33" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="34" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="35" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="36" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="37" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="38" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="39" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="40" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="41" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="42" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="43" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="44" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="45" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="46" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="47" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
+      <Unknown index="48" dependencies="1 2 12 13 14 15 16 19 20 21 24 29"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -641,3 +641,34 @@ fn a_parameter_set_to_its_value_keeps_the_built_model() {
     assert!(i.get_real("estimated_cost") > cost);
     assert_eq!(builds(), 2);
 }
+
+/// `internal_steps` (the output added as one row of the variable table, issue 26) counts the
+/// model's steps: 0 at initialisation, then per communication step of h the ceil(h / dt) steps
+/// of at most dt that land on its end (`stable_time_step` is dt; the default scene steps the
+/// whole model at dt), and it travels with an FMU state.
+#[test]
+fn internal_steps_count_the_steps_behind_each_communication_step() {
+    let fmu = fmu();
+    let i = fmu.instantiate("steps", None).unwrap();
+    assert_eq!(i.set_real("de_radius", 1e-3), OK);
+    assert_eq!(i.setup(0.0, None), OK);
+    assert_eq!(i.enter_initialization(), OK);
+    assert_eq!(i.exit_initialization(), OK);
+    assert_eq!(i.get_integer("internal_steps"), 0);
+    let dt = i.get_real("stable_time_step");
+    assert_eq!(i.get_integer("step_ratio"), 1);
+    let (mut t, mut expected) = (0.0, 0);
+    for h in [1e-5, 2.5e-6, 1e-5, 3e-7] {
+        assert_eq!(i.do_step(t, h), OK);
+        t += h;
+        expected += (h / dt).ceil() as i32;
+        assert_eq!(i.get_integer("internal_steps"), expected, "after h = {h:e} s (dt = {dt:e} s)");
+    }
+    let (st, state) = i.get_state();
+    assert_eq!(st, OK);
+    assert_eq!(i.do_step(t, 1e-5), OK);
+    assert!(i.get_integer("internal_steps") > expected);
+    assert_eq!(i.set_state(state), OK);
+    assert_eq!(i.get_integer("internal_steps"), expected);
+    assert_eq!(i.free_state(state), OK);
+}

@@ -4,6 +4,18 @@
 use laminated_glass::fmi2::model_description_xml;
 use laminated_glass::fmi2::variables::{Causality, VarType, VARIABLES};
 
+/// docs/fmu.md's variable table is the one the variable table generates.
+#[test]
+fn the_documented_variables_are_the_variable_table() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/fmu.md");
+    let doc = std::fs::read_to_string(path).expect("docs/fmu.md exists");
+    let generated = laminated_glass::fmi2::variables::with_markdown_table(&doc).expect("docs/fmu.md has the markers");
+    assert!(
+        doc == generated,
+        "docs/fmu.md's variable table differs from src/fmi2/variables.rs: cargo run --release -p fmu-build -- --update-model-description"
+    );
+}
+
 #[test]
 fn committed_model_description_matches_the_variable_table() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/modelDescription/modelDescription.xml");

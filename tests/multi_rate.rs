@@ -122,7 +122,6 @@ fn plate_frequency_with_a_far_field_at_twice_the_step() {
 fn energy_balance_through_an_impact_within_1_percent() {
     let run = |max: u32| {
         let mut m = windshield(max);
-        m.set_threads(2).unwrap();
         m.step_with_energy();
         let (e0, input) = (m.energy.balance(), m.energy.kinetic);
         let mut worst: f64 = 0.0;

@@ -114,7 +114,8 @@ fn automatic_step_is_below_the_stability_limit() {
 
 /// `STABILITY_STEPS` (default 20,000; docs/engine.md's run: 10^5) steps of every scene of the suite
 /// (`STABILITY_SAFETY` another `time_step_safety` for all)
-/// at the automatic step, at r = 1 mm, on 2 threads. The balance
+/// at the automatic step, at r = 1 mm, on one thread (a run is bit-identical on any number,
+/// tests/threads.rs; on two, two of these tests side by side on two cores took 1.6x as long). The balance
 /// E_kin + E_pot - W_ext + D, with the kinetic energy in the scheme's conserved form, stays
 /// within 2% of the energy put in (the impactor's kinetic energy, or the load's largest work):
 /// the bound of the fracture runs (tests/fracture.rs: the state switches make their error first
@@ -147,7 +148,6 @@ fn many_steps_with_a_bounded_balance(third: usize) {
             s.time_step_safety = f;
         }
         let mut m = Model::new(&s).unwrap();
-        m.set_threads(2).unwrap();
         m.step_with_energy();
         let e0 = m.energy.balance();
         let mut scale = m.energy.kinetic.abs().max(1e-30);

@@ -283,9 +283,14 @@ fn main() {
 fn run(args: &Args) -> Result<(), String> {
     let xml = model_description_xml();
     let md_path = root().join("modelDescription").join("modelDescription.xml");
+    let doc_path = root().join("docs").join("fmu.md");
+    let doc = std::fs::read_to_string(&doc_path).map_err(|e| format!("{}: {e}", doc_path.display()))?;
+    let generated = laminated_glass::fmi2::variables::with_markdown_table(&doc)
+        .ok_or_else(|| format!("{}: the markers of the variable table are missing", doc_path.display()))?;
     if args.update_model_description {
         std::fs::write(&md_path, &xml).map_err(|e| e.to_string())?;
-        println!("wrote {}", md_path.display());
+        std::fs::write(&doc_path, &generated).map_err(|e| e.to_string())?;
+        println!("wrote {} and the variable table of {}", md_path.display(), doc_path.display());
     }
     let committed = std::fs::read_to_string(&md_path).map_err(|e| format!("{}: {e}", md_path.display()))?;
     if committed != xml {

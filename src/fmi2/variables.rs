@@ -354,6 +354,16 @@ pub static VARIABLES: &[Variable] = &[
         access: Access::Integer { get: |i| Ok(i.built()?.step_ratio() as i32), set: None },
     },
     Variable {
+        name: "internal_steps",
+        vr: 7,
+        causality: Causality::Output,
+        unit: None,
+        start: None,
+        range: Range::Any,
+        description: "internal (fine) steps taken since the start, the work behind the outputs: wall time per step x this is the run's cost (saturates at 2147483647)",
+        access: Access::Integer { get: |i| Ok(i.built()?.steps.min(i32::MAX as u64) as i32), set: None },
+    },
+    Variable {
         name: "threads",
         vr: 4,
         causality: Causality::Parameter,
@@ -794,6 +804,48 @@ pub fn get_string(inst: &mut Instance, vrs: &[u32]) -> Res<Vec<String>> {
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// Markers of the variable table in docs/fmu.md, which `fmu-build --update-model-description`
+/// rewrites from [`VARIABLES`] (a test checks it is current).
+pub const DOC_TABLE_MARKERS: (&str, &str) =
+    ("<!-- variables: generated from src/fmi2/variables.rs -->", "<!-- end of the generated variables -->");
+
+/// The variable table as Markdown: one row per variable, in the order of ModelVariables.
+pub fn markdown_table() -> String {
+    let mut x = String::from(
+        "| name | causality | type | unit | start | range | description |\n|---|---|---|---|---|---|---|\n",
+    );
+    for v in VARIABLES {
+        let range = match v.range {
+            Range::Any => String::new(),
+            Range::Within(lo, hi, meaning) if meaning.is_empty() => format!("[{lo:e}, {hi:e}]"),
+            Range::Within(lo, hi, meaning) => format!("{lo}..={hi} ({meaning})"),
+            Range::Positive => "> 0".to_string(),
+            Range::PositiveAtMost(hi) => format!("(0, {hi}]"),
+            Range::ZeroOrMore(zero) => format!(">= 0 ({zero})"),
+        };
+        let _ = writeln!(
+            x,
+            "| `{}` | {} | {:?} | {} | {} | {range} | {} |",
+            v.name,
+            format!("{:?}", v.causality).to_lowercase(),
+            v.ty(),
+            v.unit.unwrap_or("-"),
+            v.start.map_or(String::new(), |s| format!("`{s}`")),
+            v.description.replace('|', "\\|")
+        );
+    }
+    x
+}
+
+/// `doc` with the text between [`DOC_TABLE_MARKERS`] replaced by [`markdown_table`]; None if
+/// the markers are missing.
+pub fn with_markdown_table(doc: &str) -> Option<String> {
+    let (open, close) = DOC_TABLE_MARKERS;
+    let a = doc.find(open)? + open.len();
+    let b = a + doc[a..].find(close)?;
+    Some(format!("{}\n{}{}", &doc[..a], markdown_table(), &doc[b..]))
 }
 
 /// modelDescription.xml for this build.
