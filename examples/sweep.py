@@ -102,15 +102,20 @@ def point_scene(scene, x, z, speed, angle_deg, args):
     imp["initial_tangential_velocity"] = [speed * math.sin(a), 0.0]
     s["impactor"] = imp
     s["name"] = f"{scene.get('name', 'scene')}_x{x:.4f}_z{z:.4f}_v{speed:g}_a{angle_deg:g}"
-    # the probes follow the impact point (deflection under the head)
-    s["probe"] = [x, s["probe"][1], z]
-    s["stress_probe"] = [x, s["stress_probe"][1], z]
+    # the probes follow the impact point (deflection under the head); a scene file without them
+    # has them there already (their default: the bottom surface under the impact point)
+    for probe in ("probe", "stress_probe"):
+        if probe in s:
+            s[probe] = [x, s[probe][1], z]
     if args.duration:
         s["duration"] = args.duration
     if args.fine_size:
         s["fe_mesh"] = dict(s["fe_mesh"], fine_size=args.fine_size)
     return s
 
+
+# a scene file's duration when it gives none, s (Scene::DEFAULT_DURATION, src/scene/presets.rs)
+DEFAULT_DURATION = 1e-3
 
 _FMU_CACHE = {}
 
@@ -140,7 +145,7 @@ def run_point(fmu_bytes, scene, start_values, output_interval):
         f.write(tomli_w.dumps(scene).encode())
     t0 = time.perf_counter()
     r = simulate_fmu(unzipdir, start_values={"scene": path, "threads": 1, **start_values},
-                     stop_time=scene["duration"], output_interval=output_interval, output=OUTPUTS)
+                     stop_time=scene.get("duration", DEFAULT_DURATION), output_interval=output_interval, output=OUTPUTS)
     wall = time.perf_counter() - t0
     os.remove(path)
     imp = scene["impactor"]
@@ -156,7 +161,7 @@ def run_point(fmu_bytes, scene, start_values, output_interval):
         "broken_bonds": int(r["broken_bonds"][-1]),
         "peak_contact_force_N": float(max(abs(r["contact_force"]))),
         "peak_acceleration_g": float(max(abs(r["impactor_acceleration"])) / G),
-        "duration_s": scene["duration"],
+        "duration_s": scene.get("duration", DEFAULT_DURATION),
         "wall_s": wall,
         "worker": f"{socket.gethostname()}:{os.getpid()}",
     }
