@@ -181,10 +181,11 @@ struct State {
 
 impl Problem {
     fn new(scene: &Scene, model: &Model) -> Problem {
-        let x = &model.node_x;
+        let x = &model.state.node_x;
         // our order -> C3D8 order, from the element geometry (natural axes = x, y, z)
         let mut identity_order = true;
         let elements = model
+            .disc
             .hexes
             .nodes
             .iter()
@@ -202,13 +203,14 @@ impl Problem {
             })
             .collect();
         let fixed = model
+            .disc
             .node_inv_mass
             .iter()
             .enumerate()
             .filter(|(_, w)| w.iter().any(|&v| v == 0.0))
             .map(|(n, w)| (n, [w.x == 0.0, w.y == 0.0, w.z == 0.0]))
             .collect();
-        let mass = model.node_inv_mass.iter().map(|w| w.map(|v| if v > 0.0 { 1.0 / v } else { 0.0 })).collect();
+        let mass = model.disc.node_inv_mass.iter().map(|w| w.map(|v| if v > 0.0 { 1.0 / v } else { 0.0 })).collect();
         let patch = scene.force_patch.as_ref().expect("the cantilever has a force patch");
         let loads = patch_loads(scene, x, patch.x);
         let total: f64 = loads.iter().map(|l| l.1).sum();
@@ -507,7 +509,7 @@ fn process_threads() -> String {
 /// process while the model lives.
 fn time_ours(scene: &Scene, n1: usize, extra: usize, repeat: usize) -> (Times, Times, String) {
     let mut model = Model::new(scene).expect("cantilever model");
-    let elements = model.hexes.len() as f64;
+    let elements = model.disc.hexes.len() as f64;
     for _ in 0..n1 {
         model.step();
     }
@@ -522,7 +524,7 @@ fn time_ours(scene: &Scene, n1: usize, extra: usize, repeat: usize) -> (Times, T
         }));
         kernel = kernel.min(timed(|| {
             for _ in 0..extra {
-                std::hint::black_box(model.hexes.accumulate::<false>(&model.node_x, &mut model.node_f));
+                std::hint::black_box(model.disc.hexes.accumulate::<false>(&model.state.node_x, &mut model.work.node_f));
             }
         }));
     }
@@ -535,16 +537,16 @@ fn time_ours(scene: &Scene, n1: usize, extra: usize, repeat: usize) -> (Times, T
 fn ours_state(scene: &Scene, problem: &Problem, dt: f64, n: usize) -> State {
     let mut model = Model::new(scene).expect("cantilever model");
     model.dt = dt;
-    let x_ref = model.node_x.clone();
+    let x_ref = model.state.node_x.clone();
     for _ in 1..n {
         model.step();
     }
-    let before = model.node_x.clone();
+    let before = model.state.node_x.clone();
     model.step();
-    let u: Vec<Vec3> = model.node_x.iter().zip(&x_ref).map(|(x, x0)| x - x0).collect();
+    let u: Vec<Vec3> = model.state.node_x.iter().zip(&x_ref).map(|(x, x0)| x - x0).collect();
     model.step();
     // v_n = (x_n+1 - x_n-1) / 2 dt
-    let v: Vec<Vec3> = model.node_x.iter().zip(&before).map(|(x1, x0)| (x1 - x0) / (2.0 * dt)).collect();
+    let v: Vec<Vec3> = model.state.node_x.iter().zip(&before).map(|(x1, x0)| (x1 - x0) / (2.0 * dt)).collect();
     problem.state(&u, &v)
 }
 
@@ -574,7 +576,7 @@ fn main() {
     scene.de_radius = args.de_radius;
     let model = Model::new(&scene).expect("cantilever model");
     let problem = Problem::new(&scene, &model);
-    let (elements, nodes, dt) = (model.hexes.len(), model.node_x.len(), model.dt);
+    let (elements, nodes, dt) = (model.disc.hexes.len(), model.state.node_x.len(), model.dt);
     drop(model);
     let (n1, n2) = (args.steps, args.steps + args.extra);
     let m = problem.material;

@@ -48,19 +48,22 @@ fn run_with_history(scene: &Scene, csv: Option<(&str, &Cantilever)>) -> ([f64; 3
     let mut peak: f64 = 0.0;
     let wall = std::time::Instant::now();
     let mut next = 0;
-    while m.time < 4e-3 - 1e-12 {
+    while m.state.time < 4e-3 - 1e-12 {
         m.step();
         let d = m.deflection();
         if let (Some(w), Some((_, eb))) = (writer.as_mut(), csv) {
-            if m.time >= next_out {
-                w.write_record([m.time, d, eb.deflection(scene.length, m.time)].map(|v| format!("{v:.9e}"))).unwrap();
+            if m.state.time >= next_out {
+                w.write_record(
+                    [m.state.time, d, eb.deflection(scene.length, m.state.time)].map(|v| format!("{v:.9e}")),
+                )
+                .unwrap();
                 next_out += 10e-6;
             }
         }
         if d.abs() > peak.abs() {
             peak = d;
         }
-        if next < 3 && m.time >= (next + 1) as f64 * 1e-3 - 0.5 * m.dt {
+        if next < 3 && m.state.time >= (next + 1) as f64 * 1e-3 - 0.5 * m.dt {
             at[next] = d;
             next += 1;
         }
@@ -139,7 +142,7 @@ fn main() {
         if let Some(g) = args.gamma {
             s.penalty_scale = g;
         }
-        let counts = Model::new(&s).unwrap().counts;
+        let counts = Model::new(&s).unwrap().disc.counts;
         let path = args.csv.as_ref().map(|p| format!("{p}_w{}.csv", (w * 1e3).round()));
         let (at, peak, wall) = run_with_history(&s, path.as_deref().map(|p| (p, &eb)));
         let rel = |a: f64, b: f64| (a / b - 1.0) * 100.0;

@@ -170,19 +170,19 @@ fn run(scene: &Scene, var: &Variant, duration: f64, vtk_dir: &std::path::Path) -
     }
     let wall = clock.elapsed().as_secs_f64();
     std::hint::black_box(sink);
-    let t = m.timings;
+    let t = m.state.timings;
     let total = t.fe + t.bonds + t.links + t.contact + t.integrate;
     let stages = [t.fe, t.bonds, t.links, t.contact, t.integrate].map(|x| 100.0 * x / total);
     Row {
         scene: "",
         label: var.label,
-        de: m.counts.de,
-        fe: m.counts.glass_fe + m.counts.interlayer_fe + m.counts.support_fe,
+        de: m.disc.counts.de,
+        fe: m.disc.counts.glass_fe + m.disc.counts.interlayer_fe + m.disc.counts.support_fe,
         dt: m.dt,
         per_ms: wall / (n as f64 * h / 1e-3),
         ratio: 1.0,
         stages,
-        onset: m.fracture.as_ref().and_then(|f| f.first_onset()),
+        onset: m.state.fracture.as_ref().and_then(|f| f.first_onset()),
         peak_force,
     }
 }

@@ -133,7 +133,7 @@ fn main() {
         let mut m = Model::new(&s).unwrap();
         m.step();
         let bytes = LIVE.load(Ordering::Relaxed) - before;
-        let items = if fe_only { m.counts.glass_fe } else { m.counts.de };
+        let items = if fe_only { m.disc.counts.glass_fe } else { m.disc.counts.de };
         println!("| {what} ({items} items) | {bytes} | {:.0} |", bytes as f64 / items as f64);
         drop(m);
     }

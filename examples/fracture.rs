@@ -69,16 +69,16 @@ fn panel(m: &Model, magnify: f64) -> Panel {
     let h = m.scene.cell_size();
     let mut cols = std::collections::BTreeMap::<(i64, i64), (f64, f64, u8)>::new();
     #[allow(clippy::needless_range_loop)]
-    for d in 0..m.de_x.len() {
-        let x0 = m.de_x0[d];
+    for d in 0..m.state.de_x.len() {
+        let x0 = m.disc.de_x0[d];
         let key = ((x0.x / h).floor() as i64, (x0.y / h).floor() as i64);
-        let u = m.de_x[d] - x0;
+        let u = m.state.de_x[d] - x0;
         let e = cols.entry(key).or_insert((0.0, 0.0, 0));
         if damage[d] >= e.2 || e.0 == 0.0 {
             *e = (x0.x + magnify * u.x, x0.y + magnify * u.y, damage[d].max(e.2));
         }
     }
-    Panel { time: m.time, des: cols.into_values().collect() }
+    Panel { time: m.state.time, des: cols.into_values().collect() }
 }
 
 fn draw(args: &Args, scene: &Scene, panels: &[Panel], path: &str) -> Result<(), Box<dyn std::error::Error>> {
@@ -141,7 +141,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     scene.fracture.enabled = true;
     let duration = args.duration.unwrap_or(scene.duration);
     let mut model = Model::new(&scene)?;
-    let c = model.counts;
+    let c = model.disc.counts;
     eprintln!(
         "{}: {} DE, {} bonds, {} FE; dt = {:.3e} s",
         scene.name,
@@ -171,14 +171,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // run of the scene (tests/fracture.rs), whatever the output interval
     let mut next_out = 0.0;
     while next_out <= duration + 0.5 * model.dt {
-        if model.time < next_out - 0.5 * model.dt {
+        if model.state.time < next_out - 0.5 * model.dt {
             model.step();
             continue;
         }
         model.step_with_energy();
         next_out += args.interval;
-        let fr = model.fracture.as_ref().unwrap();
-        let e = &model.energy;
+        let fr = model.state.fracture.as_ref().unwrap();
+        let e = &model.state.energy;
         println!(
             "t = {:7.2} us  F = {:9.1} N  u = {:8.4} mm  cohesive {:5}  broken {:6}  D_frac = {:.4e} J  balance = {:.6} J",
             e.time * 1e6,
@@ -202,12 +202,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ]
             .map(|v| v.to_string()),
         )?;
-        while next_snapshot < snapshots.len() && model.time >= snapshots[next_snapshot] - 1e-12 {
+        while next_snapshot < snapshots.len() && model.state.time >= snapshots[next_snapshot] - 1e-12 {
             panels.push(panel(&model, args.magnify));
             next_snapshot += 1;
         }
         if let Some(dir) = &args.vtk {
-            if model.time >= next_vtk - 1e-12 {
+            if model.state.time >= next_vtk - 1e-12 {
                 model.write_vtk(dir, vtk_frame, true)?;
                 vtk_frame += 1;
                 next_vtk += args.vtk_interval;
@@ -215,7 +215,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
     }
     w.flush()?;
-    eprintln!("wall {:.1} s; stage times {:?}", clock.elapsed().as_secs_f64(), model.timings);
+    eprintln!("wall {:.1} s; stage times {:?}", clock.elapsed().as_secs_f64(), model.state.timings);
     for p in model.crack_report().unwrap() {
         let us = |t: Option<f64>| t.map_or("-".to_string(), |t| format!("{:.1} us", t * 1e6));
         println!(

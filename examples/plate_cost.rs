@@ -65,19 +65,19 @@ fn main() {
     };
     let (mut one, built) = build(1);
     let (mut multi, _) = build(args.multi_rate);
-    let (m, c) = (&multi, multi.counts);
+    let (m, c) = (&multi, multi.disc.counts);
     println!(
         "built in {built:.1} s: {} DEs, {} FE elements ({} kinds), {} nodes, {} bonds, {} links; r = {:.4e} m, dt = {:.3e} s, {} threads; far field: {}",
         c.de,
         c.glass_fe + c.interlayer_fe + c.support_fe,
-        m.hexes.types.len(),
+        m.disc.hexes.types.len(),
         c.nodes,
         c.bonds,
         c.links,
         m.scene.de_radius,
         m.dt,
         m.threads(),
-        m.far_field.as_ref().map_or("none".into(), |f| format!("{} hexahedra at {} dt", f.coarse.len(), f.ratio))
+        m.disc.far_field.as_ref().map_or("none".into(), |f| format!("{} hexahedra at {} dt", f.coarse.len(), f.ratio))
     );
     let rounds = args.rounds.max(1);
     let mut wall = [0.0; 2];
@@ -94,7 +94,7 @@ fn main() {
     let ratio = multi.step_ratio();
     println!("| stage | ms per step, one step | far field at {ratio} dt |\n| --- | ---: | ---: |");
     let stages = |t: laminated_glass::solver::StageTimes| [t.fe, t.bonds, t.links, t.contact, t.integrate];
-    let (a, b) = (stages(one.timings), stages(multi.timings));
+    let (a, b) = (stages(one.state.timings), stages(multi.state.timings));
     for (i, name) in ["FE", "bonds", "links", "contact and loads", "integration"].iter().enumerate() {
         println!("| {name} | {:.3} | {:.3} |", 1e3 * a[i] / n, 1e3 * b[i] / n);
     }

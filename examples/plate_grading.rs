@@ -119,7 +119,7 @@ fn main() {
         let mindlin = plate_theory::mindlin_centre_deflection(p, a, c, d, g, t);
         let omega1 = plate_theory::first_frequency(plate_theory::SIMPLY_SUPPORTED_LAMBDA2, a, d, glass.density, t);
         let s = plates::central_load(mesh(a), p, c);
-        let elements = Model::new(&s).unwrap().counts.glass_fe;
+        let elements = Model::new(&s).unwrap().disc.counts.glass_fe;
         let clock = std::time::Instant::now();
         let w = -plates::static_deflection(s, omega1);
         let static_wall = clock.elapsed().as_secs_f64();

@@ -43,7 +43,7 @@ fn main() {
         for _ in 0..20 {
             m.step();
         }
-        m.timings = Default::default();
+        m.state.timings = Default::default();
         let clock = Instant::now();
         for i in 0..args.steps {
             if i % 10 == 0 {
@@ -53,7 +53,7 @@ fn main() {
             }
         }
         let per_step = clock.elapsed().as_secs_f64() / args.steps as f64;
-        let t = m.timings;
+        let t = m.state.timings;
         let ms = |v: f64| v / args.steps as f64 * 1e3;
         let base = first.as_ref().map_or(per_step, |f| f.0);
         println!(
@@ -68,8 +68,8 @@ fn main() {
             100.0 * base / (per_step * threads as f64)
         );
         match &first {
-            None => first = Some((per_step, m.node_x.clone(), m.de_x.clone())),
-            Some((_, x, d)) => identical &= *x == m.node_x && *d == m.de_x,
+            None => first = Some((per_step, m.state.node_x.clone(), m.state.de_x.clone())),
+            Some((_, x, d)) => identical &= *x == m.state.node_x && *d == m.state.de_x,
         }
     }
     let m = Model::new(&scene).expect("the scene builds");
@@ -77,10 +77,10 @@ fn main() {
         "\n{} (r = {} mm): {:?}; dt = {:.4e} s ({} of the measured limit {:.4e} s); instruction set {:?}; results bit-identical across thread counts: {identical}",
         scene.name,
         scene.de_radius * 1e3,
-        m.counts,
+        m.disc.counts,
         m.dt,
         scene.time_step_safety,
         m.stable.limit,
-        m.hexes.schedule.isa.expect("laid out")
+        m.disc.hexes.schedule.isa.expect("laid out")
     );
 }

@@ -66,7 +66,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let build = std::time::Instant::now();
     let mut model = Model::new(&scene)?;
     model.set_threads(args.threads)?;
-    let c = model.counts;
+    let c = model.disc.counts;
     eprintln!(
         "{}: {} DE, {} glass FE, {} support FE, {} bonds, {} links; built in {:.2} s; dt = {:.3e} s = {} of the measured limit {:.3e} s (Eq. 22 terms: FE {:.3e}, DE {:.3e}, link {:.3e}, contact {:.3e}); {} threads",
         scene.name, c.de, c.glass_fe, c.support_fe, c.bonds, c.links, build.elapsed().as_secs_f64(), model.dt, scene.time_step_safety, model.stable.limit, model.stable.fe, model.stable.de, model.stable.coupling, model.stable.contact, model.threads()
@@ -92,10 +92,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} steps, {elapsed} elapsed, eta {eta}")?);
     let wall = std::time::Instant::now();
     let mut next_out = 0.0;
-    while model.time < duration - 0.5 * model.dt {
-        if model.time >= next_out - 0.5 * model.dt {
+    while model.state.time < duration - 0.5 * model.dt {
+        if model.state.time >= next_out - 0.5 * model.dt {
             model.step_with_energy();
-            let e = model.energy;
+            let e = model.state.energy;
             let s = model.probe_stress().unwrap_or_default();
             w.write_record(
                 [
@@ -118,14 +118,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         } else {
             model.step();
         }
-        if model.steps % 256 == 0 {
-            bar.set_position(model.steps);
+        if model.state.steps % 256 == 0 {
+            bar.set_position(model.state.steps);
         }
     }
     bar.finish_and_clear();
     w.flush()?;
-    eprintln!("{} steps in {:.1} s; wrote {}", model.steps, wall.elapsed().as_secs_f64(), args.out);
-    let t = model.timings;
+    eprintln!("{} steps in {:.1} s; wrote {}", model.state.steps, wall.elapsed().as_secs_f64(), args.out);
+    let t = model.state.timings;
     eprintln!(
         "step time: FE {:.2} s, bonds {:.2} s, links {:.2} s, contact and loads {:.2} s, integration {:.2} s",
         t.fe, t.bonds, t.links, t.contact, t.integrate

@@ -87,11 +87,11 @@ const G: f64 = 9.80665;
 
 /// The multi-rate split in words.
 fn far_field(m: &Model) -> String {
-    match &m.far_field {
+    match &m.disc.far_field {
         Some(f) => format!(
             "far field {} of {} hexahedra at {} dt (their own limit {:.4e} s)",
             f.coarse.len(),
-            m.hexes.len(),
+            m.disc.hexes.len(),
             f.ratio,
             f.fe_limit
         ),
@@ -132,7 +132,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     model.set_threads(args.threads)?;
     let built = clock.elapsed().as_secs_f64();
     let mass = scene.impactor.as_ref().map(|i| i.mass).ok_or("the scene has no impactor")?;
-    let c = model.counts;
+    let c = model.disc.counts;
     let fe = c.glass_fe + c.interlayer_fe + c.support_fe;
     eprintln!(
         "{}: {} DEs, {} FE elements, {} nodes, {} bonds, {} links; r = {:.4e} m, dt = {:.4e} s, {}; {} threads; built in {built:.1} s",
@@ -148,7 +148,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         model.threads()
     );
     model.step_with_energy();
-    let e0 = model.energy.balance();
+    let e0 = model.state.energy.balance();
     let input = model.kinetic_energy_synchronized();
     let mut samples: Vec<Sample> = vec![];
     let (mut sum_f, mut n_f) = (model.contact_force(), 1usize);
@@ -159,8 +159,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut frames: Vec<Frame> = vec![];
     let steps_clock = std::time::Instant::now();
     let mut steps = 1usize;
-    while model.time < duration - 0.5 * model.dt {
-        let print = model.time + model.dt >= next_print - 0.5 * model.dt;
+    while model.state.time < duration - 0.5 * model.dt {
+        let print = model.state.time + model.dt >= next_print - 0.5 * model.dt;
         if print {
             model.step_with_energy();
         } else {
@@ -169,17 +169,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         steps += 1;
         sum_f += model.contact_force();
         n_f += 1;
-        let broken = model.fracture.as_ref().map_or(0, |f| f.broken_bonds() + f.cohesive_bonds());
-        if frames.len() < snapshots.len() && model.time >= snapshots[frames.len()] - 0.5 * model.dt {
+        let broken = model.state.fracture.as_ref().map_or(0, |f| f.broken_bonds() + f.cohesive_bonds());
+        if frames.len() < snapshots.len() && model.state.time >= snapshots[frames.len()] - 0.5 * model.dt {
             frames.push(frame(&model));
         }
-        if model.time >= next_out - 0.5 * model.dt {
+        if model.state.time >= next_out - 0.5 * model.dt {
             let force = sum_f / n_f as f64;
             samples.push(Sample {
-                t: model.time,
+                t: model.state.time,
                 accel: force / mass,
                 force,
-                impactor: model.impactor.as_ref().map_or(0.0, |i| i.bottom - i.initial_bottom),
+                impactor: model.state.impactor.as_ref().map_or(0.0, |i| i.bottom - i.initial_bottom),
                 deflection: model.deflection(),
                 broken,
             });
@@ -187,15 +187,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             next_out += args.interval;
         }
         if print {
-            let drift = model.energy.balance() - e0;
+            let drift = model.state.energy.balance() - e0;
             worst_drift = worst_drift.max(drift.abs());
             eprintln!(
                 "t = {:6.3} ms  F = {:8.1} N  u = {:7.3} mm  damaged bonds {:7}  D_frac = {:.3e} J  balance drift {:+.3e} J  wall {:.0} s",
-                model.time * 1e3,
+                model.state.time * 1e3,
                 model.contact_force(),
                 model.deflection() * 1e3,
                 broken,
-                model.energy.fracture,
+                model.state.energy.fracture,
                 drift,
                 clock.elapsed().as_secs_f64()
             );
@@ -204,7 +204,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     model.step_with_energy();
     let wall = steps_clock.elapsed().as_secs_f64();
-    let drift = model.energy.balance() - e0;
+    let drift = model.state.energy.balance() - e0;
     worst_drift = worst_drift.max(drift.abs());
 
     let mut w = csv::Writer::from_path(&args.csv)?;
@@ -222,7 +222,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     w.flush()?;
 
     let peak = samples.iter().copied().max_by(|a, b| a.accel.abs().total_cmp(&b.accel.abs()));
-    let t = model.timings;
+    let t = model.state.timings;
     let n = steps as f64;
     let mut md = String::new();
     md += &format!("| {} | |\n| --- | ---: |\n", scene.name);
@@ -251,7 +251,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         100.0 * worst_drift / input,
         input
     );
-    md += &format!("| fracture energy | {:.3e} J |\n", model.energy.fracture);
+    md += &format!("| fracture energy | {:.3e} J |\n", model.state.energy.fracture);
     if let Some(p) = peak {
         md += &format!(
             "| peak acceleration ({:.0} us mean) | {:.0} g at {:.3} ms |\n",
@@ -260,7 +260,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             p.t * 1e3
         );
     }
-    if let Some(head) = model.head_injury.as_mut() {
+    if let Some(head) = model.state.head_injury.as_mut() {
         let hic = head.evaluate();
         md += &format!(
             "| HIC15 (CFC 1000, {:.0} kHz channel) | {:.1} over [{:.3}, {:.3}] ms |\n",
@@ -359,14 +359,14 @@ fn frame(model: &Model) -> Frame {
     let h = model.scene.cell_size();
     let mut plies = std::collections::BTreeMap::<usize, std::collections::BTreeMap<(i64, i64), u8>>::new();
     // (without fracture nothing is damaged and there is nothing to draw)
-    if let Some(fr) = &model.fracture {
-        for (d, x) in model.de_x0.iter().enumerate() {
+    if let Some(fr) = &model.state.fracture {
+        for (d, x) in model.disc.de_x0.iter().enumerate() {
             let key = ((x.x / h).floor() as i64, (x.z / h).floor() as i64);
             let e = plies.entry(fr.ply_of(d)).or_default().entry(key).or_insert(0);
             *e = (*e).max(damage[d]);
         }
     }
-    Frame { time: model.time, plies }
+    Frame { time: model.state.time, plies }
 }
 
 /// The crack pattern seen from above: a row per frame, a panel per glass ply (the struck ply

@@ -40,9 +40,9 @@ fn run(zone: DeZone) -> Run {
     }
     let (mut onset, mut onset_x) = (f64::NAN, f64::NAN);
     let mut damaged_x = (f64::INFINITY, f64::NEG_INFINITY);
-    if let Some(fr) = m.fracture.as_ref() {
-        for b in (0..m.bonds.len()).filter(|&b| fr.onset_time[b] >= 0.0) {
-            let x = 0.5 * (m.de_x0[m.bonds.i[b] as usize].x + m.de_x0[m.bonds.j[b] as usize].x);
+    if let Some(fr) = m.state.fracture.as_ref() {
+        for b in (0..m.disc.bonds.len()).filter(|&b| fr.onset_time[b] >= 0.0) {
+            let x = 0.5 * (m.disc.de_x0[m.disc.bonds.i[b] as usize].x + m.disc.de_x0[m.disc.bonds.j[b] as usize].x);
             damaged_x = (damaged_x.0.min(x), damaged_x.1.max(x));
         }
         onset = fr.first_onset().expect("the beam cracks by 150 us");
@@ -50,7 +50,15 @@ fn run(zone: DeZone) -> Run {
         // first step of damage, the one nearest their centroid: `Model::crack_report`)
         onset_x = m.crack_report().unwrap()[0].onset_position.unwrap()[0];
     }
-    Run { history, damaged_x, onset, onset_x, steps: m.steps, de: m.counts.de, wall: clock.elapsed().as_secs_f64() }
+    Run {
+        history,
+        damaged_x,
+        onset,
+        onset_x,
+        steps: m.state.steps,
+        de: m.disc.counts.de,
+        wall: clock.elapsed().as_secs_f64(),
+    }
 }
 
 /// RMS of the difference of column `c` over the first `n` samples, relative to the reference's

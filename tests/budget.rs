@@ -115,15 +115,15 @@ fn the_cost_estimate_is_what_the_kernels_process_times_their_costs() {
         let mut v = s.clone();
         v.de_zone = zone;
         let m = Model::new(&v).unwrap();
-        let isa = m.hexes.schedule.isa.unwrap();
+        let isa = m.disc.hexes.schedule.isa.unwrap();
         let k = budget::kernel_cost::of(isa);
-        let c = &m.counts;
+        let c = &m.disc.counts;
         let hexes = (c.glass_fe + c.interlayer_fe + c.support_fe) as f64;
         // a uniform grid has one kind per material: its blocks are full but for the last of
         // each kind in a chunk, so the lanes paid for are the elements, plus less than one block
         // per chunk and kind
-        let lanes = (m.hexes.schedule.kind.len() * isa.lanes()) as f64;
-        let slack = (m.hexes.schedule.chunks() * m.hexes.types.len() * isa.lanes()) as f64;
+        let lanes = (m.disc.hexes.schedule.kind.len() * isa.lanes()) as f64;
+        let slack = (m.disc.hexes.schedule.chunks() * m.disc.hexes.types.len() * isa.lanes()) as f64;
         assert!(lanes >= hexes && lanes <= hexes + slack, "{lanes} lanes for {hexes} elements");
         let expected = (lanes * k.fe_lane
             + c.bonds as f64 * k.bond
@@ -144,9 +144,9 @@ fn the_cost_estimate_is_what_the_kernels_process_times_their_costs() {
     let mut f = Scene::three_point_bending_fracture();
     f.de_radius = 1e-3;
     let fractured = Model::new(&f).unwrap();
-    let k = budget::kernel_cost::of(fractured.hexes.schedule.isa.unwrap());
+    let k = budget::kernel_cost::of(fractured.disc.hexes.schedule.isa.unwrap());
     let added = fractured.estimated_cost() * fractured.dt - per_step[1];
-    let expected = fractured.counts.bonds as f64 * k.fracture_bond;
+    let expected = fractured.disc.counts.bonds as f64 * k.fracture_bond;
     assert!((added / expected - 1.0).abs() < 1e-9, "fracture adds {added:e} s per step, not {expected:e}");
 }
 
@@ -159,23 +159,23 @@ fn the_far_field_costs_its_share_at_its_rate() {
     let mut s = common::plates::shrunk_windshield();
     s.multi_rate.max_ratio = 1;
     let single = Model::new(&s).unwrap();
-    assert!(single.far_field.is_none());
+    assert!(single.disc.far_field.is_none());
     s.multi_rate.max_ratio = 4;
     let multi = Model::new(&s).unwrap();
-    let ff = multi.far_field.as_ref().expect("a far field");
+    let ff = multi.disc.far_field.as_ref().expect("a far field");
     assert!(ff.ratio >= 2, "ratio {}", ff.ratio);
-    let isa = multi.hexes.schedule.isa.unwrap();
+    let isa = multi.disc.hexes.schedule.isa.unwrap();
     let k = budget::kernel_cost::of(isa);
     let lanes = |h: &laminated_glass::fe::HexForces| (h.schedule.kind.len() * isa.lanes()) as f64;
     let saved = lanes(&ff.coarse) * k.fe_lane * (1.0 - 1.0 / ff.ratio as f64) / multi.dt;
-    let blocks_moved = (lanes(&ff.fine) + lanes(&ff.coarse) - lanes(&single.hexes)) * k.fe_lane / multi.dt;
+    let blocks_moved = (lanes(&ff.fine) + lanes(&ff.coarse) - lanes(&single.disc.hexes)) * k.fe_lane / multi.dt;
     let difference = single.estimated_cost() - multi.estimated_cost();
     println!(
         "ratio {}: lanes {} + {} against {}; estimate {:.4e} -> {:.4e}",
         ff.ratio,
         lanes(&ff.fine),
         lanes(&ff.coarse),
-        lanes(&single.hexes),
+        lanes(&single.disc.hexes),
         single.estimated_cost(),
         multi.estimated_cost()
     );

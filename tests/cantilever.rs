@@ -36,7 +36,7 @@ fn run(scene: &Scene) -> History {
         if d.abs() > h.peak.abs() {
             h.peak = d;
         }
-        if next < 3 && m.time >= (next + 1) as f64 * 1e-3 - 0.5 * m.dt {
+        if next < 3 && m.state.time >= (next + 1) as f64 * 1e-3 - 0.5 * m.dt {
             h.at[next] = d;
             next += 1;
         }

@@ -400,7 +400,7 @@ fn free_body_conserves_linear_and_angular_momentum() {
         let m = floating_block(ratio);
         assert_eq!(m.step_ratio(), ratio, "the far field's ratio");
         if ratio > 1 {
-            let far = m.far_field.as_ref().unwrap();
+            let far = m.disc.far_field.as_ref().unwrap();
             assert!(far.coarse.len() >= 32, "{} far-field hexahedra", far.coarse.len());
         }
         momentum_check(m);
@@ -408,28 +408,32 @@ fn free_body_conserves_linear_and_angular_momentum() {
 }
 
 fn momentum_check(mut m: Model) {
-    assert!(m.counts.de > 0 && m.counts.links > 0 && m.counts.glass_fe > 0);
+    assert!(m.disc.counts.de > 0 && m.disc.counts.links > 0 && m.disc.counts.glass_fe > 0);
     let mut rng = Rng(3);
     // a spin of 2000 rad/s about a skew axis through the centre, plus random velocities
     let spin = Vec3::new(0.3, 1.0, -0.5) * 2000.0;
     let c = Vec3::new(6e-3, 4e-3, 4e-3);
-    for n in 0..m.node_v.len() {
-        m.node_v[n] = spin.cross(&(m.node_x[n] - c)) + Vec3::new(rng.next(), rng.next(), rng.next());
+    for n in 0..m.state.node_v.len() {
+        m.state.node_v[n] = spin.cross(&(m.state.node_x[n] - c)) + Vec3::new(rng.next(), rng.next(), rng.next());
     }
-    for d in 0..m.de_v.len() {
-        m.de_v[d] = spin.cross(&(m.de_x[d] - c)) + Vec3::new(rng.next(), rng.next(), rng.next());
-        m.de_omega[d] = spin + Vec3::new(rng.next(), rng.next(), rng.next()) * 100.0;
+    for d in 0..m.state.de_v.len() {
+        m.state.de_v[d] = spin.cross(&(m.state.de_x[d] - c)) + Vec3::new(rng.next(), rng.next(), rng.next());
+        m.state.de_omega[d] = spin + Vec3::new(rng.next(), rng.next(), rng.next()) * 100.0;
     }
     let (p0, l0) = (m.linear_momentum(), m.angular_momentum());
     // The scales the round-off is relative to: the sums of the magnitudes of the terms of the
     // momenta, sum m |v| (kg m/s) and sum m |x x v| + I |omega| (kg m^2/s).
-    let p_scale: f64 = (0..m.node_v.len()).map(|n| m.node_mass[n] * m.node_v[n].norm()).sum::<f64>()
-        + (0..m.de_v.len()).map(|d| m.de_mass[d] * m.de_v[d].norm()).sum::<f64>();
-    let l_scale: f64 =
-        (0..m.node_v.len()).map(|n| m.node_mass[n] * m.node_x[n].cross(&m.node_v[n]).norm()).sum::<f64>()
-            + (0..m.de_v.len())
-                .map(|d| m.de_mass[d] * m.de_x[d].cross(&m.de_v[d]).norm() + m.de_inertia[d] * m.de_omega[d].norm())
-                .sum::<f64>();
+    let p_scale: f64 = (0..m.state.node_v.len()).map(|n| m.disc.node_mass[n] * m.state.node_v[n].norm()).sum::<f64>()
+        + (0..m.state.de_v.len()).map(|d| m.disc.de_mass[d] * m.state.de_v[d].norm()).sum::<f64>();
+    let l_scale: f64 = (0..m.state.node_v.len())
+        .map(|n| m.disc.node_mass[n] * m.state.node_x[n].cross(&m.state.node_v[n]).norm())
+        .sum::<f64>()
+        + (0..m.state.de_v.len())
+            .map(|d| {
+                m.disc.de_mass[d] * m.state.de_x[d].cross(&m.state.de_v[d]).norm()
+                    + m.disc.de_inertia[d] * m.state.de_omega[d].norm()
+            })
+            .sum::<f64>();
     for _ in 0..2000 {
         m.step();
     }
@@ -452,6 +456,6 @@ fn momentum_check(mut m: Model) {
     assert!(dp < 1e-12, "linear momentum drifted: {p0:?} -> {p1:?} ({dp:e} of {p_scale:e} kg m/s)");
     assert!(dl < 1e-12, "angular momentum drifted: {l0:?} -> {l1:?} ({dl:e} of {l_scale:e} kg m^2/s)");
     // the body did turn: the check is not vacuous
-    let turned = m.de_q[0].angle();
+    let turned = m.state.de_q[0].angle();
     assert!(turned > 0.1, "the block turned only {turned} rad");
 }

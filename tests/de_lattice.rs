@@ -34,17 +34,24 @@ fn lattice_block(nu: f64) -> Model {
 /// on a surface, where `de::lattice::surface_compensation` changes the constants).
 fn central_de(model: &Model) -> usize {
     let c = Vec3::new(5e-3, 5e-3, 5e-3);
-    (0..model.de_x0.len()).min_by(|&a, &b| (model.de_x0[a] - c).norm().total_cmp(&(model.de_x0[b] - c).norm())).unwrap()
+    (0..model.disc.de_x0.len())
+        .min_by(|&a, &b| (model.disc.de_x0[a] - c).norm().total_cmp(&(model.disc.de_x0[b] - c).norm()))
+        .unwrap()
 }
 
 /// Applies u = eps X to every DE and returns (energy of the central DE's bonds, each counted
 /// half; stress of the probe DE).
 fn strained(model: &mut Model, eps: &Mat3) -> (f64, Mat3) {
-    for d in 0..model.de_x.len() {
-        model.de_x[d] = model.de_x0[d] + eps * model.de_x0[d];
+    for d in 0..model.state.de_x.len() {
+        model.state.de_x[d] = model.disc.de_x0[d] + eps * model.disc.de_x0[d];
     }
-    model.bonds.accumulate::<true>(&model.de_x, &model.de_rot, &mut model.de_f, &mut model.de_m);
-    let (c, b, x, rot) = (central_de(model), &model.bonds, &model.de_x, &model.de_rot);
+    model.disc.bonds.accumulate::<true>(
+        &model.state.de_x,
+        &model.work.de_rot,
+        &mut model.work.de_f,
+        &mut model.work.de_m,
+    );
+    let (c, b, x, rot) = (central_de(model), &model.disc.bonds, &model.state.de_x, &model.work.de_rot);
     let mut energy = 0.0;
     let mut count = 0;
     for k in 0..b.len() {

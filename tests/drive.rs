@@ -24,7 +24,7 @@ fn no_supports() -> Scene {
 }
 
 fn impactor_momentum(m: &Model) -> f64 {
-    m.impactor.as_ref().map_or(0.0, |i| i.mass * i.velocity)
+    m.state.impactor.as_ref().map_or(0.0, |i| i.mass * i.velocity)
 }
 
 /// Conservation law: with no supports the only external force is the input, so the momentum
@@ -34,15 +34,15 @@ fn impactor_momentum(m: &Model) -> f64 {
 fn force_mode_applies_exactly_the_input_force() {
     let mut m = Model::new(&no_supports()).unwrap();
     m.set_drive(Drive::Force).unwrap();
-    assert!(m.impactor.is_none());
+    assert!(m.state.impactor.is_none());
     let f = -100.0;
     for _ in 0..40 {
         m.advance(5e-6, &Inputs { force: f, ..Default::default() }).unwrap();
     }
     // the stored velocities are the leapfrog's half-step ones, half the last step behind
-    let t = m.time - 0.5 * m.last_step();
+    let t = m.state.time - 0.5 * m.last_step();
     let p = m.linear_momentum().y;
-    println!("force mode: momentum error {:.2e} of F t ({} internal steps)", (p / (f * t) - 1.0).abs(), m.steps);
+    println!("force mode: momentum error {:.2e} of F t ({} internal steps)", (p / (f * t) - 1.0).abs(), m.state.steps);
     assert!((p - f * t).abs() < 1e-9 * (f * t).abs(), "momentum {p} vs F t = {}", f * t);
 }
 
@@ -70,9 +70,9 @@ fn force_mode_reproduces_the_scenes_ramp() {
     // each addition rounds by at most half an ulp of 2e-3 s, 2.2e-19 s, so 200 of them stay
     // below 4.4e-17 s. 1e-15 s is 20x that and 1e-8 of an internal step (a run that ended one
     // internal step short or long would be off by 1.7e-7 s).
-    assert!((driven.time - 2e-3).abs() < 1e-15, "lands on the communication points: {}", driven.time);
+    assert!((driven.state.time - 2e-3).abs() < 1e-15, "lands on the communication points: {}", driven.state.time);
     let (a, b) = (own.deflection(), driven.deflection());
-    println!("ramp: time error {:.1e} s, deflection ratio - 1 = {:.2e}", driven.time - 2e-3, a / b - 1.0);
+    println!("ramp: time error {:.1e} s, deflection ratio - 1 = {:.2e}", driven.state.time - 2e-3, a / b - 1.0);
     assert!((a / b - 1.0).abs() < 5e-3, "scene ramp {a} vs input ramp {b}");
 }
 
@@ -93,7 +93,7 @@ fn free_mode_adds_the_input_force_to_the_impactor() {
         pushed = pushed.max(m.contact_force());
     }
     let p1 = m.linear_momentum().y + impactor_momentum(&m);
-    let t = m.time - 0.5 * m.last_step();
+    let t = m.state.time - 0.5 * m.last_step();
     assert!(pushed > 0.0, "the impactor pushes on the glass");
     println!("free mode: momentum change error {:.2e} of F t, p0 = {p0:e} kg m/s", ((p1 - p0) / (f * t) - 1.0).abs());
     assert!(((p1 - p0) - f * t).abs() < 1e-9 * (f * t).abs(), "momentum change {} vs F t = {}", p1 - p0, f * t);
@@ -112,18 +112,18 @@ fn motion_mode_follows_the_inputs_and_balances_energy() {
     let h = 1e-5;
     let (mut worst, mut pushed): (f64, f64) = (0.0, 0.0);
     for _ in 0..30 {
-        m.advance(h, &Inputs { position: v * m.time, velocity: v, force: 0.0 }).unwrap();
+        m.advance(h, &Inputs { position: v * m.state.time, velocity: v, force: 0.0 }).unwrap();
         m.step_with_energy();
-        worst = worst.max(m.energy.balance().abs());
+        worst = worst.max(m.state.energy.balance().abs());
         pushed = pushed.max(m.contact_force());
     }
-    let imp = m.impactor.as_ref().unwrap();
+    let imp = m.state.impactor.as_ref().unwrap();
     // The position is set, not integrated: bottom = y0 + p + v (t - t_input), which is
     // y0 + v t up to the rounding of a few operations on values ~1e-2 m (ulp 3.5e-18 m;
     // measured one ulp).
     // 1e-12 m is far above that and far below the distance the impactor moves in one internal
     // step, |v| dt = 8.7e-8 m (a prescription followed one step late or early).
-    let follow = (imp.bottom - (imp.initial_bottom + v * m.time)).abs();
+    let follow = (imp.bottom - (imp.initial_bottom + v * m.state.time)).abs();
     assert!(follow < 1e-12, "the impactor follows the prescription: off by {follow:e} m");
     assert!(pushed > 0.0);
     // Work done by the prescribed body equals the energy it put into the glass. The balance is
@@ -133,7 +133,7 @@ fn motion_mode_follows_the_inputs_and_balances_energy() {
     // (0.55 x 2)^2 / 8 = 15% for the stiffest mode at dt = 0.55 of the stability limit, but the
     // impact puts only a small share of the work there). 0.5% of the work, the elastic bound
     // of tests/stability.rs; measured 7.4e-5 of the work.
-    let w = m.energy.external_work;
+    let w = m.state.energy.external_work;
     println!("motion mode: followed to {follow:.1e} m; balance {worst:.3e} J of work {w:.3e} J ({:.2e})", worst / w);
     assert!(w > 0.0 && worst < 5e-3 * w, "balance {worst:e} J of work {w:e} J");
 }
@@ -147,7 +147,7 @@ fn bad_steps_and_inputs_are_refused_without_changing_the_state() {
     let s = no_supports();
     let mut m = Model::new(&s).unwrap();
     m.advance(1e-6, &Inputs::default()).unwrap();
-    let before = (m.time, m.steps, m.node_x.clone());
+    let before = (m.state.time, m.state.steps, m.state.node_x.clone());
     for h in [0.0, -1e-6, f64::NAN, f64::INFINITY] {
         assert!(matches!(m.advance(h, &Inputs::default()), Err(DriveError::InvalidInput { .. })), "h = {h}");
     }
@@ -155,7 +155,7 @@ fn bad_steps_and_inputs_are_refused_without_changing_the_state() {
         m.advance(1e-6, &Inputs { force: f64::NAN, ..Default::default() }),
         Err(DriveError::InvalidInput { .. })
     ));
-    assert_eq!((m.time, m.steps, &m.node_x), (before.0, before.1, &before.2));
+    assert_eq!((m.state.time, m.state.steps, &m.state.node_x), (before.0, before.1, &before.2));
     assert!(matches!(m.set_drive(Drive::Force), Err(DriveError::AlreadyRunning { .. })));
     let mut c = Scene::cantilever(2e-3);
     c.de_radius = 1e-3;
@@ -175,7 +175,7 @@ fn an_impactor_released_above_the_glass_flies_freely_until_it_touches() {
     for k in 0..10 {
         m.advance(h, &Inputs::default()).unwrap();
         let t = (k + 1) as f64 * h;
-        let imp = m.impactor.as_ref().unwrap();
+        let imp = m.state.impactor.as_ref().unwrap();
         assert_eq!(imp.force, 0.0, "t = {t:e}");
         // free flight: bottom = y0 + v0 t, to round-off of the summed steps
         assert!((imp.bottom - (imp.initial_bottom - t)).abs() < 1e-15, "t = {t:e}");

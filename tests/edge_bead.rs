@@ -34,23 +34,23 @@ fn a_rigid_block_on_beads_bounces_at_the_closed_form_frequency() {
         Some(ForcePatch { x: 0.5 * a, z: None, size: Some([0.02, 0.02]), peak: -force, rise_time: 1e-3 * period });
     let mut m = Model::new(&s).unwrap();
     m.set_threads(0).unwrap();
-    let total = m.supports.bead.total_stiffness();
+    let total = m.disc.supports.bead.total_stiffness();
     assert!((total.y / stiffness - 1.0).abs() < 1e-12, "bead springs {} N/m, closed form {stiffness}", total.y);
 
     let (mut lo, mut hi) = (0.0f64, 0.0f64);
     let mut trace = vec![];
     let e0 = {
         m.step_with_energy();
-        m.energy.balance()
+        m.state.energy.balance()
     };
-    while m.time < 3.0 * period {
+    while m.state.time < 3.0 * period {
         m.step();
         let u = m.deflection();
         (lo, hi) = (lo.min(u), hi.max(u));
-        trace.push((m.time, u));
+        trace.push((m.state.time, u));
     }
     m.step_with_energy();
-    let drift = (m.energy.balance() - e0).abs();
+    let drift = (m.state.energy.balance() - e0).abs();
     let mean = 0.5 * (lo + hi);
     let static_deflection = -force / stiffness;
     println!(

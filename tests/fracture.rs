@@ -56,32 +56,32 @@ struct Run {
 fn run(scene: &Scene, duration: f64) -> Run {
     let mut m = Model::new(scene).unwrap();
     m.step_with_energy();
-    let initial = m.energy.balance();
+    let initial = m.state.energy.balance();
     let mut max_drift: f64 = 0.0;
     let mut k = 0u64;
-    while m.time < duration {
+    while m.state.time < duration {
         k += 1;
         if k.is_multiple_of(50) {
             m.step_with_energy();
-            max_drift = max_drift.max((m.energy.balance() - initial).abs());
+            max_drift = max_drift.max((m.state.energy.balance() - initial).abs());
         } else {
             m.step();
         }
     }
     m.step_with_energy();
-    max_drift = max_drift.max((m.energy.balance() - initial).abs());
+    max_drift = max_drift.max((m.state.energy.balance() - initial).abs());
     let plies = m.crack_report().unwrap();
-    let fr = m.fracture.as_ref().unwrap();
+    let fr = m.state.fracture.as_ref().unwrap();
     let near_main = plies
         .iter()
         .filter_map(|p| {
             let xc = p.main_crack_x?;
             let (mut near, mut all) = (0usize, 0usize);
-            for b in 0..m.bonds.len() {
-                let i = m.bonds.i[b] as usize;
+            for b in 0..m.disc.bonds.len() {
+                let i = m.disc.bonds.i[b] as usize;
                 if fr.state[b] == BondState::Broken && fr.ply_of(i) == p.ply {
                     all += 1;
-                    let x = 0.5 * (m.de_x0[i].x + m.de_x0[m.bonds.j[b] as usize].x);
+                    let x = 0.5 * (m.disc.de_x0[i].x + m.disc.de_x0[m.disc.bonds.j[b] as usize].x);
                     // the beams, supports and impactor are symmetric about x = 100 mm: a crack
                     // and its mirror image are one answer (on an AVX2 host the laminated beam's
                     // lower ply cracks at 92 and 107 mm, a mirror pair, where other round-off
@@ -93,7 +93,7 @@ fn run(scene: &Scene, duration: f64) -> Run {
             Some(near as f64 / all as f64)
         })
         .collect();
-    Run { plies, initial, max_drift, near_main, fracture_energy: m.energy.fracture, broken: fr.broken_bonds() }
+    Run { plies, initial, max_drift, near_main, fracture_energy: m.state.energy.fracture, broken: fr.broken_bonds() }
 }
 
 fn three_point_bending(r: f64) -> &'static Run {
@@ -292,14 +292,14 @@ fn d_laminated_upper_ply_first_then_lower_two_main_cracks() {
 /// (positions, velocities, rotations of every DOF), up to `steps`.
 fn identical_steps(a: &mut Model, b: &mut Model, steps: usize, stop: impl Fn(&Model) -> bool) -> usize {
     for k in 0..steps {
-        let same = a.node_x == b.node_x
-            && a.node_v == b.node_v
-            && a.de_x == b.de_x
-            && a.de_v == b.de_v
-            && a.de_omega == b.de_omega
-            && a.de_q == b.de_q
-            && a.impactor.as_ref().map(|i| (i.bottom, i.velocity))
-                == b.impactor.as_ref().map(|i| (i.bottom, i.velocity));
+        let same = a.state.node_x == b.state.node_x
+            && a.state.node_v == b.state.node_v
+            && a.state.de_x == b.state.de_x
+            && a.state.de_v == b.state.de_v
+            && a.state.de_omega == b.state.de_omega
+            && a.state.de_q == b.state.de_q
+            && a.state.impactor.as_ref().map(|i| (i.bottom, i.velocity))
+                == b.state.impactor.as_ref().map(|i| (i.bottom, i.velocity));
         if !same || stop(b) {
             return k;
         }
@@ -321,18 +321,18 @@ fn f_fracture_off_is_the_elastic_solver_bit_for_bit() {
     let mut strong = s.clone();
     strong.fracture.tensile_strength = laminated_glass::scene::ranges::TENSILE_STRENGTH.1;
     let (mut a, mut b) = (Model::new(&off).unwrap(), Model::new(&strong).unwrap());
-    assert!(a.fracture.is_none() && b.fracture.is_some());
+    assert!(a.state.fracture.is_none() && b.state.fracture.is_some());
     let n = (120.0 * US / a.dt) as usize;
     assert_eq!(identical_steps(&mut a, &mut b, n, |_| false), n);
     // with Table 1's strength: identical until the first bond leaves the connective state,
     // different afterwards
     let (mut a, mut b) = (Model::new(&off).unwrap(), Model::new(&s).unwrap());
-    let k = identical_steps(&mut a, &mut b, n, |m| m.fracture.as_ref().unwrap().first_onset().is_some());
-    let onset = b.fracture.as_ref().unwrap().first_onset().expect("cracks within 120 us");
+    let k = identical_steps(&mut a, &mut b, n, |m| m.state.fracture.as_ref().unwrap().first_onset().is_some());
+    let onset = b.state.fracture.as_ref().unwrap().first_onset().expect("cracks within 120 us");
     assert!(k > 0 && k < n);
     // (one step after the onset; t_n + dt - t_n may exceed dt by a rounding)
-    assert!((b.time - onset).abs() <= b.dt * (1.0 + 1e-9), "stopped at {} s, onset at {} s", b.time, onset);
+    assert!((b.state.time - onset).abs() <= b.dt * (1.0 + 1e-9), "stopped at {} s, onset at {} s", b.state.time, onset);
     a.step();
     b.step();
-    assert_ne!(a.de_x, b.de_x, "after the onset the runs must differ");
+    assert_ne!(a.state.de_x, b.state.de_x, "after the onset the runs must differ");
 }

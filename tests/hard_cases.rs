@@ -40,10 +40,10 @@ fn run(mut m: Model, duration: f64) -> Result<Outcome, String> {
     let (mut drift, mut scale): (f64, f64) = (0.0, 0.0);
     let (mut peak_force, mut peak_deflection): (f64, f64) = (0.0, 0.0);
     let mut k = 0u64;
-    while m.time < duration - 0.5 * m.dt {
+    while m.state.time < duration - 0.5 * m.dt {
         if k.is_multiple_of(20) {
             m.step_with_energy();
-            let e = &m.energy;
+            let e = &m.state.energy;
             let b = e.balance();
             let b0 = *initial.get_or_insert(b);
             scale = scale.max(b0.abs()).max(e.external_work.abs()).max(e.kinetic + e.potential.total());
@@ -55,20 +55,20 @@ fn run(mut m: Model, duration: f64) -> Result<Outcome, String> {
         peak_deflection = peak_deflection.max(m.deflection().abs());
         k += 1;
         if k.is_multiple_of(100) && !m.state_is_finite() {
-            return Err(format!("non-finite state at {:e} s", m.time));
+            return Err(format!("non-finite state at {:e} s", m.state.time));
         }
     }
     if !m.state_is_finite() {
-        return Err(format!("non-finite state at {:e} s", m.time));
+        return Err(format!("non-finite state at {:e} s", m.state.time));
     }
     Ok(Outcome {
         drift: drift / scale.max(1e-300),
         scale,
-        steps: m.steps,
+        steps: m.state.steps,
         dt: m.dt,
         peak_force,
         peak_deflection,
-        broken_bonds: m.fracture.as_ref().map_or(0, |f| f.broken_bonds()),
+        broken_bonds: m.state.fracture.as_ref().map_or(0, |f| f.broken_bonds()),
     })
 }
 
@@ -192,7 +192,7 @@ fn fragments_in_free_flight() {
     s.de_radius = 1.0 * MM;
     s.fracture.tensile_strength = laminated_glass::scene::ranges::TENSILE_STRENGTH.0;
     s.fracture.fracture_energy = laminated_glass::scene::ranges::FRACTURE_ENERGY.0;
-    let bonds = Model::new(&s).unwrap().counts.bonds;
+    let bonds = Model::new(&s).unwrap().disc.counts.bonds;
     let o = stable("fragments: sigma_t = 1 kPa, G_f = 1e-3 N/m", &s, 100.0 * US, 2e-2);
     assert!(2 * o.broken_bonds > bonds, "{} of {bonds} bonds broken", o.broken_bonds);
 }
@@ -222,7 +222,7 @@ fn forces_of_1e7_newton() {
     println!(
         "| force 1e7 N (force mode) | {:.2e} s | {} | - | {:.3e} | - | {outcome} | - |",
         m.dt,
-        m.steps,
+        m.state.steps,
         m.deflection()
     );
 }
@@ -255,7 +255,7 @@ fn the_far_field_at_the_largest_ratio_it_is_given() {
         let m = Model::new(&s).unwrap();
         let ratio = m.step_ratio();
         let o = stable(&format!("{case}, far field at {ratio} dt"), &s, duration, bound);
-        if let Some(f) = &m.far_field {
+        if let Some(f) = &m.disc.far_field {
             assert!(f64::from(ratio) * o.dt <= 0.9 * f.fe_limit * (1.0 + 1e-12), "{case}");
         }
     }

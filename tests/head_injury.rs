@@ -279,27 +279,27 @@ fn the_models_channel_is_the_impactors_own_acceleration_in_every_drive() {
         let mut m = Model::new(&s).unwrap();
         m.set_drive(drive).unwrap();
         // motion: the impactor's own speed, prescribed; force: a 40 us half-sine of 200 N
-        m.inputs.velocity = -5.0;
+        m.state.inputs.velocity = -5.0;
         let force = |t: f64| if t < 40e-6 { -200.0 * (PI * t / 40e-6).sin() } else { 0.0 };
-        let v0 = m.impactor.as_ref().map(|i| i.velocity);
+        let v0 = m.state.impactor.as_ref().map(|i| i.velocity);
         let mut cells = vec![];
-        while m.time < 150e-6 {
-            m.inputs.force = if drive == Drive::Force { force(m.time) } else { 0.0 };
-            let input = m.inputs.force;
+        while m.state.time < 150e-6 {
+            m.state.inputs.force = if drive == Drive::Force { force(m.state.time) } else { 0.0 };
+            let input = m.state.inputs.force;
             m.step();
             // the step just taken started at t_n with the forces the impactor holds; its dual
             // cell ends half a step later
-            let end = m.time - 0.5 * m.last_step();
-            let a = match &m.impactor {
+            let end = m.state.time - 0.5 * m.last_step();
+            let a = match &m.state.impactor {
                 Some(imp) => [imp.lateral_force[0] / MASS, imp.force / MASS, imp.lateral_force[1] / MASS],
                 None => [0.0, -input / MASS, 0.0],
             };
             cells.push((end, a));
         }
-        let head = m.head_injury.as_mut().unwrap();
+        let head = m.state.head_injury.as_mut().unwrap();
         if let (Drive::Scene, Some(v0)) = (drive, v0) {
             let dv = head.velocity_change()[1];
-            let imp_dv = m.impactor.as_ref().unwrap().velocity - v0;
+            let imp_dv = m.state.impactor.as_ref().unwrap().velocity - v0;
             println!("velocity change: channel {dv:.9e}, impactor {imp_dv:.9e} m/s");
             assert!((dv - imp_dv).abs() <= 1e-12 * imp_dv.abs().max(1.0), "{dv} vs {imp_dv}");
         }

@@ -54,8 +54,8 @@ fn a_conforming_fe_mesh_runs_as_the_uniform_grid() {
         });
         let mut a = Model::new(&s).unwrap();
         let mut b = Model::new(&g).unwrap();
-        assert_eq!(a.counts, b.counts, "{}", s.name);
-        assert_eq!(b.face_point.len(), 0, "every DE face corner on an FE node");
+        assert_eq!(a.disc.counts, b.disc.counts, "{}", s.name);
+        assert_eq!(b.disc.face_point.len(), 0, "every DE face corner on an FE node");
         // the measured stability limits agree to the round-off of the node lines
         assert!((a.dt / b.dt - 1.0).abs() < 1e-6, "{:e} {:e}", a.dt, b.dt);
         b.dt = a.dt;
@@ -76,7 +76,7 @@ struct Dofs {
 
 impl Dofs {
     fn of(m: &Model) -> Dofs {
-        Dofs { nodes: m.node_x.len(), des: m.de_x.len() }
+        Dofs { nodes: m.state.node_x.len(), des: m.state.de_x.len() }
     }
 
     fn len(&self) -> usize {
@@ -87,25 +87,25 @@ impl Dofs {
     /// forces, DE forces and moments, in the order of `u`).
     fn forces(&self, m: &mut Model, u: &DVector<f64>) -> DVector<f64> {
         for n in 0..self.nodes {
-            m.node_x[n] = m.node_x0[n] + Vec3::new(u[3 * n], u[3 * n + 1], u[3 * n + 2]);
+            m.state.node_x[n] = m.disc.node_x0[n] + Vec3::new(u[3 * n], u[3 * n + 1], u[3 * n + 2]);
         }
         for d in 0..self.des {
             let o = 3 * self.nodes + 6 * d;
-            m.de_x[d] = m.de_x0[d] + Vec3::new(u[o], u[o + 1], u[o + 2]);
-            m.de_rot[d] = Rotation3::from_scaled_axis(Vec3::new(u[o + 3], u[o + 4], u[o + 5])).into_inner();
+            m.state.de_x[d] = m.disc.de_x0[d] + Vec3::new(u[o], u[o + 1], u[o + 2]);
+            m.work.de_rot[d] = Rotation3::from_scaled_axis(Vec3::new(u[o + 3], u[o + 4], u[o + 5])).into_inner();
         }
         m.compute_forces::<false>();
         let mut f = DVector::zeros(self.len());
         for n in 0..self.nodes {
             for k in 0..3 {
-                f[3 * n + k] = m.node_f[n][k];
+                f[3 * n + k] = m.work.node_f[n][k];
             }
         }
         for d in 0..self.des {
             let o = 3 * self.nodes + 6 * d;
             for k in 0..3 {
-                f[o + k] = m.de_f[d][k];
-                f[o + 3 + k] = m.de_m[d][k];
+                f[o + k] = m.work.de_f[d][k];
+                f[o + 3 + k] = m.work.de_m[d][k];
             }
         }
         f
@@ -160,9 +160,9 @@ fn tension_strain_errors(conforming: bool) -> (f64, f64, usize) {
     // node and u_y = 0 at (0, 0, w) (no lateral strain at nu = 0: these hold nothing else)
     let sigma = 1e6;
     let mut f = DVector::zeros(dofs.len());
-    let at = |p: Vec3| (0..dofs.nodes).find(|&n| (m.node_x0[n] - p).norm() < 1e-12).unwrap();
+    let at = |p: Vec3| (0..dofs.nodes).find(|&n| (m.disc.node_x0[n] - p).norm() < 1e-12).unwrap();
     let lines = |c: usize| {
-        let mut v: Vec<f64> = m.node_x0.iter().filter(|x| x.x.abs() < 1e-12).map(|x| x[c]).collect();
+        let mut v: Vec<f64> = m.disc.node_x0.iter().filter(|x| x.x.abs() < 1e-12).map(|x| x[c]).collect();
         v.sort_by(f64::total_cmp);
         v.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
         v
@@ -176,7 +176,7 @@ fn tension_strain_errors(conforming: bool) -> (f64, f64, usize) {
             }
         }
     }
-    let mut fixed: Vec<usize> = (0..dofs.nodes).filter(|&n| m.node_x0[n].x.abs() < 1e-12).map(|n| 3 * n).collect();
+    let mut fixed: Vec<usize> = (0..dofs.nodes).filter(|&n| m.disc.node_x0[n].x.abs() < 1e-12).map(|n| 3 * n).collect();
     let origin = at(Vec3::zeros());
     fixed.extend([3 * origin + 1, 3 * origin + 2, 3 * at(Vec3::new(0.0, 0.0, w)) + 1]);
     let free: Vec<usize> = (0..dofs.len()).filter(|c| !fixed.contains(c)).collect();
@@ -190,8 +190,8 @@ fn tension_strain_errors(conforming: bool) -> (f64, f64, usize) {
     let eps = sigma / mat.youngs_modulus;
     // FE elements: the centroid strain sym(sum_a u_a (x) b_a) of each
     let mut worst_fe = 0.0f64;
-    for (conn, &kind) in m.hexes.nodes.iter().zip(&m.hexes.kind) {
-        let ty = &m.hexes.types[kind as usize];
+    for (conn, &kind) in m.disc.hexes.nodes.iter().zip(&m.disc.hexes.kind) {
+        let ty = &m.disc.hexes.types[kind as usize];
         let mut g = Mat3::zeros();
         for (&n, b) in conn.iter().zip(&ty.grad) {
             let n = n as usize;
@@ -207,13 +207,13 @@ fn tension_strain_errors(conforming: bool) -> (f64, f64, usize) {
         let o = 3 * dofs.nodes + 6 * d;
         Vec3::new(u[o], u[o + 1], u[o + 2])
     };
-    for b in 0..m.bonds.len() {
-        let (i, j) = (m.bonds.i[b] as usize, m.bonds.j[b] as usize);
-        let d = m.bonds.half[b] * 2.0;
+    for b in 0..m.disc.bonds.len() {
+        let (i, j) = (m.disc.bonds.i[b] as usize, m.disc.bonds.j[b] as usize);
+        let d = m.disc.bonds.half[b] * 2.0;
         let expected = Vec3::new(eps * d.x, 0.0, 0.0);
         worst_de = worst_de.max((du(j) - du(i) - expected).norm() / (eps * d.norm()));
     }
-    (worst_fe, worst_de, m.face_point.len())
+    (worst_fe, worst_de, m.disc.face_point.len())
 }
 
 #[test]
@@ -238,10 +238,12 @@ fn b_uniform_tension_carried_by_non_conforming_faces_as_by_conforming_ones() {
 #[test]
 fn c_interface_carries_uniform_strain_rotation_and_twist_exactly() {
     let mut m = Model::new(&common::plates::laminated_plate()).unwrap();
-    let fp = m.face_point.clone();
+    let fp = m.disc.face_point.clone();
     // links to a horizontal FE face (its four nodes at one height): against the PVB
     let pvb_links = (0..fp.len())
-        .filter(|&l| fp.nodes[l].iter().all(|&n| m.node_x0[n as usize].y == m.node_x0[fp.nodes[l][0] as usize].y))
+        .filter(|&l| {
+            fp.nodes[l].iter().all(|&n| m.disc.node_x0[n as usize].y == m.disc.node_x0[fp.nodes[l][0] as usize].y)
+        })
         .count();
     assert!(pvb_links > 0 && fp.len() > pvb_links, "{} face-point links, {pvb_links} against the PVB", fp.len());
     let mut rng = common::Rng(7);
@@ -263,14 +265,14 @@ fn c_interface_carries_uniform_strain_rotation_and_twist_exactly() {
         ),
     ];
     for (name, field) in &fields {
-        for n in 0..m.node_x.len() {
-            m.node_x[n] = field(&m.node_x0[n]);
+        for n in 0..m.state.node_x.len() {
+            m.state.node_x[n] = field(&m.disc.node_x0[n]);
         }
         let mut worst = 0.0f64;
         for l in 0..fp.len() {
-            let p = m.de_x0[fp.de[l] as usize] + fp.offset[l];
+            let p = m.disc.de_x0[fp.de[l] as usize] + fp.offset[l];
             let moved = field(&p);
-            worst = worst.max((fp.face_point(l, &m.node_x) - moved).norm() / (moved - p).norm().max(1e-30));
+            worst = worst.max((fp.face_point(l, &m.state.node_x) - moved).norm() / (moved - p).norm().max(1e-30));
         }
         println!("{name}: linked FE face points off the field by {worst:.1e} of the displacement");
         // round-off of the interpolation, 1e-16 of the coordinates, against displacements of
@@ -283,15 +285,15 @@ fn c_interface_carries_uniform_strain_rotation_and_twist_exactly() {
 fn d_free_plate_with_a_non_conforming_zone_keeps_its_momenta() {
     let mut m = Model::new(&common::plates::laminated_plate()).unwrap();
     let mut rng = common::Rng(11);
-    for v in m.node_v.iter_mut().chain(m.de_v.iter_mut()) {
+    for v in m.state.node_v.iter_mut().chain(m.state.de_v.iter_mut()) {
         *v = Vec3::new(rng.next(), rng.next(), rng.next()) * 0.1;
     }
-    for w in &mut m.de_omega {
+    for w in &mut m.state.de_omega {
         *w = Vec3::new(rng.next(), rng.next(), rng.next()) * 100.0;
     }
     let (p0, l0) = (m.linear_momentum(), m.angular_momentum());
     let (mut dp, mut dl) = (0.0f64, 0.0f64);
-    let mass: f64 = m.node_mass.iter().chain(m.de_mass.iter()).sum();
+    let mass: f64 = m.disc.node_mass.iter().chain(m.disc.de_mass.iter()).sum();
     for _ in 0..300 {
         m.step();
         dp = dp.max((m.linear_momentum() - p0).norm());

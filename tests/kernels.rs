@@ -33,7 +33,7 @@ fn deformed() -> Model {
     for _ in 0..300 {
         m.step();
     }
-    for (d, r) in m.de_rot.iter_mut().enumerate() {
+    for (d, r) in m.work.de_rot.iter_mut().enumerate() {
         let a = d as f64;
         let axis = Vec3::new((0.37 * a).sin(), (0.71 * a).cos(), (1.3 * a).sin() + 0.2);
         *r = Rotation3::from_scaled_axis(axis * 0.05 / axis.norm().max(1e-3)).into_inner() * *r;
@@ -59,20 +59,21 @@ fn rounding_force(m: &Model, x: &[Vec3]) -> f64 {
 fn bond_kernel_matches_the_bond_by_bond_reference_on_every_instruction_set() {
     let m = deformed();
     for isa in Isa::available() {
-        let mut bonds = (*m.bonds).clone();
+        let mut bonds = m.disc.bonds.clone();
         bonds.schedule(isa);
         let s = &bonds.schedule;
         let strided = s.blocks.iter().filter(|b| b.strided).count();
         assert!(strided > 0 && strided < s.blocks.len(), "{isa:?}: both kinds of block are exercised");
-        let n = m.de_x.len();
+        let n = m.state.de_x.len();
         let (mut f, mut mo, mut fr, mut mr) =
             (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n], vec![Vec3::zeros(); n], vec![Vec3::zeros(); n]);
         let mut scratch = LatticeScratch::default();
-        let e = bonds.accumulate_on::<true>(None, &m.de_x, &m.de_rot, &mut f, &mut mo, &mut [], &mut scratch);
-        let er = bonds.accumulate_reference::<true>(&m.de_x, &m.de_rot, &mut fr, &mut mr);
+        let e =
+            bonds.accumulate_on::<true>(None, &m.state.de_x, &m.work.de_rot, &mut f, &mut mo, &mut [], &mut scratch);
+        let er = bonds.accumulate_reference::<true>(&m.state.de_x, &m.work.de_rot, &mut fr, &mut mr);
         let (ef, sf) = worst(&f, &fr);
         let (em, sm) = worst(&mo, &mr);
-        let tol = 100.0 * rounding_force(&m, &m.de_x);
+        let tol = 100.0 * rounding_force(&m, &m.state.de_x);
         println!(
             "{isa:?}: {strided} of {} blocks strided; force {:.1} roundings (of forces up to {sf:.2e} N), moment {:.1} (x r; up to {sm:.2e} N m), energy {:.1e}",
             s.blocks.len(),
@@ -83,7 +84,7 @@ fn bond_kernel_matches_the_bond_by_bond_reference_on_every_instruction_set() {
         assert!(sf > 1.0 && ef < tol && em < tol * m.scene.de_radius, "{isa:?}: force {ef:.1e} N, moment {em:.1e} N m");
         assert!((e - er).abs() <= 1e-11 * er, "{isa:?}: energy {e} vs {er}");
         // a second evaluation into the same scratch adds the same again
-        bonds.accumulate_on::<false>(None, &m.de_x, &m.de_rot, &mut f, &mut mo, &mut [], &mut scratch);
+        bonds.accumulate_on::<false>(None, &m.state.de_x, &m.work.de_rot, &mut f, &mut mo, &mut [], &mut scratch);
         let twice: Vec<Vec3> = fr.iter().map(|v| v * 2.0).collect();
         assert!(worst(&f, &twice).0 < 2.0 * tol, "{isa:?}: the scratch is zeroed between evaluations");
     }
@@ -94,7 +95,7 @@ fn bond_kernel_matches_the_bond_by_bond_reference_on_every_instruction_set() {
 /// off the reference by a smooth field of 1e-4 of the plate's size.
 fn graded() -> Model {
     let mut m = Model::new(&common::plates::laminated_plate()).unwrap();
-    for x in &mut m.node_x {
+    for x in &mut m.state.node_x {
         let d = Vec3::new((97.0 * x.y).sin(), (131.0 * x.z).cos(), (173.0 * x.x).sin()) * 3e-6;
         *x += d;
     }
@@ -109,15 +110,15 @@ fn fe_kernel_matches_the_element_by_element_reference_on_every_instruction_set()
 }
 
 fn fe_kernel_against_the_reference(name: &str, m: &Model) {
-    let n = m.node_x.len();
+    let n = m.state.node_x.len();
     for isa in Isa::available() {
-        let mut hexes = (*m.hexes).clone();
+        let mut hexes = m.disc.hexes.clone();
         hexes.schedule(isa);
         let (mut f, mut fr) = (vec![Vec3::zeros(); n], vec![Vec3::zeros(); n]);
-        let e = hexes.accumulate::<true>(&m.node_x, &mut f);
-        let er = hexes.accumulate_reference::<true>(&m.node_x, &mut fr);
+        let e = hexes.accumulate::<true>(&m.state.node_x, &mut f);
+        let er = hexes.accumulate_reference::<true>(&m.state.node_x, &mut fr);
         let (ef, sf) = worst(&f, &fr);
-        let tol = 100.0 * rounding_force(m, &m.node_x);
+        let tol = 100.0 * rounding_force(m, &m.state.node_x);
         println!(
             "{name}, {isa:?}: force {:.1} roundings (of forces up to {sf:.2e} N), energy {:.1e}",
             100.0 * ef / tol,

@@ -25,29 +25,30 @@ fn windshield(max: u32) -> Model {
 #[test]
 fn split_holds_every_hexahedron_once_and_only_hexahedra_on_far_nodes() {
     let m = windshield(4);
-    let far = m.far_field.as_ref().expect("a far field");
+    let far = m.disc.far_field.as_ref().expect("a far field");
     // fracture steps at 0.5 of the whole model's limit, the hexahedra alone allow at least as
     // long a step: ratio floor(0.9 limit_fe / dt) >= floor(1.8) = 1, here 2 (measured 1.834e-7 s
     // against dt = 8.20e-8 s)
     assert!(far.fe_limit >= m.stable.limit, "hexahedra limit {:e} < the model's {:e}", far.fe_limit, m.stable.limit);
     assert_eq!(far.ratio, 2, "limit_fe {:e} s, dt {:e} s", far.fe_limit, m.dt);
     assert!(far.ratio as f64 * m.dt <= 0.9 * far.fe_limit);
-    assert_eq!(far.fine.len() + far.coarse.len(), m.hexes.len());
+    assert_eq!(far.fine.len() + far.coarse.len(), m.disc.hexes.len());
     assert!(!far.coarse.is_empty() && !far.fine.is_empty(), "{} far, {} fine", far.coarse.len(), far.fine.len());
     // no far node carries a link, the impactor, a support or the bead
-    let mut busy: Vec<u32> = m.four_point.node.clone();
-    busy.extend(m.face_point.nodes.iter().flatten());
-    busy.extend(&m.impactor.as_ref().unwrap().nodes);
-    busy.extend(&m.supports.bead.nodes);
-    assert!(!m.supports.bead.nodes.is_empty());
+    let mut busy: Vec<u32> = m.disc.four_point.node.clone();
+    busy.extend(m.disc.face_point.nodes.iter().flatten());
+    busy.extend(&m.state.impactor.as_ref().unwrap().nodes);
+    busy.extend(&m.disc.supports.bead.nodes);
+    assert!(!m.disc.supports.bead.nodes.is_empty());
     for n in busy {
         assert!(far.nodes.binary_search(&n).is_err(), "node {n} is in the far field");
     }
     // the two sets' forces add up to all hexahedra's, at a random configuration
     let mut rng = common::Rng(7);
-    let x: Vec<Vec3> = m.node_x0.iter().map(|x| x + Vec3::new(rng.next(), rng.next(), rng.next()) * 1e-5).collect();
+    let x: Vec<Vec3> =
+        m.disc.node_x0.iter().map(|x| x + Vec3::new(rng.next(), rng.next(), rng.next()) * 1e-5).collect();
     let (mut all, mut split) = (vec![Vec3::zeros(); x.len()], vec![Vec3::zeros(); x.len()]);
-    let e_all = m.hexes.accumulate::<true>(&x, &mut all);
+    let e_all = m.disc.hexes.accumulate::<true>(&x, &mut all);
     let e_split = far.fine.accumulate::<true>(&x, &mut split) + far.coarse.accumulate::<true>(&x, &mut split);
     let scale = all.iter().map(|f| f.norm()).fold(0.0, f64::max);
     let worst = all.iter().zip(&split).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
@@ -67,7 +68,7 @@ fn split_holds_every_hexahedron_once_and_only_hexahedra_on_far_nodes() {
     );
     // and a scene that does not ask has none
     let m = windshield(1);
-    assert!(m.far_field.is_none() && matches!(FarField::split(&m), Err(Split::Off)));
+    assert!(m.disc.far_field.is_none() && matches!(FarField::split(&m), Err(Split::Off)));
 }
 
 /// The first frequency of a simply supported square plate with a linked DE zone at its centre,
@@ -99,13 +100,18 @@ fn plate_frequency_with_a_far_field_at_twice_the_step() {
     s.multi_rate.max_ratio = 2;
     let m = Model::new(&s).unwrap();
     assert_eq!(m.step_ratio(), 2);
-    let far = m.far_field.as_ref().unwrap();
-    assert!(m.counts.de > 0 && !far.fine.is_empty(), "{} DEs, {} fine hexahedra", m.counts.de, far.fine.len());
+    let far = m.disc.far_field.as_ref().unwrap();
+    assert!(
+        m.disc.counts.de > 0 && !far.fine.is_empty(),
+        "{} DEs, {} fine hexahedra",
+        m.disc.counts.de,
+        far.fine.len()
+    );
     let multi = first_frequency(&s, shape, exact, 3.0);
     println!(
         "SS plate with a DE zone, {} of {} hexahedra in the far field at 2 dt: omega_1 = {multi:.2} rad/s, single rate {single:.2}, Kirchhoff {exact:.2}: {:+.3}% ({:+.2e} from single rate)",
         far.coarse.len(),
-        m.hexes.len(),
+        m.disc.hexes.len(),
         100.0 * (multi / exact - 1.0),
         multi / single - 1.0
     );
@@ -123,17 +129,17 @@ fn energy_balance_through_an_impact_within_1_percent() {
     let run = |max: u32| {
         let mut m = windshield(max);
         m.step_with_energy();
-        let (e0, input) = (m.energy.balance(), m.energy.kinetic);
+        let (e0, input) = (m.state.energy.balance(), m.state.energy.kinetic);
         let mut worst: f64 = 0.0;
         for i in 1..20_000 {
             if i % 500 == 0 {
                 m.step_with_energy();
-                worst = worst.max((m.energy.balance() - e0).abs());
+                worst = worst.max((m.state.energy.balance() - e0).abs());
             } else {
                 m.step();
             }
         }
-        assert!(m.counts.de > 0 && m.fracture.as_ref().unwrap().broken_bonds() > 100);
+        assert!(m.disc.counts.de > 0 && m.state.fracture.as_ref().unwrap().broken_bonds() > 100);
         (worst, input, m.deflection())
     };
     let (single, input, w1) = run(1);
@@ -161,7 +167,7 @@ fn saved_state_continues_mid_cycle() {
         m.step();
         r.step();
     }
-    assert_eq!(m.node_x, r.node_x);
-    assert_eq!(m.de_x, r.de_x);
+    assert_eq!(m.state.node_x, r.state.node_x);
+    assert_eq!(m.state.de_x, r.state.de_x);
     assert_eq!(m.contact_force(), r.contact_force());
 }

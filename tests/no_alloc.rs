@@ -67,10 +67,10 @@ fn stepping_does_not_allocate() {
     let mut m = Model::new(&s).unwrap();
     let n = (130e-6 / m.dt) as usize;
     assert_eq!(allocations_during(&mut m, n), 0, "fracture");
-    let broken = m.fracture.as_ref().unwrap().broken_bonds();
+    let broken = m.state.fracture.as_ref().unwrap().broken_bonds();
     assert!(broken > 100, "the run must fracture: {broken} broken bonds");
     let mut copy = m.clone();
-    copy.fracture.as_mut().unwrap().reserve();
+    copy.state.fracture.as_mut().unwrap().reserve();
     assert_eq!(allocations_during(&mut copy, 200), 0, "fracture, after a copy");
     // whole-glass DE with supports in contact with DE cells and a sphere impactor
     let mut s = Scene::three_point_bending();
@@ -78,7 +78,7 @@ fn stepping_does_not_allocate() {
     s.de_zone = laminated_glass::scene::DeZone::Whole;
     s.impactor.as_mut().unwrap().shape = laminated_glass::scene::ImpactorShape::Sphere { radius: 0.0825 };
     let mut m = Model::new(&s).unwrap();
-    assert!(!m.supports.de.is_empty());
+    assert!(!m.disc.supports.de.is_empty());
     assert_eq!(allocations_during(&mut m, 500), 0, "whole-glass DE, sphere");
     // a visco-hyperelastic interlayer (its histories committed every step), with multi-rate
     let mut s = Scene::laminated_beam();
@@ -91,7 +91,7 @@ fn stepping_does_not_allocate() {
         prony: vec![laminated_glass::material::visco_hyperelastic::PronyTerm { g: 0.5, tau: 1e-4 }],
     });
     let mut m = Model::new(&s).unwrap();
-    assert!(!m.hexes.visco.is_empty());
+    assert!(!m.disc.hexes.visco.is_empty());
     assert_eq!(allocations_during(&mut m, 300), 0, "visco-hyperelastic interlayer");
     let mut copy = m.clone();
     assert_eq!(allocations_during(&mut copy, 100), 0, "visco-hyperelastic interlayer, after a copy");

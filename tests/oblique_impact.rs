@@ -30,7 +30,7 @@ fn struck_plate(v: [f64; 3]) -> Scene {
 }
 
 fn momentum(m: &Model) -> Vec3 {
-    let imp = m.impactor.as_ref().unwrap();
+    let imp = m.state.impactor.as_ref().unwrap();
     m.linear_momentum() + Vec3::new(imp.lateral_velocity[0], imp.velocity, imp.lateral_velocity[1]) * imp.mass
 }
 
@@ -38,27 +38,27 @@ fn momentum(m: &Model) -> Vec3 {
 fn a_free_plate_struck_at_an_angle_keeps_momentum_and_energy() {
     let v = [4.0, -9.0, 2.0];
     let mut m = Model::new(&struck_plate(v)).unwrap();
-    assert!(m.counts.de > 0);
+    assert!(m.disc.counts.de > 0);
     let p0 = momentum(&m);
     let scale = 4.5 * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     let (mut worst, mut peak_lateral, mut peak) = (0.0f64, 0.0f64, 0.0f64);
     let e0 = 0.5 * 4.5 * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     m.step_with_energy();
-    let initial = m.energy.balance();
+    let initial = m.state.energy.balance();
     let mut drift = 0.0f64;
     for _ in 0..1500 {
         m.step_with_energy();
         worst = worst.max((momentum(&m) - p0).norm() / scale);
-        let imp = m.impactor.as_ref().unwrap();
+        let imp = m.state.impactor.as_ref().unwrap();
         peak_lateral = peak_lateral.max(imp.lateral_force[0].abs().max(imp.lateral_force[1].abs()));
         peak = peak.max(imp.force);
-        drift = drift.max((m.energy.balance() - initial).abs());
+        drift = drift.max((m.state.energy.balance() - initial).abs());
     }
-    let imp = m.impactor.as_ref().unwrap();
+    let imp = m.state.impactor.as_ref().unwrap();
     println!(
         "oblique impact, {} DEs, {:.0} us: momentum off by {worst:.1e} of m|v|; peak contact force {peak:.0} N, lateral {peak_lateral:.1} N; impactor moved ({:.3e}, {:.3e}, {:.3e}) m; energy drift {drift:.2e} J of {e0:.0} J",
-        m.counts.de,
-        m.time * 1e6,
+        m.disc.counts.de,
+        m.state.time * 1e6,
         imp.lateral[0],
         imp.bottom - imp.initial_bottom,
         imp.lateral[1]
@@ -81,7 +81,7 @@ fn b_mirrored_tangential_velocity_mirrors_the_lateral_response() {
         let mut history = vec![];
         for _ in 0..600 {
             m.step();
-            let imp = m.impactor.as_ref().unwrap();
+            let imp = m.state.impactor.as_ref().unwrap();
             history.push((imp.lateral_force[0], imp.lateral[0], imp.force));
         }
         history

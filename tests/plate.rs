@@ -52,14 +52,14 @@ fn b_simply_supported_plate_with_a_non_conforming_de_zone_within_2_percent() {
     s.de_zone = DeZone::Auto;
     let m = Model::new(&s).unwrap();
     assert!((m.scene.de_radius - t / 6.0).abs() < 1e-15, "r = {:e}", m.scene.de_radius);
-    assert!(m.face_point.len() > m.four_point.len(), "{} face-point links", m.face_point.len());
+    assert!(m.disc.face_point.len() > m.disc.four_point.len(), "{} face-point links", m.disc.face_point.len());
     let omega1 = plate_theory::first_frequency(plate_theory::SIMPLY_SUPPORTED_LAMBDA2, a, d, GLASS.density, t);
     let w = -static_deflection(s, omega1);
     println!(
         "SS plate, DE zone of {} DEs, {} face-point and {} node links: w = {w:.5e} m, Navier {exact:.5e} m: {:+.3}%",
-        m.counts.de,
-        m.face_point.len(),
-        m.four_point.len(),
+        m.disc.counts.de,
+        m.disc.face_point.len(),
+        m.disc.four_point.len(),
         100.0 * (w / exact - 1.0)
     );
     assert!((w / exact - 1.0).abs() < 0.02);

@@ -553,8 +553,8 @@ fn valid_variants_are_accepted() {
         ZoneBox { min: [0.0, 0.0, 0.0], max: [0.01, 0.02, 0.01] },
     ]);
     let m = Model::new(&s).unwrap();
-    assert_eq!(m.counts.de, (60 + 10) * 20 * 10);
-    assert!(!m.supports.de.is_empty());
+    assert_eq!(m.disc.counts.de, (60 + 10) * 20 * 10);
+    assert!(!m.disc.supports.de.is_empty());
     // nu >= 0.25 in a glass ply that the DE zone does not reach is fine (it stays FE)
     let mut s = Scene::laminated_beam();
     s.plies[2].material.poissons_ratio = 0.3;

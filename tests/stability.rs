@@ -149,14 +149,14 @@ fn many_steps_with_a_bounded_balance(third: usize) {
         }
         let mut m = Model::new(&s).unwrap();
         m.step_with_energy();
-        let e0 = m.energy.balance();
-        let mut scale = m.energy.kinetic.abs().max(1e-30);
+        let e0 = m.state.energy.balance();
+        let mut scale = m.state.energy.kinetic.abs().max(1e-30);
         let mut worst: f64 = 0.0;
         for i in 1..steps {
             if i % 500 == 0 {
                 m.step_with_energy();
-                scale = scale.max(m.energy.external_work.abs());
-                worst = worst.max((m.energy.balance() - e0).abs());
+                scale = scale.max(m.state.energy.external_work.abs());
+                worst = worst.max((m.state.energy.balance() - e0).abs());
             } else {
                 m.step();
             }
@@ -193,7 +193,7 @@ fn undamped_run_keeps_its_energy_balance() {
     for i in 0..20_000 {
         if i % 50 == 0 {
             m.step_with_energy();
-            let b = m.energy.balance();
+            let b = m.state.energy.balance();
             let e0 = *e0.get_or_insert(b);
             worst = worst.max((b - e0).abs() / e0);
         } else {
@@ -201,7 +201,7 @@ fn undamped_run_keeps_its_energy_balance() {
         }
     }
     // the impact really happened: the impactor gave energy to the beam
-    let imp = m.impactor.as_ref().unwrap();
+    let imp = m.state.impactor.as_ref().unwrap();
     let ke_imp = 0.5 * imp.mass * imp.velocity * imp.velocity;
     assert!(ke_imp < 0.9 * e0.unwrap(), "impactor kept {ke_imp} of {} J", e0.unwrap());
     println!("energy balance drift over 20,000 steps: {:.3e} of {:.4e} J", worst, e0.unwrap());
@@ -224,8 +224,8 @@ fn work_of_the_force_patch_is_accounted_for() {
     for i in 0..12_000 {
         if i % 50 == 0 {
             m.step_with_energy();
-            worst = worst.max(m.energy.balance().abs());
-            work = work.max(m.energy.external_work.abs());
+            worst = worst.max(m.state.energy.balance().abs());
+            work = work.max(m.state.energy.external_work.abs());
         } else {
             m.step();
         }

@@ -42,11 +42,17 @@ fn bit_identical_on_one_two_and_three_threads(s: &Scene) {
                 m.step();
             }
         }
-        let fr = m.fracture.as_ref().unwrap();
+        let fr = m.state.fracture.as_ref().unwrap();
         assert!(fr.broken_bonds() > 0, "the run must fracture to test anything");
         (
-            (m.node_x.clone(), m.node_v.clone(), m.de_x.clone(), m.de_v.clone(), m.de_q.clone()),
-            (m.energy.balance(), m.energy.fracture, fr.onset_time.clone(), fr.broken_bonds()),
+            (
+                m.state.node_x.clone(),
+                m.state.node_v.clone(),
+                m.state.de_x.clone(),
+                m.state.de_v.clone(),
+                m.state.de_q.clone(),
+            ),
+            (m.state.energy.balance(), m.state.energy.fracture, fr.onset_time.clone(), fr.broken_bonds()),
         )
     };
     let one = run(1);

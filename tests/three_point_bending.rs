@@ -38,7 +38,7 @@ fn run(de: bool, coupling: Coupling) -> Run {
     let mut out = Run { deflection: vec![], peak_von_mises: 0.0 };
     let mut next = 0.0;
     run_until(&mut m, 5e-3, |m| {
-        if m.time >= next {
+        if m.state.time >= next {
             out.deflection.push(m.deflection());
             out.peak_von_mises = out.peak_von_mises.max(von_mises(&m.probe_stress().unwrap()));
             next += 5e-6;

@@ -96,10 +96,10 @@ fn beam(interlayer: Option<ViscoHyperelasticSettings>) -> Scene {
 fn run(s: &Scene, duration: f64) -> (Model, Vec<f64>, f64) {
     let mut m = Model::new(s).unwrap();
     let (mut history, mut worst, mut start) = (vec![], 0.0f64, None);
-    while m.time < duration {
+    while m.state.time < duration {
         m.step_with_energy();
-        let b0 = *start.get_or_insert(m.energy.balance());
-        worst = worst.max((m.energy.balance() - b0).abs());
+        let b0 = *start.get_or_insert(m.state.energy.balance());
+        worst = worst.max((m.state.energy.balance() - b0).abs());
         history.push(m.deflection());
     }
     (m, history, worst)
@@ -146,9 +146,9 @@ fn the_energy_balance_holds_with_the_viscositys_dissipation() {
     let input = 0.5 * 1.0 * 3.13f64.powi(2);
     println!(
         "viscous dissipation {:.4e} J of {input:.3} J; balance drift {drift:.3e} J (elastic law: {elastic_drift:.3e} J)",
-        m.energy.viscous
+        m.state.energy.viscous
     );
-    assert!(m.energy.viscous > 0.0);
+    assert!(m.state.energy.viscous > 0.0);
     assert!(drift < 5e-4, "{drift}");
 }
 
@@ -174,7 +174,7 @@ fn a_scene_file_carries_the_law_and_a_copy_continues_bit_for_bit() {
         m.step();
         copy.step();
     }
-    assert_eq!(m.node_x, copy.node_x);
-    assert_eq!(m.viscosity, copy.viscosity);
-    assert!(m.viscosity.dissipated > 0.0);
+    assert_eq!(m.state.node_x, copy.state.node_x);
+    assert_eq!(m.state.viscosity, copy.state.viscosity);
+    assert!(m.state.viscosity.dissipated > 0.0);
 }

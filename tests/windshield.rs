@@ -25,19 +25,19 @@ fn the_preset_builds_the_plate_it_describes() {
         assert!(zone.max[d] >= c + half - 1e-12 && zone.max[d] < c + half + h, "{zone:?}");
     }
     let cells = |d: usize| ((zone.max[d] - zone.min[d]) / h).round() as usize;
-    assert_eq!(m.counts.de, cells(0) * cells(2) * 4, "two DE layers in each of two glass plies");
+    assert_eq!(m.disc.counts.de, cells(0) * cells(2) * 4, "two DE layers in each of two glass plies");
     // the beads: k_n / w over the four strips of width w, the corner squares counted once
     let b = s.bead;
     let strips = (2.0 * (s.length + s.width) - 4.0 * b.width) * b.width;
-    let k = m.supports.bead.total_stiffness();
+    let k = m.disc.supports.bead.total_stiffness();
     assert!((k.y / (b.normal_stiffness / b.width * strips) - 1.0).abs() < 1e-12, "{k:?}");
     assert!((k.x / (b.tangential_stiffness / b.width * strips) - 1.0).abs() < 1e-12, "{k:?}");
     // multi-rate: the far field (off the zone's links, the sphere's contact nodes and the bead
     // strips) at twice the step, within 0.9 of the hexahedra's own limit
-    let far = m.far_field.as_ref().expect("the preset's far field");
+    let far = m.disc.far_field.as_ref().expect("the preset's far field");
     assert_eq!(far.ratio, 2);
     assert!(2.0 * m.dt <= 0.9 * far.fe_limit && far.fe_limit > m.stable.limit, "{:e} {:e}", far.fe_limit, m.dt);
-    assert!(far.coarse.len() > m.hexes.len() / 2, "{} of {} far", far.coarse.len(), m.hexes.len());
+    assert!(far.coarse.len() > m.disc.hexes.len() / 2, "{} of {} far", far.coarse.len(), m.disc.hexes.len());
     // the headform's kinetic energy, 1/2 4.5 kg (11.1 m/s)^2
     assert!((m.kinetic_energy_synchronized() - 0.5 * 4.5 * 11.1 * 11.1).abs() < 1e-9);
 }
@@ -55,14 +55,14 @@ fn the_struck_ply_breaks_under_the_contact_then_the_inner_ply_in_bending() {
     let mut m = Model::new(&s).unwrap();
     m.set_threads(0).unwrap();
     m.step_with_energy();
-    let e0 = m.energy.balance();
+    let e0 = m.state.energy.balance();
     let mut history = vec![];
-    while m.time < 40e-6 {
+    while m.state.time < 40e-6 {
         m.step();
-        history.push((m.time, m.deflection()));
+        history.push((m.state.time, m.deflection()));
     }
     m.step_with_energy();
-    let drift = (m.energy.balance() - e0).abs();
+    let drift = (m.state.energy.balance() - e0).abs();
     let report = m.crack_report().unwrap();
     let onset = |ply: usize| report.iter().find(|p| p.ply == ply).and_then(|p| p.onset_time).unwrap();
     let (inner, struck) = (onset(0), onset(2));

@@ -214,8 +214,8 @@ fn base_row(p: &Point, m: &Model) -> Row {
         level: p.level.clone(),
         value: p.value,
         accuracy: p.accuracy,
-        de: m.counts.de,
-        fe: m.counts.glass_fe + m.counts.interlayer_fe,
+        de: m.disc.counts.de,
+        fe: m.disc.counts.glass_fe + m.disc.counts.interlayer_fe,
         error: 0.0,
         figure: 0.0,
         error_2: None,
@@ -374,19 +374,19 @@ fn run_cantilever(p: &Point, reference: &[f64]) -> Row {
         let (mut worst, mut worst_eb, mut peak) = (0.0f64, 0.0f64, 0.0f64);
         // the stepping alone is timed: the reference's modal sum at every step is not the model's
         let mut step_wall = 0.0;
-        while m.time < CANTILEVER_END - 0.5 * m.dt {
+        while m.state.time < CANTILEVER_END - 0.5 * m.dt {
             let clock = Instant::now();
             m.step();
             step_wall += clock.elapsed().as_secs_f64();
             let d = m.deflection();
-            worst = worst.max((d - sampled(reference, m.time)).abs());
-            worst_eb = worst_eb.max((d - eb.deflection(p.scene.length, m.time)).abs());
+            worst = worst.max((d - sampled(reference, m.state.time)).abs());
+            worst_eb = worst_eb.max((d - eb.deflection(p.scene.length, m.state.time)).abs());
             if d.abs() > peak.abs() {
                 peak = d;
             }
         }
-        row.steps = m.steps;
-        row.stages = m.timings;
+        row.steps = m.state.steps;
+        row.stages = m.state.timings;
         row.error = worst / ref_peak;
         row.error_2 = Some(worst_eb / eb_peak);
         row.figure = peak;
@@ -521,7 +521,7 @@ fn run_plate(p: &Point, reference: f64) -> Row {
         let clock = Instant::now();
         let omega = plates::first_frequency_of(&mut m, shape, kirchhoff, periods);
         let step_wall = clock.elapsed().as_secs_f64();
-        row.stages = m.timings;
+        row.stages = m.state.timings;
         row.figure = omega;
         row.error = (omega / reference - 1.0).abs();
         row.error_2 = Some(omega / mindlin - 1.0);

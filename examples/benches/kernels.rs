@@ -26,26 +26,26 @@ fn model() -> Model {
 
 fn kernels(c: &mut Criterion) {
     let mut m = model();
-    println!("instruction set {:?}", m.hexes.schedule.isa);
+    println!("instruction set {:?}", m.disc.hexes.schedule.isa);
     let mut g = c.benchmark_group("kernels");
-    g.throughput(Throughput::Elements(m.hexes.len() as u64));
+    g.throughput(Throughput::Elements(m.disc.hexes.len() as u64));
     g.bench_function("fe_element_step", |b| {
-        b.iter(|| black_box(m.hexes.accumulate::<false>(black_box(&m.node_x), &mut m.node_f)))
+        b.iter(|| black_box(m.disc.hexes.accumulate::<false>(black_box(&m.state.node_x), &mut m.work.node_f)))
     });
     g.bench_function("fe_element_step_scalar_reference", |b| {
-        b.iter(|| black_box(m.hexes.accumulate_reference::<false>(black_box(&m.node_x), &mut m.node_f)))
+        b.iter(|| black_box(m.disc.hexes.accumulate_reference::<false>(black_box(&m.state.node_x), &mut m.work.node_f)))
     });
-    g.throughput(Throughput::Elements(m.bonds.len() as u64));
+    g.throughput(Throughput::Elements(m.disc.bonds.len() as u64));
     // the kernel with its struct-of-arrays copies in and out (the stepper's scratch, kept)
     let mut scratch = LatticeScratch::default();
     g.bench_function("de_bond_step", |b| {
         b.iter(|| {
-            black_box(m.bonds.accumulate_on::<false>(
+            black_box(m.disc.bonds.accumulate_on::<false>(
                 None,
-                black_box(&m.de_x),
-                &m.de_rot,
-                &mut m.de_f,
-                &mut m.de_m,
+                black_box(&m.state.de_x),
+                &m.work.de_rot,
+                &mut m.work.de_f,
+                &mut m.work.de_m,
                 &mut [],
                 &mut scratch,
             ))
@@ -53,32 +53,50 @@ fn kernels(c: &mut Criterion) {
     });
     g.bench_function("de_bond_step_scalar_reference", |b| {
         b.iter(|| {
-            black_box(m.bonds.accumulate_reference::<false>(black_box(&m.de_x), &m.de_rot, &mut m.de_f, &mut m.de_m))
-        })
-    });
-    g.throughput(Throughput::Elements(m.four_point.len() as u64));
-    g.bench_function("four_point_link_step", |b| {
-        b.iter(|| {
-            black_box(m.four_point.accumulate::<false>(
-                black_box(&m.de_x),
-                &m.de_rot,
-                &m.node_x,
-                &mut m.de_f,
-                &mut m.de_m,
-                &mut m.node_f,
+            black_box(m.disc.bonds.accumulate_reference::<false>(
+                black_box(&m.state.de_x),
+                &m.work.de_rot,
+                &mut m.work.de_f,
+                &mut m.work.de_m,
             ))
         })
     });
-    let mut imp = m.impactor.clone().unwrap();
+    g.throughput(Throughput::Elements(m.disc.four_point.len() as u64));
+    g.bench_function("four_point_link_step", |b| {
+        b.iter(|| {
+            black_box(m.disc.four_point.accumulate::<false>(
+                black_box(&m.state.de_x),
+                &m.work.de_rot,
+                &m.state.node_x,
+                &mut m.work.de_f,
+                &mut m.work.de_m,
+                &mut m.work.node_f,
+            ))
+        })
+    });
+    let mut imp = m.state.impactor.clone().unwrap();
     g.throughput(Throughput::Elements((imp.nodes.len() + imp.des.len()) as u64));
     g.bench_function("impactor_contact_point_step", |b| {
-        b.iter(|| black_box(imp.accumulate::<false>(black_box(&m.node_x), &mut m.node_f, &m.de_x, &mut m.de_f)))
+        b.iter(|| {
+            black_box(imp.accumulate::<false>(
+                black_box(&m.state.node_x),
+                &mut m.work.node_f,
+                &m.state.de_x,
+                &mut m.work.de_f,
+            ))
+        })
     });
-    let sup = m.supports.clone();
+    let sup = m.disc.supports.clone();
     g.throughput(Throughput::Elements((sup.lower.len() + sup.de.len()) as u64));
     g.bench_function("support_contact_pair_step", |b| {
         b.iter(|| {
-            black_box(sup.accumulate::<false>(black_box(&m.node_x), &m.node_x0, &mut m.node_f, &m.de_x, &mut m.de_f))
+            black_box(sup.accumulate::<false>(
+                black_box(&m.state.node_x),
+                &m.disc.node_x0,
+                &mut m.work.node_f,
+                &m.state.de_x,
+                &mut m.work.de_f,
+            ))
         })
     });
     g.throughput(Throughput::Elements(1));

@@ -393,7 +393,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, out: *mut fmi2FMUstat
         if out.is_null() {
             return Err("FMUstate is a null pointer".into());
         }
-        let snap = inst.run.clone();
+        let snap = inst.run.held();
         // SAFETY: checked non-null; an existing state must be one this instance handed out, and
         // is overwritten in place.
         unsafe { *out = inst.states.store(*out, snap)? };
@@ -404,8 +404,12 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, out: *mut fmi2FMUstat
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
     with_instance(c, "fmi2SetFMUstate", FMU_STATE, |inst| {
-        inst.run = inst.states.get(s)?.clone();
-        inst.run.restore_capacity();
+        // the live model's threads carry over (a held state has none)
+        let team = inst.run.model.as_ref().map(|m| m.work.team.clone());
+        inst.run = inst.states.get(s)?.restore();
+        if let (Some(m), Some(team)) = (inst.run.model.as_mut(), team) {
+            m.work.team = team;
+        }
         inst.restore_threads()?;
         Ok(fmi2Status::fmi2OK)
     })

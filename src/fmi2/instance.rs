@@ -177,7 +177,7 @@ impl Instance {
                     scene.name,
                     scene.accuracy.name(),
                     scene.lattice_radius(),
-                    m.counts,
+                    m.disc.counts,
                     m.dt,
                     m.step_ratio()
                 ),
@@ -249,7 +249,7 @@ impl Instance {
     pub fn exit_initialization(&mut self) -> Res {
         let m = self.model()?;
         let (cost, dt, name) = (m.estimated_cost(), m.dt, m.scene.name.clone());
-        let fracture_without_de = m.scene.fracture.enabled && m.fracture.is_none();
+        let fracture_without_de = m.scene.fracture.enabled && m.state.fracture.is_none();
         self.field_output()?;
         if fracture_without_de {
             self.logger.warning(&format!(
@@ -323,8 +323,8 @@ impl Instance {
                 ));
             }
         }
-        let t0 = model.time;
-        let impulse0 = model.contact_impulse[1];
+        let t0 = model.state.time;
+        let impulse0 = model.state.contact_impulse[1];
         let mut report = |tm: f64, t_end: f64, n: u64, wall: f64| {
             let done = (tm - t0) / (t_end - t0);
             logger.log(
@@ -340,9 +340,9 @@ impl Instance {
         let every = if logger.progress { PROGRESS_EVERY } else { f64::INFINITY };
         let mut guard = StepGuard::new(limit.unwrap_or(f64::INFINITY), every, Some(&mut report));
         let result = model.advance_until(end, &inputs, &mut guard);
-        let jump = model.position_jump;
-        let span = model.time - t0;
-        let mean_force = if span > 0.0 { (model.contact_impulse[1] - impulse0) / span } else { 0.0 };
+        let jump = model.state.position_jump;
+        let span = model.state.time - t0;
+        let mean_force = if span > 0.0 { (model.state.contact_impulse[1] - impulse0) / span } else { 0.0 };
         self.run.outputs.mean_contact_force = mean_force;
         match result {
             Ok(()) => {

@@ -16,7 +16,7 @@ impl Instance {
         let potential = m.compute_forces::<true>();
         let kinetic = m.kinetic_energy_synchronized();
         let elastic = potential.total();
-        let fracture = m.fracture.as_ref();
+        let fracture = m.state.fracture.as_ref();
         let fracture_energy = fracture.map_or(0.0, |fr| fr.dissipated(potential.cohesive));
         self.run.outputs = Outputs {
             contact_force: m.contact_force(),
@@ -24,12 +24,12 @@ impl Instance {
             stress: None,
             kinetic,
             elastic,
-            external_work: m.energy.external_work,
-            balance: kinetic + elastic - m.energy.external_work + m.energy.damping + fracture_energy,
+            external_work: m.state.energy.external_work,
+            balance: kinetic + elastic - m.state.energy.external_work + m.state.energy.damping + fracture_energy,
             stable_time_step: m.dt,
-            impactor_displacement: m.impactor.as_ref().map_or(0.0, |i| i.bottom - i.initial_bottom),
-            contact_force_xz: m.impactor.as_ref().map_or([0.0; 2], |i| i.lateral_force),
-            impactor_displacement_xz: m.impactor.as_ref().map_or([0.0; 2], |i| i.lateral),
+            impactor_displacement: m.state.impactor.as_ref().map_or(0.0, |i| i.bottom - i.initial_bottom),
+            contact_force_xz: m.state.impactor.as_ref().map_or([0.0; 2], |i| i.lateral_force),
+            impactor_displacement_xz: m.state.impactor.as_ref().map_or([0.0; 2], |i| i.lateral),
             fracture_energy,
             impactor_acceleration: m.impactor_acceleration(),
             mean_contact_force: self.run.outputs.mean_contact_force,
@@ -57,7 +57,8 @@ impl Instance {
         use crate::injury::hic::Hic;
         if self.run.outputs.hic.is_none() {
             let start = self.run.start_time;
-            let hic = self.run.model.as_mut().and_then(|m| m.head_injury.as_mut()).map_or(Hic::NONE, |h| h.evaluate());
+            let hic =
+                self.run.model.as_mut().and_then(|m| m.state.head_injury.as_mut()).map_or(Hic::NONE, |h| h.evaluate());
             let shift = |t: f64| if hic.value > 0.0 { start + t } else { -1.0 };
             self.run.outputs.hic = Some(Hic { value: hic.value, t1: shift(hic.t1), t2: shift(hic.t2) });
         }

@@ -158,7 +158,9 @@ impl Outputs {
     }
 }
 
-/// Everything of an instance that evolves; an FMU state (fmi2GetFMUstate) is a deep copy of it.
+/// Everything of an instance that evolves; an FMU state (fmi2GetFMUstate) is a copy of it
+/// whose model carries its discretisation shared and its state, not its workspace
+/// ([`Snapshot::held`]).
 #[derive(Clone, serde::Serialize, serde::Deserialize)]
 pub struct Snapshot {
     /// Current state (one of [`state`]).
@@ -177,7 +179,8 @@ pub struct Snapshot {
 
 /// First bytes of a serialized FMU state: magic and format version.
 const STATE_MAGIC: &[u8; 8] = b"LGFMUST\0";
-const STATE_VERSION: u32 = 10;
+/// 11: the model as scene, step and `State` (issue 26: the split into discretisation, state and workspace).
+const STATE_VERSION: u32 = 11;
 /// Magic, version, body length (u64 LE), CRC-32 of the body (u32 LE).
 const STATE_HEADER: usize = 8 + 4 + 8 + 4;
 
@@ -265,12 +268,40 @@ impl Snapshot {
 
     /// Re-reserves what the model's step relies on not to allocate (a clone or a deserialised
     /// copy holds its lists at their length only).
+    /// The copy an FMU state holds: everything, the model's discretisation shared (one `Arc`)
+    /// and its workspace left out (rebuilt by [`Snapshot::restore`]).
+    pub fn held(&self) -> Snapshot {
+        Snapshot {
+            state: self.state,
+            params: self.params.clone(),
+            inputs: self.inputs,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            time: self.time,
+            model: self.model.as_ref().map(|m| Box::new(m.held())),
+            outputs: self.outputs.clone(),
+            terminated: self.terminated,
+            next_frame: self.next_frame,
+        }
+    }
+
+    /// A held copy made live again (fmi2SetFMUstate): the model's workspace rebuilt from its
+    /// discretisation and state, the capacity of its growing records restored.
+    pub fn restore(&self) -> Snapshot {
+        let mut live = self.held();
+        if let Some(m) = live.model.as_mut() {
+            m.rebuild_workspace();
+        }
+        live.restore_capacity();
+        live
+    }
+
     pub fn restore_capacity(&mut self) {
         if let Some(m) = self.model.as_mut() {
-            if let Some(fr) = m.fracture.as_mut() {
+            if let Some(fr) = m.state.fracture.as_mut() {
                 fr.reserve();
             }
-            m.viscosity.reserve();
+            m.state.viscosity.reserve();
         }
     }
 

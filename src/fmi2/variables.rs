@@ -361,7 +361,7 @@ pub static VARIABLES: &[Variable] = &[
         start: None,
         range: Range::Any,
         description: "internal (fine) steps taken since the start, the work behind the outputs: wall time per step x this is the run's cost (saturates at 2147483647)",
-        access: Access::Integer { get: |i| Ok(i.built()?.steps.min(i32::MAX as u64) as i32), set: None },
+        access: Access::Integer { get: |i| Ok(i.built()?.state.steps.min(i32::MAX as u64) as i32), set: None },
     },
     Variable {
         name: "threads",

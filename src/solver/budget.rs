@@ -200,18 +200,18 @@ impl Model {
     /// step (the hexahedra's blocks, lanes included, the far field's at its rate; the
     /// visco-hyperelastic elements; bonds, links, nodes and DEs), divided by the step.
     pub fn estimated_cost(&self) -> f64 {
-        let isa = self.hexes.schedule.isa.unwrap_or_else(crate::exec::simd::Isa::detect);
+        let isa = self.disc.hexes.schedule.isa.unwrap_or_else(crate::exec::simd::Isa::detect);
         let k = kernel_cost::of(isa);
         let lanes = isa.lanes() as f64;
         let fe = |h: &crate::fe::HexForces| {
             h.schedule.kind.len() as f64 * lanes * k.fe_lane + h.visco.len() as f64 * k.visco_element
         };
-        let hexes = match &self.far_field {
+        let hexes = match &self.disc.far_field {
             Some(ff) => fe(&ff.fine) + fe(&ff.coarse) / ff.ratio as f64,
-            None => fe(&self.hexes),
+            None => fe(&self.disc.hexes),
         };
-        let c = &self.counts;
-        let bond = k.bond + if self.fracture.is_some() { k.fracture_bond } else { 0.0 };
+        let c = &self.disc.counts;
+        let bond = k.bond + if self.state.fracture.is_some() { k.fracture_bond } else { 0.0 };
         let per_step =
             hexes + c.bonds as f64 * bond + c.links as f64 * k.link + c.nodes as f64 * k.node + c.de as f64 * k.de;
         per_step / self.dt

@@ -40,7 +40,7 @@ pub struct PlyCracks {
 impl Model {
     /// Per glass ply that has DEs: the crack history (None without fracture).
     pub fn crack_report(&self) -> Option<Vec<PlyCracks>> {
-        let fr = self.fracture.as_ref()?;
+        let fr = self.state.fracture.as_ref()?;
         let h = self.scene.cell_size();
         let cell = |x: f64| (x / h).floor() as i64;
         let n_plies = self.scene.plies.len();
@@ -49,11 +49,13 @@ impl Model {
             let y0: f64 = self.scene.plies[..ply].iter().map(|p| p.thickness).sum();
             let layers = (self.scene.plies[ply].thickness / h).round() as usize;
             let in_ply: Vec<usize> =
-                (0..self.bonds.len()).filter(|&b| fr.ply_of(self.bonds.i[b] as usize) == ply).collect();
+                (0..self.disc.bonds.len()).filter(|&b| fr.ply_of(self.disc.bonds.i[b] as usize) == ply).collect();
             if in_ply.is_empty() {
                 continue;
             }
-            let mid = |b: usize| (self.de_x0[self.bonds.i[b] as usize] + self.de_x0[self.bonds.j[b] as usize]) * 0.5;
+            let mid = |b: usize| {
+                (self.disc.de_x0[self.disc.bonds.i[b] as usize] + self.disc.de_x0[self.disc.bonds.j[b] as usize]) * 0.5
+            };
             let mut report = PlyCracks {
                 ply,
                 onset_time: None,
@@ -96,11 +98,11 @@ impl Model {
                     BondState::Connective => {}
                 }
             }
-            let mut damaged = vec![f64::INFINITY; self.de_x0.len()];
+            let mut damaged = vec![f64::INFINITY; self.disc.de_x0.len()];
             for &b in &in_ply {
                 let t = fr.onset_time[b];
                 if t >= 0.0 {
-                    for d in [self.bonds.i[b], self.bonds.j[b]] {
+                    for d in [self.disc.bonds.i[b], self.disc.bonds.j[b]] {
                         damaged[d as usize] = damaged[d as usize].min(t);
                     }
                 }
@@ -120,7 +122,7 @@ impl Model {
                 .iter()
                 .enumerate()
                 .filter(|(_, t)| t.is_finite())
-                .map(|(d, _)| cell(self.de_x0[d].x))
+                .map(|(d, _)| cell(self.disc.de_x0[d].x))
                 .collect::<std::collections::BTreeSet<i64>>()
                 .into_iter()
                 .collect();
@@ -128,7 +130,7 @@ impl Model {
             for &c in &cols {
                 first.fill(f64::INFINITY);
                 for (d, &t) in damaged.iter().enumerate() {
-                    let x = self.de_x0[d];
+                    let x = self.disc.de_x0[d];
                     if t.is_finite() && (cell(x.x) - c).abs() <= BAND {
                         let layer = (((x.y - y0) / h).floor() as usize).min(layers - 1);
                         first[layer] = first[layer].min(t);

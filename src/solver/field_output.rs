@@ -119,11 +119,11 @@ impl Grid<'_> {
 impl Model {
     /// Damage of each DE: 0 intact, 1 a bond cohesive, 2 a bond broken (0 without fracture).
     pub fn de_damage(&self) -> Vec<u8> {
-        let mut damage = vec![0u8; self.de_x.len()];
-        if let Some(fr) = &self.fracture {
-            for b in 0..self.bonds.len() {
+        let mut damage = vec![0u8; self.state.de_x.len()];
+        if let Some(fr) = &self.state.fracture {
+            for b in 0..self.disc.bonds.len() {
                 let level = fr.state[b] as u8;
-                for d in [self.bonds.i[b], self.bonds.j[b]] {
+                for d in [self.disc.bonds.i[b], self.disc.bonds.j[b]] {
                     damage[d as usize] = damage[d as usize].max(level);
                 }
             }
@@ -136,15 +136,15 @@ impl Model {
     pub fn write_vtk(&self, dir: &Path, frame: usize, stress: bool) -> Result<Vec<PathBuf>, FieldOutputError> {
         std::fs::create_dir_all(dir)
             .map_err(|e| FieldOutputError { path: dir.to_path_buf(), message: e.to_string() })?;
-        let title = format!("{} t = {:.9e} s", self.scene.name, self.time);
+        let title = format!("{} t = {:.9e} s", self.scene.name, self.state.time);
         let mut files = vec![];
-        let nd = self.de_x.len();
+        let nd = self.state.de_x.len();
         if nd > 0 {
             let mut data = vec![
-                vectors("displacement", (0..nd).map(|d| self.de_x[d] - self.de_x0[d])),
+                vectors("displacement", (0..nd).map(|d| self.state.de_x[d] - self.disc.de_x0[d])),
                 Field::Scalars("damage", self.de_damage().iter().map(|&v| v as f64).collect()),
             ];
-            if let Some(fr) = &self.fracture {
+            if let Some(fr) = &self.state.fracture {
                 data.push(Field::Scalars("ply", (0..nd).map(|d| fr.ply_of(d) as f64).collect()));
             }
             if stress {
@@ -153,7 +153,7 @@ impl Model {
                 data.push(Field::Scalars("max_principal", s.iter().map(max_principal).collect()));
             }
             let des = Grid {
-                x: &self.de_x,
+                x: &self.state.de_x,
                 ty: CellType::Vertex,
                 per_cell: 1,
                 connectivity: (0..nd as u32).collect(),
@@ -162,36 +162,36 @@ impl Model {
             };
             files.push(des.write(dir.join(format!("de_{frame:05}.vtk")), &title)?);
 
-            let nb = self.bonds.len();
-            let (state, onset): (Vec<f64>, Vec<f64>) = match &self.fracture {
+            let nb = self.disc.bonds.len();
+            let (state, onset): (Vec<f64>, Vec<f64>) = match &self.state.fracture {
                 Some(fr) => (0..nb).map(|b| (fr.state[b] as u8 as f64, fr.onset_time[b])).unzip(),
                 None => (vec![BondState::Connective as u8 as f64; nb], vec![-1.0; nb]),
             };
             let bonds = Grid {
-                x: &self.de_x,
+                x: &self.state.de_x,
                 ty: CellType::Line,
                 per_cell: 2,
-                connectivity: (0..nb).flat_map(|b| [self.bonds.i[b], self.bonds.j[b]]).collect(),
+                connectivity: (0..nb).flat_map(|b| [self.disc.bonds.i[b], self.disc.bonds.j[b]]).collect(),
                 point_data: vec![],
                 cell_data: vec![Field::Scalars("state", state), Field::Scalars("onset_time", onset)],
             };
             files.push(bonds.write(dir.join(format!("bonds_{frame:05}.vtk")), &title)?);
         }
-        let ne = self.hexes.nodes.len();
+        let ne = self.disc.hexes.nodes.len();
         if ne > 0 {
             let mut cell_data = vec![];
             if stress {
-                let s = (0..ne).map(|e| von_mises(&self.hexes.stress(e, &self.node_x))).collect();
+                let s = (0..ne).map(|e| von_mises(&self.disc.hexes.stress(e, &self.state.node_x))).collect();
                 cell_data.push(Field::Scalars("von_mises", s));
             }
             let fe = Grid {
-                x: &self.node_x,
+                x: &self.state.node_x,
                 ty: CellType::Hexahedron,
                 per_cell: 8,
-                connectivity: self.hexes.nodes.iter().flatten().copied().collect(),
+                connectivity: self.disc.hexes.nodes.iter().flatten().copied().collect(),
                 point_data: vec![vectors(
                     "displacement",
-                    (0..self.node_x.len()).map(|n| self.node_x[n] - self.node_x0[n]),
+                    (0..self.state.node_x.len()).map(|n| self.state.node_x[n] - self.disc.node_x0[n]),
                 )],
                 cell_data,
             };

@@ -43,54 +43,86 @@ use std::sync::Arc;
 pub use time_step::StableStep;
 
 /// The complete state of a run.
+/// A run: the scene it was built from, the step, and three parts: the [`Discretisation`] (what
+/// the mesh is; shared by clones and FMU states, never written by a step), the [`State`] (what
+/// moves: what an FMU state and its serialization carry) and the [`Workspace`] (forces, scratch
+/// and threads, rebuilt from the other two). A step reads the discretisation, advances the state
+/// and overwrites the workspace; a discretisation that changes between steps (cells added,
+/// elements converted) is a new `Arc` with the state's arrays resized to it, the step kernels
+/// untouched.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Model {
     /// The scene it was built from.
     pub scene: Scene,
-    /// Element counts.
-    pub counts: Counts,
-    /// Time, s.
-    pub time: f64,
     /// Internal step, s.
     pub dt: f64,
     /// The stable-step terms the step was derived from.
     pub stable: StableStep,
+    /// What the mesh is (not serialized: a saved state is completed by [`Model::attach`]).
+    #[serde(skip)]
+    pub disc: Arc<Discretisation>,
+    /// What moves.
+    pub state: State,
+    /// Forces and scratch (not serialized).
+    #[serde(skip)]
+    pub work: Workspace,
+}
+
+/// What the mesh is: reference positions, masses, element and bond topology, links, supports,
+/// probes. Immutable during a step.
+#[derive(Clone, Debug, Default)]
+pub struct Discretisation {
+    /// Element counts.
+    pub counts: Counts,
+    /// Reference node positions, m.
+    pub node_x0: Vec<Vec3>,
+    /// Node masses, kg.
+    pub node_mass: Vec<f64>,
+    /// Per-dof inverse masses (0 for fixed dofs), 1/kg.
+    pub node_inv_mass: Vec<Vec3>,
+    /// Hexahedra.
+    pub hexes: HexForces,
+    /// The hexahedra split for multi-rate stepping, when the scene asks for it and it pays.
+    pub far_field: Option<FarField>,
+    /// Reference DE centres, m.
+    pub de_x0: Vec<Vec3>,
+    /// DE masses, kg.
+    pub de_mass: Vec<f64>,
+    /// DE inverse masses (0 if fixed), 1/kg.
+    pub de_inv_mass: Vec<f64>,
+    /// DE rotary inertias, kg m^2.
+    pub de_inertia: Vec<f64>,
+    /// DE inverse inertias (0 if fixed).
+    pub de_inv_inertia: Vec<f64>,
+    /// Lattice bonds.
+    pub bonds: Bonds,
+    /// The bonds of each DE: `de_bond_list[de_bond_start[d]..de_bond_start[d + 1]]`.
+    pub de_bond_start: Vec<u32>,
+    pub de_bond_list: Vec<u32>,
+    /// Four-point links.
+    pub four_point: FourPointLinks,
+    /// Links to FE face points (four-point links off the FE nodes, surface-centre links).
+    pub face_point: FacePointLinks,
+    /// Support contact pairs.
+    pub supports: SupportContacts,
+    /// The deflection probe.
+    pub probe: PointProbe,
+    /// The stress probe's cell.
+    pub stress_probe: Option<CellRef>,
+}
+
+/// What moves: positions, velocities, orientations, bond states, the impactor, histories and
+/// the records kept of them. An FMU state is this (with the scene and the step it runs at).
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct State {
+    /// Time, s.
+    pub time: f64,
     /// Steps taken.
     pub steps: u64,
-
-    // FE nodes
-    /// Reference node positions, m.
-    #[serde(skip)]
-    pub node_x0: Arc<Vec<Vec3>>,
     /// Node positions, m.
     pub node_x: Vec<Vec3>,
     /// Node velocities (half step), m/s.
     pub node_v: Vec<Vec3>,
-    /// Node forces, N.
-    #[serde(skip)]
-    pub node_f: Vec<Vec3>,
-    /// Node masses, kg.
-    #[serde(skip)]
-    pub node_mass: Arc<Vec<f64>>,
-    /// Per-dof inverse masses (0 for fixed dofs), 1/kg.
-    #[serde(skip)]
-    pub node_inv_mass: Arc<Vec<Vec3>>,
-    /// Hexahedra.
-    #[serde(skip)]
-    pub hexes: Arc<HexForces>,
-    /// The hexahedra split for multi-rate stepping, when the scene asks for it and it pays.
-    #[serde(skip)]
-    pub far_field: Option<Arc<FarField>>,
-    /// Where the far field's cycle stands.
-    far_phase: multi_rate::Phase,
-    /// The far field's forces (scratch, multi-rate only), N.
-    #[serde(skip)]
-    far_f: Vec<Vec3>,
-
-    // DEs
-    /// Reference DE centres, m.
-    #[serde(skip)]
-    pub de_x0: Arc<Vec<Vec3>>,
     /// DE centres, m.
     pub de_x: Vec<Vec3>,
     /// DE velocities (half step), m/s.
@@ -99,56 +131,16 @@ pub struct Model {
     pub de_omega: Vec<Vec3>,
     /// DE orientations.
     pub de_q: Vec<UnitQuaternion<f64>>,
-    /// DE rotation matrices (from `de_q`).
-    #[serde(skip)]
-    pub de_rot: Vec<Mat3>,
-    /// DE forces, N.
-    #[serde(skip)]
-    pub de_f: Vec<Vec3>,
-    /// DE moments, N m.
-    #[serde(skip)]
-    pub de_m: Vec<Vec3>,
-    /// DE masses, kg.
-    #[serde(skip)]
-    pub de_mass: Arc<Vec<f64>>,
-    /// DE inverse masses (0 if fixed), 1/kg.
-    #[serde(skip)]
-    pub de_inv_mass: Arc<Vec<f64>>,
-    /// DE rotary inertias, kg m^2.
-    #[serde(skip)]
-    pub de_inertia: Arc<Vec<f64>>,
-    /// DE inverse inertias (0 if fixed).
-    #[serde(skip)]
-    pub de_inv_inertia: Arc<Vec<f64>>,
-    /// Lattice bonds.
-    #[serde(skip)]
-    pub bonds: Arc<Bonds>,
     /// Bond states and the cohesive law, when the scene's fracture is on.
     pub fracture: Option<Fracture>,
-    #[serde(skip)]
-    de_bond_start: Arc<Vec<u32>>,
-    #[serde(skip)]
-    de_bond_list: Arc<Vec<u32>>,
-
-    /// Four-point links.
-    #[serde(skip)]
-    pub four_point: Arc<FourPointLinks>,
-    /// Links to FE face points (four-point links off the FE nodes, surface-centre links).
-    #[serde(skip)]
-    pub face_point: Arc<FacePointLinks>,
+    /// Where the far field's cycle stands.
+    pub far_phase: multi_rate::Phase,
     /// The rigid impactor.
     pub impactor: Option<RigidImpactor>,
-    /// Support contact pairs.
-    #[serde(skip)]
-    pub supports: Arc<SupportContacts>,
-    patch: Option<ForcePatch>,
-    patch_nodes: Vec<(u32, f64)>,
-    patch_des: Vec<(u32, f64)>,
-    #[serde(skip)]
-    probe: Arc<PointProbe>,
-    #[serde(skip)]
-    stress_probe: Arc<Option<CellRef>>,
-
+    /// The force patch and the nodes and DEs it loads (with their weights).
+    pub patch: Option<ForcePatch>,
+    pub patch_nodes: Vec<(u32, f64)>,
+    pub patch_des: Vec<(u32, f64)>,
     /// Energy bookkeeping.
     pub energy: Energy,
     /// Wall time spent in each stage of the step, accumulated over all steps.
@@ -158,20 +150,10 @@ pub struct Model {
     /// The current inputs.
     pub inputs: Inputs,
     /// Time at which the inputs were set (start of the communication step), s.
-    input_time: f64,
+    pub input_time: f64,
     /// Length of the previous step, s (0 before the first: the first kick is a half step
     /// from the initial velocities at t = 0).
-    prev_dt: f64,
-    /// The threads that step this model (none: the caller's thread alone).
-    #[serde(skip)]
-    team: parallel::Threads,
-    /// Per-chunk partial sums of the parallel kernels (scratch).
-    #[serde(skip)]
-    partial: Vec<f64>,
-    /// The bond kernel's struct-of-arrays copies of the DE state (scratch; a clone's is empty
-    /// until its first step).
-    #[serde(skip)]
-    lattice: LatticeScratch,
+    pub prev_dt: f64,
     /// The impactor's head injury channel (with an impactor in the scene).
     pub head_injury: Option<HeadInjury>,
     /// The impulse of the glass on the impactor since t = 0 (x, y, z), N s: the sum of the
@@ -184,6 +166,29 @@ pub struct Model {
     /// positions follow its velocities), and the work of that jump on the glass, J (in
     /// `energy.external_work`).
     pub position_jump: (f64, f64),
+}
+
+/// Forces, derived arrays and scratch: overwritten by every step, rebuilt from the
+/// discretisation and the state ([`Model::attach`]).
+#[derive(Clone, Debug, Default)]
+pub struct Workspace {
+    /// Node forces, N.
+    pub node_f: Vec<Vec3>,
+    /// The far field's forces (multi-rate only), N.
+    pub far_f: Vec<Vec3>,
+    /// DE rotation matrices (from the state's orientations).
+    pub de_rot: Vec<Mat3>,
+    /// DE forces, N.
+    pub de_f: Vec<Vec3>,
+    /// DE moments, N m.
+    pub de_m: Vec<Vec3>,
+    /// Per-chunk partial sums of the parallel kernels.
+    pub partial: Vec<f64>,
+    /// The bond kernel's struct-of-arrays copies of the DE state (a clone's is empty until its
+    /// first step).
+    pub lattice: LatticeScratch,
+    /// The threads that step this model (none: the caller's thread alone).
+    pub team: parallel::Threads,
 }
 
 /// Where step time goes: wall time per stage, summed over the steps taken, s.
@@ -263,69 +268,71 @@ impl Model {
             Fracture::new(scene.fracture.law(), &m.bonds, std::mem::take(&mut m.de_ply), &modulus)
         });
         let visco_elements = m.hexes.visco.len();
-        let mut model = Model {
+        let head_injury = m
+            .impactor
+            .as_ref()
+            .map(|i| HeadInjury::new(scene.hic.channel_class, scene.hic.sample_rate, scene.hic.window, i.mass));
+        let disc = Discretisation {
             counts: m.counts,
+            node_x0: m.node_x.clone(),
+            node_mass: m.node_mass,
+            node_inv_mass,
+            hexes: m.hexes,
+            far_field: None,
+            de_x0: m.de_x.clone(),
+            de_mass: m.de_mass,
+            de_inv_mass,
+            de_inertia: m.de_inertia,
+            de_inv_inertia,
+            bonds: m.bonds,
+            de_bond_start: m.de_bond_start,
+            de_bond_list: m.de_bond_list,
+            four_point: m.four_point,
+            face_point: m.face_point,
+            supports: m.supports,
+            probe: m.probe,
+            stress_probe: m.stress_probe,
+        };
+        let state = State {
             time: 0.0,
-            dt: 0.0,
-            stable: StableStep::default(),
             steps: 0,
-            node_x0: Arc::new(m.node_x.clone()),
             node_x: m.node_x,
             node_v: vec![Vec3::zeros(); nn],
-            node_f: vec![Vec3::zeros(); nn],
-            node_mass: Arc::new(m.node_mass),
-            node_inv_mass: Arc::new(node_inv_mass),
-            hexes: Arc::new(m.hexes),
-            far_field: None,
-            far_phase: multi_rate::Phase::default(),
-            far_f: vec![],
-            de_x0: Arc::new(m.de_x.clone()),
             de_x: m.de_x,
             de_v: vec![Vec3::zeros(); nd],
             de_omega: vec![Vec3::zeros(); nd],
             de_q: vec![UnitQuaternion::identity(); nd],
-            de_rot: vec![Mat3::identity(); nd],
-            de_f: vec![Vec3::zeros(); nd],
-            de_m: vec![Vec3::zeros(); nd],
-            de_mass: Arc::new(m.de_mass),
-            de_inv_mass: Arc::new(de_inv_mass),
-            de_inertia: Arc::new(m.de_inertia),
-            de_inv_inertia: Arc::new(de_inv_inertia),
-            bonds: Arc::new(m.bonds),
             fracture,
-            de_bond_start: Arc::new(m.de_bond_start),
-            de_bond_list: Arc::new(m.de_bond_list),
-            four_point: Arc::new(m.four_point),
-            face_point: Arc::new(m.face_point),
-            head_injury: m
-                .impactor
-                .as_ref()
-                .map(|i| HeadInjury::new(scene.hic.channel_class, scene.hic.sample_rate, scene.hic.window, i.mass)),
+            far_phase: multi_rate::Phase::default(),
             impactor: m.impactor,
-            supports: Arc::new(m.supports),
             patch: scene.force_patch.clone(),
             patch_nodes: m.patch_nodes,
             patch_des: m.patch_des,
-            probe: Arc::new(m.probe),
-            stress_probe: Arc::new(m.stress_probe),
             energy: Energy::default(),
             timings: StageTimes::default(),
             drive: Drive::Scene,
             inputs: Inputs::default(),
             input_time: 0.0,
             prev_dt: 0.0,
-            position_jump: (0.0, 0.0),
+            head_injury,
             contact_impulse: [0.0; 3],
             viscosity: viscosity::Viscosity::new(visco_elements),
-            team: parallel::Threads::default(),
-            partial: vec![],
-            lattice: LatticeScratch::default(),
+            position_jump: (0.0, 0.0),
+        };
+        let mut model = Model {
+            dt: 0.0,
+            stable: StableStep::default(),
+            disc: Arc::new(disc),
+            state,
+            work: Workspace::default(),
             scene,
         };
+        model.work.de_rot = vec![Mat3::identity(); nd];
         model.size_scratch();
         model.stable = time_step::stable_step(&mut model);
         model.dt = model.scene.time_step_safety * model.stable.limit;
-        model.far_field = FarField::split(&model).ok().map(Arc::new);
+        let far_field = FarField::split(&model).ok();
+        Arc::get_mut(&mut model.disc).expect("not shared yet").far_field = far_field;
         model.size_scratch();
         model
     }
@@ -333,7 +340,7 @@ impl Model {
     /// Fine steps per step of the FE far field (1: one step for the whole model; see
     /// [`multi_rate`]).
     pub fn step_ratio(&self) -> u32 {
-        self.far_field.as_ref().map_or(1, |f| f.ratio)
+        self.disc.far_field.as_ref().map_or(1, |f| f.ratio)
     }
 
     /// Completes a model read from a saved state (which holds the evolving state only) with the
@@ -342,70 +349,78 @@ impl Model {
     /// saved configuration (which changes no state: a bond's state and its cohesive work depend
     /// on the configuration only).
     pub fn attach(&mut self, base: &Model) -> Result<(), String> {
-        if self.scene != base.scene || self.counts != base.counts {
+        if self.scene != base.scene {
             return Err(format!(
-                "the saved state is of scene '{}' ({:?}), not of the model given ('{}', {:?})",
-                self.scene.name, self.counts, base.scene.name, base.counts
+                "the saved state is of scene '{}', not of the model given ('{}')",
+                self.scene.name, base.scene.name
             ));
         }
+        let (d, st) = (&base.disc, &self.state);
         let lengths = [
-            (self.node_x.len(), base.node_x0.len()),
-            (self.node_v.len(), base.node_x0.len()),
-            (self.de_x.len(), base.de_x0.len()),
-            (self.de_v.len(), base.de_x0.len()),
-            (self.de_omega.len(), base.de_x0.len()),
-            (self.de_q.len(), base.de_x0.len()),
-            (self.viscosity.states.len(), base.hexes.visco.len()),
-            (self.viscosity.strain.len(), base.hexes.visco.len()),
-            (self.viscosity.overstress.len(), base.hexes.visco.len()),
+            (st.node_x.len(), d.node_x0.len()),
+            (st.node_v.len(), d.node_x0.len()),
+            (st.de_x.len(), d.de_x0.len()),
+            (st.de_v.len(), d.de_x0.len()),
+            (st.de_omega.len(), d.de_x0.len()),
+            (st.de_q.len(), d.de_x0.len()),
+            (st.viscosity.states.len(), d.hexes.visco.len()),
+            (st.viscosity.strain.len(), d.hexes.visco.len()),
+            (st.viscosity.overstress.len(), d.hexes.visco.len()),
         ];
         if lengths.iter().any(|(a, b)| a != b) {
             return Err("the saved state's arrays do not match its scene".into());
         }
-        match (&mut self.fracture, &base.fracture) {
+        match (&mut self.state.fracture, &base.state.fracture) {
             (Some(f), Some(b)) => f.attach(b)?,
             (None, None) => {}
             _ => return Err("the saved state and the model disagree on fracture".into()),
         }
-        self.node_x0 = Arc::clone(&base.node_x0);
-        self.node_mass = Arc::clone(&base.node_mass);
-        self.node_inv_mass = Arc::clone(&base.node_inv_mass);
-        self.hexes = Arc::clone(&base.hexes);
-        self.far_field = base.far_field.clone();
-        self.de_x0 = Arc::clone(&base.de_x0);
-        self.de_mass = Arc::clone(&base.de_mass);
-        self.de_inv_mass = Arc::clone(&base.de_inv_mass);
-        self.de_inertia = Arc::clone(&base.de_inertia);
-        self.de_inv_inertia = Arc::clone(&base.de_inv_inertia);
-        self.bonds = Arc::clone(&base.bonds);
-        self.de_bond_start = Arc::clone(&base.de_bond_start);
-        self.de_bond_list = Arc::clone(&base.de_bond_list);
-        self.four_point = Arc::clone(&base.four_point);
-        self.face_point = Arc::clone(&base.face_point);
-        self.supports = Arc::clone(&base.supports);
-        self.probe = Arc::clone(&base.probe);
-        self.stress_probe = Arc::clone(&base.stress_probe);
-        self.team = base.team.clone();
-        self.de_rot = self.de_q.iter().map(|q| q.to_rotation_matrix().into_inner()).collect();
-        self.node_f = vec![Vec3::zeros(); self.node_x.len()];
-        self.de_f = vec![Vec3::zeros(); self.de_x.len()];
-        self.de_m = vec![Vec3::zeros(); self.de_x.len()];
-        self.size_scratch();
-        let timings = self.timings;
-        self.compute_forces::<false>();
-        self.timings = timings;
+        self.disc = Arc::clone(&base.disc);
+        self.work = Workspace { team: base.work.team.clone(), ..Workspace::default() };
+        self.rebuild_workspace();
         Ok(())
+    }
+
+    /// A copy that carries the discretisation (shared) and the state, with an empty workspace
+    /// and no threads: what an FMU state holds. [`Model::rebuild_workspace`] makes it steppable.
+    pub fn held(&self) -> Model {
+        Model {
+            scene: self.scene.clone(),
+            dt: self.dt,
+            stable: self.stable,
+            disc: Arc::clone(&self.disc),
+            state: self.state.clone(),
+            work: Workspace::default(),
+        }
+    }
+
+    /// Rebuilds the workspace from the discretisation and the state: the rotation matrices from
+    /// the orientations, the buffers sized, the forces evaluated at the state's configuration
+    /// (which changes no state: a bond's state and its cohesive work depend on the configuration
+    /// only, and the stage timings are kept). The threads are the caller's to start.
+    pub fn rebuild_workspace(&mut self) {
+        self.work.de_rot = self.state.de_q.iter().map(|q| q.to_rotation_matrix().into_inner()).collect();
+        self.size_scratch();
+        let timings = self.state.timings;
+        self.compute_forces::<false>();
+        self.state.timings = timings;
     }
 
     /// Sizes the per-chunk scratch for the kernels' chunk counts.
     fn size_scratch(&mut self) {
-        let mut n = self.hexes.schedule.chunks().max(self.bonds.schedule.chunks()).max(self.integration_chunks());
-        if let Some(ff) = &self.far_field {
+        let d = &self.disc;
+        let mut n = d.hexes.schedule.chunks().max(d.bonds.schedule.chunks()).max(self.integration_chunks());
+        if let Some(ff) = &d.far_field {
             n = n.max(ff.fine.schedule.chunks()).max(ff.coarse.schedule.chunks());
         }
-        self.far_f = vec![Vec3::zeros(); if self.far_field.is_some() { self.node_x.len() } else { 0 }];
-        self.partial = vec![0.0; n];
-        self.lattice.fit(self.de_x.len());
+        let (nn, nd) = (self.state.node_x.len(), self.state.de_x.len());
+        let w = &mut self.work;
+        w.far_f = vec![Vec3::zeros(); if d.far_field.is_some() { nn } else { 0 }];
+        w.node_f = vec![Vec3::zeros(); nn];
+        w.de_f = vec![Vec3::zeros(); nd];
+        w.de_m = vec![Vec3::zeros(); nd];
+        w.partial = vec![0.0; n];
+        w.lattice.fit(nd);
     }
 
     /// Steps this model on `threads` threads (0: as many as the host has cores; 1: the caller's
@@ -413,60 +428,61 @@ impl Model {
     /// when the model (and every clone of it) is dropped.
     pub fn set_threads(&mut self, threads: usize) -> std::io::Result<()> {
         let n = if threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads };
-        self.team = parallel::Threads::new(n)?;
+        self.work.team = parallel::Threads::new(n)?;
         Ok(())
     }
 
     /// Threads this model steps on.
     pub fn threads(&self) -> usize {
-        self.team.get().map_or(1, |t| t.threads())
+        self.work.team.get().map_or(1, |t| t.threads())
     }
 
     /// Total force of the force patch at time t, N.
     fn patch_force(&self, t: f64) -> f64 {
-        match self.drive {
-            Drive::Force => self.inputs.force,
-            _ => self.patch.as_ref().map_or(0.0, |p| p.force(t)),
+        match self.state.drive {
+            Drive::Force => self.state.inputs.force,
+            _ => self.state.patch.as_ref().map_or(0.0, |p| p.force(t)),
         }
     }
 
     /// Length of the last step taken, s (the stored velocities are half of it behind
     /// [`Model::time`]).
     pub fn last_step(&self) -> f64 {
-        self.prev_dt
+        self.state.prev_dt
     }
 
     /// Chooses how the run is driven; only before the first step.
     pub fn set_drive(&mut self, drive: Drive) -> Result<(), DriveError> {
-        if self.steps > 0 {
-            return Err(DriveError::AlreadyRunning { time: self.time });
+        if self.state.steps > 0 {
+            return Err(DriveError::AlreadyRunning { time: self.state.time });
         }
         let unsupported = |needs| DriveError::Unsupported { mode: drive, needs, scene: self.scene.name.clone() };
         match drive {
             Drive::Scene => {}
             Drive::Force => {
-                if self.patch_nodes.is_empty() && self.patch_des.is_empty() {
+                if self.state.patch_nodes.is_empty() && self.state.patch_des.is_empty() {
                     // the impactor's footprint becomes the load patch
-                    let imp = self.impactor.take().ok_or_else(|| unsupported("a force patch or an impactor"))?;
+                    let imp = self.state.impactor.take().ok_or_else(|| unsupported("a force patch or an impactor"))?;
                     let total: f64 = imp.node_stiffness.iter().chain(&imp.de_stiffness).sum();
-                    self.patch_nodes =
+                    self.state.patch_nodes =
                         imp.nodes.iter().zip(&imp.node_stiffness).map(|(&n, &k)| (n, k / total)).collect();
-                    self.patch_des = imp.des.iter().zip(&imp.de_stiffness).map(|(&d, &k)| (d, k / total)).collect();
+                    self.state.patch_des =
+                        imp.des.iter().zip(&imp.de_stiffness).map(|(&d, &k)| (d, k / total)).collect();
                 } else {
-                    self.impactor = None;
+                    self.state.impactor = None;
                 }
-                self.patch = None;
+                self.state.patch = None;
             }
             Drive::Motion | Drive::Free => {
-                if self.impactor.is_none() {
+                if self.state.impactor.is_none() {
                     return Err(unsupported("an impactor"));
                 }
                 if drive == Drive::Motion {
-                    self.patch = None;
+                    self.state.patch = None;
                 }
             }
         }
-        self.drive = drive;
+        self.state.drive = drive;
         Ok(())
     }
 
@@ -488,7 +504,7 @@ impl Model {
     /// Length of a communication step from now to `end` ticks of the clock ([`clock`]), s (0 or
     /// less: no step).
     pub fn span_until(&self, end: u64) -> f64 {
-        clock::seconds(end) - self.time
+        clock::seconds(end) - self.state.time
     }
 
     /// Number of internal steps [`Model::advance_until`] takes to `end` ticks (0: none).
@@ -505,7 +521,7 @@ impl Model {
     /// guard's wall-clock limit is reached ([`DriveError::Interrupted`], the state consistent at
     /// that model time), and reports progress through the guard.
     pub fn advance_guarded(&mut self, h: f64, inputs: &Inputs, guard: &mut StepGuard) -> Result<(), DriveError> {
-        let end = (h.is_finite() && h > 0.0).then(|| clock::ticks(self.time + h)).flatten();
+        let end = (h.is_finite() && h > 0.0).then(|| clock::ticks(self.state.time + h)).flatten();
         let end = end.ok_or(DriveError::InvalidInput { what: "communication step size h (s)", value: h })?;
         self.advance_until(end, inputs, guard)
     }
@@ -525,37 +541,38 @@ impl Model {
                 return Err(DriveError::InvalidInput { what, value: v });
             }
         }
-        self.position_jump = (0.0, 0.0);
-        if let Some(imp) = self.impactor.as_mut().filter(|_| self.drive == Drive::Motion) {
+        self.state.position_jump = (0.0, 0.0);
+        if let Some(imp) = self.state.impactor.as_mut().filter(|_| self.state.drive == Drive::Motion) {
             // The prescribed body moves to its new position at fixed glass: the work it does is
             // the change of the contact energy (exact for the penalty), and the velocity change
             // since the last inputs explains up to |dv| h of the move (a smooth motion sampled at
             // the communication points moves about |dv| h / 2 beyond p + v h).
             let new_bottom = imp.initial_bottom + inputs.position;
-            let before = imp.energy(&self.node_x, &self.de_x);
+            let before = imp.energy(&self.state.node_x, &self.state.de_x);
             let jump = new_bottom - imp.bottom;
             imp.bottom = new_bottom;
             imp.velocity = inputs.velocity;
-            let work = imp.energy(&self.node_x, &self.de_x) - before;
-            self.energy.external_work += work;
-            let explained = (inputs.velocity - self.inputs.velocity).abs() * (self.time - self.input_time);
+            let work = imp.energy(&self.state.node_x, &self.state.de_x) - before;
+            self.state.energy.external_work += work;
+            let explained =
+                (inputs.velocity - self.state.inputs.velocity).abs() * (self.state.time - self.state.input_time);
             let tolerance = explained + 1e-9 * self.scene.cell_size();
-            self.position_jump = (if jump.abs() > tolerance { jump } else { 0.0 }, work);
+            self.state.position_jump = (if jump.abs() > tolerance { jump } else { 0.0 }, work);
         }
-        self.inputs = *inputs;
-        self.input_time = self.time;
+        self.state.inputs = *inputs;
+        self.state.input_time = self.state.time;
         self.advance_to_guarded(clock::seconds(end), guard)?;
         if self.state_is_finite() {
             Ok(())
         } else {
-            Err(DriveError::Diverged { time: self.time })
+            Err(DriveError::Diverged { time: self.state.time })
         }
     }
 
     /// Whether every position (and the impactor) is finite.
     pub fn state_is_finite(&self) -> bool {
-        self.node_x.iter().chain(&self.de_x).all(|x| x.iter().all(|v| v.is_finite()))
-            && self.impactor.as_ref().is_none_or(|i| {
+        self.state.node_x.iter().chain(&self.state.de_x).all(|x| x.iter().all(|v| v.is_finite()))
+            && self.state.impactor.as_ref().is_none_or(|i| {
                 i.bottom.is_finite()
                     && i.force.is_finite()
                     && i.lateral.iter().chain(&i.lateral_force).all(|v| v.is_finite())
@@ -572,56 +589,73 @@ impl Model {
     /// a multi-rate model; [`FarForces::All`] without a far field).
     fn compute_forces_with<const ENERGY: bool>(&mut self, far: FarForces) -> Potential {
         let clock = std::time::Instant::now();
-        self.node_f.fill(Vec3::zeros());
-        self.de_f.fill(Vec3::zeros());
-        self.de_m.fill(Vec3::zeros());
-        let team = self.team.get();
+        self.work.node_f.fill(Vec3::zeros());
+        self.work.de_f.fill(Vec3::zeros());
+        self.work.de_m.fill(Vec3::zeros());
+        let team = self.work.team.get();
         let mut e = Potential::default();
-        match (&self.far_field, far) {
+        match (&self.disc.far_field, far) {
             (Some(ff), far) if far != FarForces::All => {
-                e.fe = ff.fine.accumulate_on::<ENERGY>(team, &self.node_x, &mut self.node_f, &mut self.partial);
+                e.fe = ff.fine.accumulate_on::<ENERGY>(
+                    team,
+                    &self.state.node_x,
+                    &mut self.work.node_f,
+                    &mut self.work.partial,
+                );
                 if far != FarForces::Skip {
                     for &n in &ff.nodes {
-                        self.far_f[n as usize] = Vec3::zeros();
+                        self.work.far_f[n as usize] = Vec3::zeros();
                     }
-                    e.fe += ff.coarse.accumulate_on::<ENERGY>(team, &self.node_x, &mut self.far_f, &mut self.partial);
+                    e.fe += ff.coarse.accumulate_on::<ENERGY>(
+                        team,
+                        &self.state.node_x,
+                        &mut self.work.far_f,
+                        &mut self.work.partial,
+                    );
                 }
                 if let FarForces::Kick(scale) = far {
                     for &n in &ff.nodes {
-                        self.node_f[n as usize] += self.far_f[n as usize] * scale;
+                        self.work.node_f[n as usize] += self.work.far_f[n as usize] * scale;
                     }
                 }
             }
-            _ => e.fe = self.hexes.accumulate_on::<ENERGY>(team, &self.node_x, &mut self.node_f, &mut self.partial),
+            _ => {
+                e.fe = self.disc.hexes.accumulate_on::<ENERGY>(
+                    team,
+                    &self.state.node_x,
+                    &mut self.work.node_f,
+                    &mut self.work.partial,
+                )
+            }
         }
-        if !self.hexes.visco.is_empty() {
-            let history = self.viscosity.history(self.prev_dt);
-            e.fe += self.hexes.visco_forces::<ENERGY>(&self.node_x, &mut self.node_f, history);
+        if !self.disc.hexes.visco.is_empty() {
+            let history = self.state.viscosity.history(self.state.prev_dt);
+            e.fe += self.disc.hexes.visco_forces::<ENERGY>(&self.state.node_x, &mut self.work.node_f, history);
         }
         let t_fe = clock.elapsed().as_secs_f64();
-        match &mut self.fracture {
+        match &mut self.state.fracture {
             None => {
-                e.bonds = self.bonds.accumulate_on::<ENERGY>(
+                e.bonds = self.disc.bonds.accumulate_on::<ENERGY>(
                     team,
-                    &self.de_x,
-                    &self.de_rot,
-                    &mut self.de_f,
-                    &mut self.de_m,
-                    &mut self.partial,
-                    &mut self.lattice,
+                    &self.state.de_x,
+                    &self.work.de_rot,
+                    &mut self.work.de_f,
+                    &mut self.work.de_m,
+                    &mut self.work.partial,
+                    &mut self.work.lattice,
                 )
             }
             Some(fr) => {
                 let fe = fr.accumulate_on::<ENERGY>(
                     team,
-                    &self.bonds,
-                    &self.de_x,
-                    &self.de_rot,
-                    &mut self.de_f,
-                    &mut self.de_m,
-                    self.time,
-                    &mut self.partial,
-                    &mut self.lattice,
+                    &self.disc.bonds,
+                    &self.state.de_x,
+                    &self.work.de_rot,
+                    &mut self.work.de_f,
+                    &mut self.work.de_m,
+                    self.state.time,
+                    &mut self.work.partial,
+                    &mut self.work.lattice,
                 );
                 e.bonds = fe.connective;
                 e.cohesive = fe.cohesive;
@@ -629,55 +663,60 @@ impl Model {
             }
         }
         let t_bonds = clock.elapsed().as_secs_f64();
-        e.links = self.four_point.accumulate::<ENERGY>(
-            &self.de_x,
-            &self.de_rot,
-            &self.node_x,
-            &mut self.de_f,
-            &mut self.de_m,
-            &mut self.node_f,
-        ) + self.face_point.accumulate::<ENERGY>(
-            &self.de_x,
-            &self.de_rot,
-            &self.node_x,
-            &mut self.de_f,
-            &mut self.de_m,
-            &mut self.node_f,
+        e.links = self.disc.four_point.accumulate::<ENERGY>(
+            &self.state.de_x,
+            &self.work.de_rot,
+            &self.state.node_x,
+            &mut self.work.de_f,
+            &mut self.work.de_m,
+            &mut self.work.node_f,
+        ) + self.disc.face_point.accumulate::<ENERGY>(
+            &self.state.de_x,
+            &self.work.de_rot,
+            &self.state.node_x,
+            &mut self.work.de_f,
+            &mut self.work.de_m,
+            &mut self.work.node_f,
         );
         let t_links = clock.elapsed().as_secs_f64();
-        if let Some(imp) = &mut self.impactor {
-            e.contact += imp.accumulate::<ENERGY>(&self.node_x, &mut self.node_f, &self.de_x, &mut self.de_f);
+        if let Some(imp) = &mut self.state.impactor {
+            e.contact += imp.accumulate::<ENERGY>(
+                &self.state.node_x,
+                &mut self.work.node_f,
+                &self.state.de_x,
+                &mut self.work.de_f,
+            );
         }
-        e.contact += self.supports.accumulate::<ENERGY>(
-            &self.node_x,
-            &self.node_x0,
-            &mut self.node_f,
-            &self.de_x,
-            &mut self.de_f,
+        e.contact += self.disc.supports.accumulate::<ENERGY>(
+            &self.state.node_x,
+            &self.disc.node_x0,
+            &mut self.work.node_f,
+            &self.state.de_x,
+            &mut self.work.de_f,
         );
-        let p = self.patch_force(self.time);
-        for &(n, w) in &self.patch_nodes {
-            self.node_f[n as usize].y += p * w;
+        let p = self.patch_force(self.state.time);
+        for &(n, w) in &self.state.patch_nodes {
+            self.work.node_f[n as usize].y += p * w;
         }
-        for &(d, w) in &self.patch_des {
-            self.de_f[d as usize].y += p * w;
+        for &(d, w) in &self.state.patch_des {
+            self.work.de_f[d as usize].y += p * w;
         }
         let t_all = clock.elapsed().as_secs_f64();
-        self.timings.fe += t_fe;
-        self.timings.bonds += t_bonds - t_fe;
-        self.timings.links += t_links - t_bonds;
-        self.timings.contact += t_all - t_links;
+        self.state.timings.fe += t_fe;
+        self.state.timings.bonds += t_bonds - t_fe;
+        self.state.timings.links += t_links - t_bonds;
+        self.state.timings.contact += t_all - t_links;
         e
     }
 
     /// Power of the force patch at the current velocities, W.
     fn patch_power(&self, force: f64) -> f64 {
         let mut p = 0.0;
-        for &(n, w) in &self.patch_nodes {
-            p += force * w * self.node_v[n as usize].y;
+        for &(n, w) in &self.state.patch_nodes {
+            p += force * w * self.state.node_v[n as usize].y;
         }
-        for &(d, w) in &self.patch_des {
-            p += force * w * self.de_v[d as usize].y;
+        for &(d, w) in &self.state.patch_des {
+            p += force * w * self.state.de_v[d as usize].y;
         }
         p
     }
@@ -697,38 +736,38 @@ impl Model {
         // Central differences with variable steps: positions advance by dt, velocities (the
         // kick at t_n) by the mean of the steps on either side of t_n.
         let dt = self.dt;
-        let dt_prev = self.prev_dt;
+        let dt_prev = self.state.prev_dt;
         let kick = 0.5 * (dt_prev + dt);
         // the far field kicks at every `ratio`-th step by its own central-difference kick
-        let (far, far_due) = match &self.far_field {
+        let (far, far_due) = match &self.disc.far_field {
             None => (FarForces::All, false),
-            Some(ff) if self.steps == 0 || self.far_phase.since >= ff.ratio => {
-                let far_kick = 0.5 * (self.far_phase.elapsed + ff.ratio as f64 * dt);
+            Some(ff) if self.state.steps == 0 || self.state.far_phase.since >= ff.ratio => {
+                let far_kick = 0.5 * (self.state.far_phase.elapsed + ff.ratio as f64 * dt);
                 (FarForces::Kick(far_kick / kick), true)
             }
             Some(_) if ENERGY => (FarForces::EnergyOnly, false),
             Some(_) => (FarForces::Skip, false),
         };
         let potential = self.compute_forces_with::<ENERGY>(far);
-        if !self.hexes.visco.is_empty() {
-            self.viscosity.commit(&self.hexes, dt_prev);
-            self.energy.viscous = self.viscosity.dissipated;
+        if !self.disc.hexes.visco.is_empty() {
+            self.state.viscosity.commit(&self.disc.hexes, dt_prev);
+            self.state.energy.viscous = self.state.viscosity.dissipated;
         }
         self.record_head_acceleration(dt);
-        if let Some(imp) = &self.impactor {
+        if let Some(imp) = &self.state.impactor {
             let [fx, fz] = imp.lateral_force;
             for (i, f) in [fx, imp.force, fz].into_iter().enumerate() {
-                self.contact_impulse[i] += f * kick;
+                self.state.contact_impulse[i] += f * kick;
             }
         }
         if far_due {
-            self.far_phase = multi_rate::Phase { since: 1, elapsed: dt };
+            self.state.far_phase = multi_rate::Phase { since: 1, elapsed: dt };
         } else if far != FarForces::All {
-            self.far_phase.since += 1;
-            self.far_phase.elapsed += dt;
+            self.state.far_phase.since += 1;
+            self.state.far_phase.elapsed += dt;
         }
         let clock = std::time::Instant::now();
-        let patch = self.patch_force(self.time);
+        let patch = self.patch_force(self.state.time);
         // work F_n . (x_{n+1} - x_{n-1}) / 2; its first half F_n . (x_n - x_{n-1}) / 2 completes
         // the trapezoidal work up to t_n that pairs with the kinetic energy at t_n
         let mut work = 0.5 * dt_prev * self.patch_power(patch);
@@ -741,12 +780,12 @@ impl Model {
             self.kick_and_drift::<false>(kick, dt)
         };
         let mut first_half = work;
-        if let Some(imp) = &mut self.impactor {
-            match self.drive {
+        if let Some(imp) = &mut self.state.impactor {
+            match self.state.drive {
                 Drive::Motion => {
                     // the prescribed body does work -F . v on the glass (its tangential velocity
                     // held at the scene's)
-                    let power = imp.force * self.inputs.velocity
+                    let power = imp.force * self.state.inputs.velocity
                         + imp.lateral_force[0] * imp.lateral_velocity[0]
                         + imp.lateral_force[1] * imp.lateral_velocity[1];
                     work -= power * kick;
@@ -754,9 +793,9 @@ impl Model {
                 }
                 Drive::Free => {
                     let v_old = imp.velocity;
-                    imp.velocity += kick * (imp.force + self.inputs.force) / imp.mass;
-                    work += self.inputs.force * 0.5 * (v_old * dt_prev + imp.velocity * dt);
-                    first_half += self.inputs.force * 0.5 * v_old * dt_prev;
+                    imp.velocity += kick * (imp.force + self.state.inputs.force) / imp.mass;
+                    work += self.state.inputs.force * 0.5 * (v_old * dt_prev + imp.velocity * dt);
+                    first_half += self.state.inputs.force * 0.5 * v_old * dt_prev;
                     imp.kick_lateral(kick);
                 }
                 Drive::Scene | Drive::Force => {
@@ -767,35 +806,35 @@ impl Model {
         }
         work += 0.5 * dt * self.patch_power(patch);
         if ENERGY {
-            let fracture = self.fracture.as_ref().map_or(0.0, |fr| fr.dissipated(potential.cohesive));
-            self.energy.record(self.time, kinetic, potential, first_half, 0.5 * dissipated, fracture);
+            let fracture = self.state.fracture.as_ref().map_or(0.0, |fr| fr.dissipated(potential.cohesive));
+            self.state.energy.record(self.state.time, kinetic, potential, first_half, 0.5 * dissipated, fracture);
         }
-        self.energy.external_work += work;
-        self.energy.damping += dissipated;
-        if let Some(imp) = &mut self.impactor {
-            if self.drive == Drive::Motion {
-                imp.velocity = self.inputs.velocity;
+        self.state.energy.external_work += work;
+        self.state.energy.damping += dissipated;
+        if let Some(imp) = &mut self.state.impactor {
+            if self.state.drive == Drive::Motion {
+                imp.velocity = self.state.inputs.velocity;
                 imp.bottom = imp.initial_bottom
-                    + self.inputs.position
-                    + self.inputs.velocity * (self.time + dt - self.input_time);
+                    + self.state.inputs.position
+                    + self.state.inputs.velocity * (self.state.time + dt - self.state.input_time);
             } else {
                 imp.bottom += imp.velocity * dt;
             }
             imp.lateral[0] += imp.lateral_velocity[0] * dt;
             imp.lateral[1] += imp.lateral_velocity[1] * dt;
         }
-        self.time += dt;
-        self.prev_dt = dt;
-        self.steps += 1;
-        self.timings.integrate += clock.elapsed().as_secs_f64();
+        self.state.time += dt;
+        self.state.prev_dt = dt;
+        self.state.steps += 1;
+        self.state.timings.integrate += clock.elapsed().as_secs_f64();
     }
 
     /// The head's acceleration from the forces at t_n, held over the step's dual cell up to
     /// t_n + dt / 2 (see [`crate::injury`]).
     fn record_head_acceleration(&mut self, dt: f64) {
         let Some(a) = self.head_acceleration() else { return };
-        let t_end = self.time + 0.5 * dt;
-        self.head_injury.as_mut().expect("a head acceleration needs the channel").record(t_end, a);
+        let t_end = self.state.time + 0.5 * dt;
+        self.state.head_injury.as_mut().expect("a head acceleration needs the channel").record(t_end, a);
     }
 
     /// The impactor's acceleration (x, y, z) from the forces last evaluated, m/s^2, as its
@@ -803,14 +842,14 @@ impl Model {
     /// its mass; in force mode minus the input force (the glass pushes back on whatever pushes
     /// it) over the scene's impactor mass. None without an impactor in the scene.
     pub fn head_acceleration(&self) -> Option<[f64; 3]> {
-        let mass = self.head_injury.as_ref()?.mass;
-        Some(match &self.impactor {
+        let mass = self.state.head_injury.as_ref()?.mass;
+        Some(match &self.state.impactor {
             Some(imp) => {
-                let extra = if self.drive == Drive::Free { self.inputs.force } else { 0.0 };
+                let extra = if self.state.drive == Drive::Free { self.state.inputs.force } else { 0.0 };
                 let [fx, fz] = imp.lateral_force;
                 [fx / mass, (imp.force + extra) / mass, fz / mass]
             }
-            None => [0.0, -self.inputs.force / mass, 0.0],
+            None => [0.0, -self.state.inputs.force / mass, 0.0],
         })
     }
 
@@ -824,7 +863,8 @@ impl Model {
 
     /// Chunks of the integration: the nodes', then the DEs'.
     fn integration_chunks(&self) -> usize {
-        self.node_x.len().div_ceil(Self::INTEGRATION_CHUNK) + self.de_x.len().div_ceil(Self::INTEGRATION_CHUNK)
+        self.state.node_x.len().div_ceil(Self::INTEGRATION_CHUNK)
+            + self.state.de_x.len().div_ceil(Self::INTEGRATION_CHUNK)
     }
 
     /// The kick over `kick` and the drift over `dt`, chunk by chunk on the team:
@@ -836,17 +876,17 @@ impl Model {
         let c = self.scene.mass_damping;
         let (a, b) = if DAMPED { (1.0 - 0.5 * c * kick, 1.0 / (1.0 + 0.5 * c * kick)) } else { (1.0, 1.0) };
         const CHUNK: usize = Model::INTEGRATION_CHUNK;
-        let node_chunks = self.node_x.len().div_ceil(CHUNK);
+        let node_chunks = self.state.node_x.len().div_ceil(CHUNK);
         let chunks = self.integration_chunks() as u32;
-        let (nx, nv) = (parallel::SyncPtr::new(&mut self.node_x), parallel::SyncPtr::new(&mut self.node_v));
-        let (dx, dv) = (parallel::SyncPtr::new(&mut self.de_x), parallel::SyncPtr::new(&mut self.de_v));
-        let (dw, dq) = (parallel::SyncPtr::new(&mut self.de_omega), parallel::SyncPtr::new(&mut self.de_q));
-        let dr = parallel::SyncPtr::new(&mut self.de_rot);
-        let (node_f, node_inv_mass, node_mass) = (&self.node_f, &self.node_inv_mass, &self.node_mass);
+        let (nx, nv) = (parallel::SyncPtr::new(&mut self.state.node_x), parallel::SyncPtr::new(&mut self.state.node_v));
+        let (dx, dv) = (parallel::SyncPtr::new(&mut self.state.de_x), parallel::SyncPtr::new(&mut self.state.de_v));
+        let (dw, dq) = (parallel::SyncPtr::new(&mut self.state.de_omega), parallel::SyncPtr::new(&mut self.state.de_q));
+        let dr = parallel::SyncPtr::new(&mut self.work.de_rot);
+        let (node_f, node_inv_mass, node_mass) = (&self.work.node_f, &self.disc.node_inv_mass, &self.disc.node_mass);
         let (de_f, de_m, de_inv_mass, de_inv_inertia, de_mass) =
-            (&self.de_f, &self.de_m, &self.de_inv_mass, &self.de_inv_inertia, &self.de_mass);
-        let (n_nodes, n_des) = (self.node_x.len(), self.de_x.len());
-        parallel::colour_sum(self.team.get(), &[0, chunks], &mut self.partial, &|k| {
+            (&self.work.de_f, &self.work.de_m, &self.disc.de_inv_mass, &self.disc.de_inv_inertia, &self.disc.de_mass);
+        let (n_nodes, n_des) = (self.state.node_x.len(), self.state.de_x.len());
+        parallel::colour_sum(self.work.team.get(), &[0, chunks], &mut self.work.partial, &|k| {
             // SAFETY: each chunk updates its own nodes or DEs
             let mut dissipated = 0.0;
             if k < node_chunks {
@@ -906,20 +946,21 @@ impl Model {
 
     /// [`Model::kinetic_energy_synchronized`] and its part in the rotation of the DEs, J.
     pub fn kinetic_energy_parts(&self) -> [f64; 2] {
-        let kick = 0.5 * (self.prev_dt + self.dt);
+        let kick = 0.5 * (self.state.prev_dt + self.dt);
         let mut k = 0.0;
         let mut rot = 0.0;
-        for n in 0..self.node_v.len() {
-            let v = self.node_v[n];
-            k += self.node_mass[n] * v.dot(&(v + self.node_f[n].component_mul(&self.node_inv_mass[n]) * kick));
+        for n in 0..self.state.node_v.len() {
+            let v = self.state.node_v[n];
+            k += self.disc.node_mass[n]
+                * v.dot(&(v + self.work.node_f[n].component_mul(&self.disc.node_inv_mass[n]) * kick));
         }
-        for d in 0..self.de_v.len() {
-            let (v, w) = (self.de_v[d], self.de_omega[d]);
-            k += self.de_mass[d] * v.dot(&(v + self.de_f[d] * (self.de_inv_mass[d] * kick)));
-            rot += self.de_inertia[d] * w.dot(&(w + self.de_m[d] * (self.de_inv_inertia[d] * kick)));
+        for d in 0..self.state.de_v.len() {
+            let (v, w) = (self.state.de_v[d], self.state.de_omega[d]);
+            k += self.disc.de_mass[d] * v.dot(&(v + self.work.de_f[d] * (self.disc.de_inv_mass[d] * kick)));
+            rot += self.disc.de_inertia[d] * w.dot(&(w + self.work.de_m[d] * (self.disc.de_inv_inertia[d] * kick)));
         }
-        if let Some(imp) = self.impactor.as_ref().filter(|_| self.drive != Drive::Motion) {
-            let extra = if self.drive == Drive::Free { self.inputs.force } else { 0.0 };
+        if let Some(imp) = self.state.impactor.as_ref().filter(|_| self.state.drive != Drive::Motion) {
+            let extra = if self.state.drive == Drive::Free { self.state.inputs.force } else { 0.0 };
             let v = imp.velocity;
             k += imp.mass * v * (v + kick * (imp.force + extra) / imp.mass);
             for d in 0..2 {
@@ -933,11 +974,11 @@ impl Model {
     /// Total linear momentum, N s.
     pub fn linear_momentum(&self) -> Vec3 {
         let mut p = Vec3::zeros();
-        for n in 0..self.node_v.len() {
-            p += self.node_v[n] * self.node_mass[n];
+        for n in 0..self.state.node_v.len() {
+            p += self.state.node_v[n] * self.disc.node_mass[n];
         }
-        for d in 0..self.de_v.len() {
-            p += self.de_v[d] * self.de_mass[d];
+        for d in 0..self.state.de_v.len() {
+            p += self.state.de_v[d] * self.disc.de_mass[d];
         }
         p
     }
@@ -945,11 +986,12 @@ impl Model {
     /// Total angular momentum about the origin, sum m x x v + I omega, N m s.
     pub fn angular_momentum(&self) -> Vec3 {
         let mut l = Vec3::zeros();
-        for n in 0..self.node_v.len() {
-            l += self.node_x[n].cross(&self.node_v[n]) * self.node_mass[n];
+        for n in 0..self.state.node_v.len() {
+            l += self.state.node_x[n].cross(&self.state.node_v[n]) * self.disc.node_mass[n];
         }
-        for d in 0..self.de_v.len() {
-            l += self.de_x[d].cross(&self.de_v[d]) * self.de_mass[d] + self.de_omega[d] * self.de_inertia[d];
+        for d in 0..self.state.de_v.len() {
+            l += self.state.de_x[d].cross(&self.state.de_v[d]) * self.disc.de_mass[d]
+                + self.state.de_omega[d] * self.disc.de_inertia[d];
         }
         l
     }
@@ -962,27 +1004,27 @@ impl Model {
     /// Displacement of the scene's probe point, m.
     pub fn probe_displacement(&self) -> Vec3 {
         let mut u = Vec3::zeros();
-        for &(n, w) in &self.probe.nodes {
-            u += (self.node_x[n as usize] - self.node_x0[n as usize]) * w;
+        for &(n, w) in &self.disc.probe.nodes {
+            u += (self.state.node_x[n as usize] - self.disc.node_x0[n as usize]) * w;
         }
-        for &(d, s, w) in &self.probe.des {
+        for &(d, s, w) in &self.disc.probe.des {
             let d = d as usize;
-            u += (self.de_x[d] + self.de_rot[d] * s - (self.de_x0[d] + s)) * w;
+            u += (self.state.de_x[d] + self.work.de_rot[d] * s - (self.disc.de_x0[d] + s)) * w;
         }
         u
     }
 
     /// y-force of the glass on the impactor at the last force evaluation, N (positive = up).
     pub fn contact_force(&self) -> f64 {
-        self.impactor.as_ref().map_or(0.0, |i| i.force)
+        self.state.impactor.as_ref().map_or(0.0, |i| i.force)
     }
 
     /// Stress of the scene's stress-probe cell, Pa: the averaged DE stress of Eq. (9) or the
     /// FE element's one-point stress. Forces are re-evaluated for that cell only.
     pub fn probe_stress(&self) -> Option<Mat3> {
-        match *self.stress_probe.as_ref() {
+        match self.disc.stress_probe {
             None => None,
-            Some(CellRef::Fe(e)) => Some(self.hexes.stress(e as usize, &self.node_x)),
+            Some(CellRef::Fe(e)) => Some(self.disc.hexes.stress(e as usize, &self.state.node_x)),
             Some(CellRef::De(d)) => Some(self.de_stress(d as usize)),
         }
     }
@@ -990,33 +1032,33 @@ impl Model {
     /// The averaged stress of DE `d`, Eq. (9), Pa.
     pub fn de_stress(&self, d: usize) -> Mat3 {
         let mut sum = StressSum::default();
-        let (s, e) = (self.de_bond_start[d] as usize, self.de_bond_start[d + 1] as usize);
-        for &b in &self.de_bond_list[s..e] {
+        let (s, e) = (self.disc.de_bond_start[d] as usize, self.disc.de_bond_start[d + 1] as usize);
+        for &b in &self.disc.de_bond_list[s..e] {
             let b = b as usize;
-            let (i, j) = (self.bonds.i[b] as usize, self.bonds.j[b] as usize);
-            if let Some(fr) = self.fracture.as_ref().filter(|fr| fr.state[b] != BondState::Connective) {
+            let (i, j) = (self.disc.bonds.i[b] as usize, self.disc.bonds.j[b] as usize);
+            if let Some(fr) = self.state.fracture.as_ref().filter(|fr| fr.state[b] != BondState::Connective) {
                 // cohesive force at the attached points, fragment contact through the centres; the
                 // force on j is the opposite of that on i
                 let (g, arm_i) = fr
-                    .cohesive_force(b, &self.de_rot[i], &self.bonds.half[b])
+                    .cohesive_force(b, &self.work.de_rot[i], &self.disc.bonds.half[b])
                     .unwrap_or((Vec3::zeros(), Vec3::zeros()));
-                let arm_j = -(self.de_rot[j] * self.bonds.half[b]);
+                let arm_j = -(self.work.de_rot[j] * self.disc.bonds.half[b]);
                 let rest = fr.contact_rest(b);
-                let (fi, _) = contact_force(&self.de_x[i], &self.de_x[j], rest, self.bonds.normal[b]);
-                let mid = (self.de_x[j] - self.de_x[i]) * 0.5;
+                let (fi, _) = contact_force(&self.state.de_x[i], &self.state.de_x[j], rest, self.disc.bonds.normal[b]);
+                let mid = (self.state.de_x[j] - self.state.de_x[i]) * 0.5;
                 let sign = if i == d { 1.0 } else { -1.0 };
                 sum.add(if i == d { &arm_i } else { &arm_j }, &(g * sign));
                 sum.add(&(mid * sign), &(fi * sign));
                 continue;
             }
             let r = crate::de::bond::bond_forces(
-                &self.de_x[i],
-                &self.de_x[j],
-                &self.de_rot[i],
-                &self.de_rot[j],
-                &self.bonds.half[b],
-                self.bonds.normal[b],
-                self.bonds.shear[b],
+                &self.state.de_x[i],
+                &self.state.de_x[j],
+                &self.work.de_rot[i],
+                &self.work.de_rot[j],
+                &self.disc.bonds.half[b],
+                self.disc.bonds.normal[b],
+                self.disc.bonds.shear[b],
             );
             if i == d {
                 sum.add(&r.arm_i, &r.attached);
@@ -1024,33 +1066,34 @@ impl Model {
                 sum.add(&r.arm_j, &(-r.attached));
             }
         }
-        for l in 0..self.four_point.len() {
-            if self.four_point.de[l] as usize == d {
-                let n = self.four_point.node[l] as usize;
+        for l in 0..self.disc.four_point.len() {
+            if self.disc.four_point.de[l] as usize == d {
+                let n = self.disc.four_point.node[l] as usize;
                 let (f, arm, _) = crate::coupling::four_point::link_force(
-                    &self.de_x[d],
-                    &self.de_rot[d],
-                    &self.four_point.offset[l],
-                    &self.node_x[n],
-                    self.four_point.stiffness[l],
+                    &self.state.de_x[d],
+                    &self.work.de_rot[d],
+                    &self.disc.four_point.offset[l],
+                    &self.state.node_x[n],
+                    self.disc.four_point.stiffness[l],
                 );
                 sum.add(&arm, &f);
             }
         }
-        for l in 0..self.face_point.len() {
-            if self.face_point.de[l] as usize == d {
-                let (f, arm, _) = self.face_point.link_force(l, &self.de_x, &self.de_rot, &self.node_x);
+        for l in 0..self.disc.face_point.len() {
+            if self.disc.face_point.de[l] as usize == d {
+                let (f, arm, _) =
+                    self.disc.face_point.link_force(l, &self.state.de_x, &self.work.de_rot, &self.state.node_x);
                 sum.add(&arm, &f);
             }
         }
-        if let Some(imp) = &self.impactor {
-            if let Some((arm, f)) = imp.force_on_de(d as u32, &self.de_x) {
+        if let Some(imp) = &self.state.impactor {
+            if let Some((arm, f)) = imp.force_on_de(d as u32, &self.state.de_x) {
                 sum.add(&arm, &f);
             }
         }
         // the model's scene holds the lattice's radius (`Model::new`)
         let r = self.scene.de_radius;
-        sum.finish(8.0 * r * r * r, self.de_inertia[d], &self.de_omega[d])
+        sum.finish(8.0 * r * r * r, self.disc.de_inertia[d], &self.state.de_omega[d])
     }
 
     /// Advances to the whole nanosecond nearest to `t_end`, s ([`clock`]); a time not after the
@@ -1075,7 +1118,7 @@ impl Model {
     /// wall-clock limit is reached or the state turns non-finite.
     fn advance_to_guarded(&mut self, t_end: f64, guard: &mut StepGuard) -> Result<(), DriveError> {
         let stable = self.dt;
-        let span = t_end - self.time;
+        let span = t_end - self.state.time;
         if span.is_nan() || span <= 1e-9 * stable {
             return Ok(());
         }
@@ -1083,23 +1126,23 @@ impl Model {
         let n = self.steps_for(span) as u64;
         self.dt = span / n as f64;
         guard.start();
-        let t0 = self.time;
+        let t0 = self.state.time;
         let mut result = Ok(());
         for k in 0..n {
             self.step();
             // the time as a multiple of the step, not a running sum
-            self.time = t0 + (k + 1) as f64 * self.dt;
+            self.state.time = t0 + (k + 1) as f64 * self.dt;
             if (k + 1) % Self::FINITE_CHECK_EVERY == 0 && !self.state_is_finite() {
-                result = Err(DriveError::Diverged { time: self.time });
+                result = Err(DriveError::Diverged { time: self.state.time });
                 break;
             }
-            if guard.after_step(self.time, t_end) && k + 1 < n {
-                result = Err(DriveError::Interrupted { time: self.time, limit: guard.wall_limit });
+            if guard.after_step(self.state.time, t_end) && k + 1 < n {
+                result = Err(DriveError::Interrupted { time: self.state.time, limit: guard.wall_limit });
                 break;
             }
         }
         if result.is_ok() {
-            self.time = t_end;
+            self.state.time = t_end;
         }
         self.dt = stable;
         result

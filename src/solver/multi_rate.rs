@@ -120,43 +120,43 @@ impl FarField {
     /// the reason when the model steps at one rate.
     pub fn split(m: &Model) -> Result<FarField, Split> {
         let settings = m.scene.multi_rate;
-        if settings.max_ratio < 2 || m.hexes.is_empty() {
+        if settings.max_ratio < 2 || m.disc.hexes.is_empty() {
             return Err(Split::Off);
         }
-        let fe_limit = hexahedra_limit(&m.hexes, &m.node_x0, &m.node_inv_mass, m.scene.cell_size());
+        let fe_limit = hexahedra_limit(&m.disc.hexes, &m.disc.node_x0, &m.disc.node_inv_mass, m.scene.cell_size());
         let fit = (settings.safety * fe_limit / m.dt + 1e-9).floor();
         let ratio = if fit.is_finite() { fit.clamp(0.0, settings.max_ratio as f64) as u32 } else { settings.max_ratio };
         if ratio < 2 {
             return Err(Split::RatioBelowTwo { ratio, fe_limit });
         }
         // nodes that carry anything but hexahedra
-        let mut busy = vec![false; m.node_x.len()];
+        let mut busy = vec![false; m.state.node_x.len()];
         let mut mark = |n: u32| busy[n as usize] = true;
-        m.four_point.node.iter().for_each(|&n| mark(n));
-        for l in 0..m.face_point.len() {
-            for (&n, &w) in m.face_point.nodes[l].iter().zip(&m.face_point.weights[l]) {
+        m.disc.four_point.node.iter().for_each(|&n| mark(n));
+        for l in 0..m.disc.face_point.len() {
+            for (&n, &w) in m.disc.face_point.nodes[l].iter().zip(&m.disc.face_point.weights[l]) {
                 if w != 0.0 {
                     mark(n);
                 }
             }
         }
-        if let Some(imp) = &m.impactor {
+        if let Some(imp) = &m.state.impactor {
             imp.nodes.iter().for_each(|&n| mark(n));
         }
-        let sup = &m.supports;
+        let sup = &m.disc.supports;
         sup.lower.iter().chain(&sup.upper).chain(&sup.de_node).chain(&sup.bead.nodes).for_each(|&n| mark(n));
-        m.patch_nodes.iter().for_each(|&(n, _)| mark(n));
+        m.state.patch_nodes.iter().for_each(|&(n, _)| mark(n));
         let far = |conn: &[u32; 8]| conn.iter().all(|&n| !busy[n as usize]);
         let pick = |want: bool| {
-            let mut h = HexForces { types: m.hexes.types.clone(), ..Default::default() };
-            for (conn, &kind) in m.hexes.nodes.iter().zip(&m.hexes.kind) {
+            let mut h = HexForces { types: m.disc.hexes.types.clone(), ..Default::default() };
+            for (conn, &kind) in m.disc.hexes.nodes.iter().zip(&m.disc.hexes.kind) {
                 // the visco-hyperelastic elements step at the fine rate, outside both sets
-                if far(conn) == want && m.hexes.types[kind as usize].law.is_none() {
+                if far(conn) == want && m.disc.hexes.types[kind as usize].law.is_none() {
                     h.nodes.push(*conn);
                     h.kind.push(kind);
                 }
             }
-            h.schedule(m.hexes.schedule.isa.unwrap_or_else(crate::exec::simd::Isa::detect));
+            h.schedule(m.disc.hexes.schedule.isa.unwrap_or_else(crate::exec::simd::Isa::detect));
             h
         };
         let coarse = pick(true);

@@ -108,21 +108,21 @@ pub fn paper_terms(m: &Model) -> StableStep {
         contact: f64::INFINITY,
         ..Default::default()
     };
-    for t in &m.hexes.types {
+    for t in &m.disc.hexes.types {
         let l_min = t.size.iter().copied().fold(f64::INFINITY, f64::min);
         s.fe = s.fe.min(l_min / t.material.wave_speed());
     }
-    for b in 0..m.bonds.len() {
-        let (i, j) = (m.bonds.i[b] as usize, m.bonds.j[b] as usize);
-        let md = m.de_mass[i].min(m.de_mass[j]);
-        let k = m.bonds.normal[b].max(m.bonds.shear[b]);
+    for b in 0..m.disc.bonds.len() {
+        let (i, j) = (m.disc.bonds.i[b] as usize, m.disc.bonds.j[b] as usize);
+        let md = m.disc.de_mass[i].min(m.disc.de_mass[j]);
+        let k = m.disc.bonds.normal[b].max(m.disc.bonds.shear[b]);
         s.de = s.de.min((md / k).sqrt());
     }
-    let mut links_at_node = vec![0u32; m.node_x.len()];
-    for &n in &m.four_point.node {
+    let mut links_at_node = vec![0u32; m.state.node_x.len()];
+    for &n in &m.disc.four_point.node {
         links_at_node[n as usize] += 1;
     }
-    let fp = &m.face_point;
+    let fp = &m.disc.face_point;
     for l in 0..fp.len() {
         for (&n, &w) in fp.nodes[l].iter().zip(&fp.weights[l]) {
             if w > 0.0 {
@@ -131,10 +131,15 @@ pub fn paper_terms(m: &Model) -> StableStep {
         }
     }
     let eq24 = |mn: f64, md: f64, ni: u32, kc: f64| (2.0 * mn * md / (ni as f64 * kc * (mn + md))).sqrt();
-    for l in 0..m.four_point.len() {
-        let n = m.four_point.node[l] as usize;
-        let d = m.four_point.de[l] as usize;
-        s.coupling = s.coupling.min(eq24(m.node_mass[n], m.de_mass[d], links_at_node[n], m.four_point.stiffness[l]));
+    for l in 0..m.disc.four_point.len() {
+        let n = m.disc.four_point.node[l] as usize;
+        let d = m.disc.four_point.de[l] as usize;
+        s.coupling = s.coupling.min(eq24(
+            m.disc.node_mass[n],
+            m.disc.de_mass[d],
+            links_at_node[n],
+            m.disc.four_point.stiffness[l],
+        ));
     }
     for l in 0..fp.len() {
         let d = fp.de[l] as usize;
@@ -142,23 +147,24 @@ pub fn paper_terms(m: &Model) -> StableStep {
             // the share N_a of the link acts on node a
             if w > 0.0 {
                 let n = n as usize;
-                s.coupling = s.coupling.min(eq24(m.node_mass[n], m.de_mass[d], links_at_node[n], w * fp.stiffness[l]));
+                s.coupling =
+                    s.coupling.min(eq24(m.disc.node_mass[n], m.disc.de_mass[d], links_at_node[n], w * fp.stiffness[l]));
             }
         }
     }
-    if let Some(imp) = &m.impactor {
+    if let Some(imp) = &m.state.impactor {
         for (&n, &k) in imp.nodes.iter().zip(&imp.node_stiffness) {
-            s.contact = s.contact.min((m.node_mass[n as usize] / k).sqrt());
+            s.contact = s.contact.min((m.disc.node_mass[n as usize] / k).sqrt());
         }
         for (&d, &k) in imp.des.iter().zip(&imp.de_stiffness) {
-            s.contact = s.contact.min((m.de_mass[d as usize] / k).sqrt());
+            s.contact = s.contact.min((m.disc.de_mass[d as usize] / k).sqrt());
         }
     }
     // support pairs: a node or a DE may carry several (a DE up to four quarter pairs, a support
     // node at a DE zone's edge a node pair and DE pairs), whose springs add up
-    let sup = &m.supports;
-    let mut k_node = vec![0.0; m.node_x.len()];
-    let mut k_de = vec![0.0; m.de_x.len()];
+    let sup = &m.disc.supports;
+    let mut k_node = vec![0.0; m.state.node_x.len()];
+    let mut k_de = vec![0.0; m.state.de_x.len()];
     for p in 0..sup.lower.len() {
         k_node[sup.lower[p] as usize] += sup.stiffness[p];
         k_node[sup.upper[p] as usize] += sup.stiffness[p];
@@ -171,7 +177,7 @@ pub fn paper_terms(m: &Model) -> StableStep {
     for (&n, k) in sup.bead.nodes.iter().zip(&sup.bead.stiffness) {
         k_node[n as usize] += k.max();
     }
-    for (mass, k) in m.node_mass.iter().zip(&k_node).chain(m.de_mass.iter().zip(&k_de)) {
+    for (mass, k) in m.disc.node_mass.iter().zip(&k_node).chain(m.disc.de_mass.iter().zip(&k_de)) {
         if *k > 0.0 {
             s.contact = s.contact.min((mass / k).sqrt());
         }
@@ -188,7 +194,7 @@ pub fn max_frequency(model: &Model, iterations: usize) -> f64 {
 
 /// Degrees of freedom in the Lanczos vectors: 3 per node, 3 + 3 per DE.
 fn dofs(m: &Model) -> usize {
-    3 * m.node_x.len() + 6 * m.de_x.len()
+    3 * m.state.node_x.len() + 6 * m.state.de_x.len()
 }
 
 /// Lanczos iteration on B = M^-1/2 K M^-1/2 (fixed degrees of freedom excluded), K the tangent
@@ -206,31 +212,32 @@ pub fn lanczos_counted(m: &mut Model, iterations: usize, settle: bool) -> ((f64,
     if n == 0 || iterations == 0 {
         return ((0.0, 0.0), 0);
     }
-    let (nn, nd) = (m.node_x.len(), m.de_x.len());
+    let (nn, nd) = (m.state.node_x.len(), m.state.de_x.len());
     // M^-1/2 per dof
     let mut scale = vec![0.0; n];
     for i in 0..nn {
         for d in 0..3 {
-            scale[3 * i + d] = m.node_inv_mass[i][d].sqrt();
+            scale[3 * i + d] = m.disc.node_inv_mass[i][d].sqrt();
         }
     }
     for i in 0..nd {
         for d in 0..3 {
-            scale[3 * nn + 6 * i + d] = m.de_inv_mass[i].sqrt();
-            scale[3 * nn + 6 * i + 3 + d] = m.de_inv_inertia[i].sqrt();
+            scale[3 * nn + 6 * i + d] = m.disc.de_inv_mass[i].sqrt();
+            scale[3 * nn + 6 * i + 3 + d] = m.disc.de_inv_inertia[i].sqrt();
         }
     }
-    let saved = (m.node_x.clone(), m.de_x.clone(), m.de_q.clone(), m.de_rot.clone(), m.timings);
+    let saved =
+        (m.state.node_x.clone(), m.state.de_x.clone(), m.state.de_q.clone(), m.work.de_rot.clone(), m.state.timings);
     let cell = m.scene.cell_size();
     let bias = 1e-3 * cell;
-    let old_bias = (m.impactor.as_ref().map(|i| i.gap_bias), m.supports.gap_bias);
-    if let Some(imp) = &mut m.impactor {
+    let old_bias = (m.state.impactor.as_ref().map(|i| i.gap_bias), m.disc.supports.gap_bias);
+    if let Some(imp) = &mut m.state.impactor {
         imp.gap_bias = bias;
     }
-    Arc::make_mut(&mut m.supports).gap_bias = bias;
-    let patch = m.patch.take();
+    Arc::make_mut(&mut m.disc).supports.gap_bias = bias;
+    let patch = m.state.patch.take();
     m.compute_forces::<false>();
-    let (f0, g0, t0) = (m.node_f.clone(), m.de_f.clone(), m.de_m.clone());
+    let (f0, g0, t0) = (m.work.node_f.clone(), m.work.de_f.clone(), m.work.de_m.clone());
     // y -> B y
     let apply = |m: &mut Model, y: &[f64], out: &mut [f64]| {
         let Some(eps) = difference_step(y, &scale, cell) else {
@@ -240,27 +247,27 @@ pub fn lanczos_counted(m: &mut Model, iterations: usize, settle: bool) -> ((f64,
         for i in 0..nn {
             let z =
                 Vec3::new(y[3 * i] * scale[3 * i], y[3 * i + 1] * scale[3 * i + 1], y[3 * i + 2] * scale[3 * i + 2]);
-            m.node_x[i] = saved.0[i] + z * eps;
+            m.state.node_x[i] = saved.0[i] + z * eps;
         }
         for i in 0..nd {
             let k = 3 * nn + 6 * i;
             let z = Vec3::new(y[k] * scale[k], y[k + 1] * scale[k + 1], y[k + 2] * scale[k + 2]);
             let w = Vec3::new(y[k + 3] * scale[k + 3], y[k + 4] * scale[k + 4], y[k + 5] * scale[k + 5]);
-            m.de_x[i] = saved.1[i] + z * eps;
+            m.state.de_x[i] = saved.1[i] + z * eps;
             let mut q = saved.2[i];
-            m.de_rot[i] = crate::de::rotation::advance(&mut q, &w, eps);
+            m.work.de_rot[i] = crate::de::rotation::advance(&mut q, &w, eps);
         }
         m.compute_forces::<false>();
         for i in 0..nn {
-            let kz = -(m.node_f[i] - f0[i]) / eps;
+            let kz = -(m.work.node_f[i] - f0[i]) / eps;
             for d in 0..3 {
                 out[3 * i + d] = kz[d] * scale[3 * i + d];
             }
         }
         for i in 0..nd {
             let k = 3 * nn + 6 * i;
-            let kz = -(m.de_f[i] - g0[i]) / eps;
-            let kr = -(m.de_m[i] - t0[i]) / eps;
+            let kz = -(m.work.de_f[i] - g0[i]) / eps;
+            let kr = -(m.work.de_m[i] - t0[i]) / eps;
             for d in 0..3 {
                 out[k + d] = kz[d] * scale[k + d];
                 out[k + 3 + d] = kr[d] * scale[k + 3 + d];
@@ -269,17 +276,17 @@ pub fn lanczos_counted(m: &mut Model, iterations: usize, settle: bool) -> ((f64,
     };
     let result = lanczos_iterate(&scale, iterations, settle, &mut |y: &[f64], out: &mut [f64]| apply(m, y, out));
     // restore
-    m.node_x = saved.0;
-    m.de_x = saved.1;
-    m.de_q = saved.2;
-    m.de_rot = saved.3;
-    if let (Some(imp), Some(b)) = (m.impactor.as_mut(), old_bias.0) {
+    m.state.node_x = saved.0;
+    m.state.de_x = saved.1;
+    m.state.de_q = saved.2;
+    m.work.de_rot = saved.3;
+    if let (Some(imp), Some(b)) = (m.state.impactor.as_mut(), old_bias.0) {
         imp.gap_bias = b;
     }
-    Arc::make_mut(&mut m.supports).gap_bias = old_bias.1;
-    m.patch = patch;
+    Arc::make_mut(&mut m.disc).supports.gap_bias = old_bias.1;
+    m.state.patch = patch;
     m.compute_forces::<false>();
-    m.timings = saved.4;
+    m.state.timings = saved.4;
     result
 }
 
@@ -409,7 +416,7 @@ fn spring_rows<const N: usize>(row: &mut [f64], inv_sqrt: &[f64], blocks: &[(usi
 /// (B^T S B with B the map from the DOFs to the spring's gap), contact springs along y (a
 /// sphere's along its normal: sqrt(3) k per row at most).
 pub fn gershgorin_bound(m: &Model) -> f64 {
-    let (nn, nd) = (m.node_x.len(), m.de_x.len());
+    let (nn, nd) = (m.state.node_x.len(), m.state.de_x.len());
     let n = dofs(m);
     let mut row = vec![0.0; n];
     let node_dof = |i: usize, d: usize| 3 * i + d;
@@ -417,18 +424,19 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
     let mut inv_sqrt = vec![0.0; n];
     for i in 0..nn {
         for d in 0..3 {
-            inv_sqrt[node_dof(i, d)] = m.node_inv_mass[i][d].sqrt();
+            inv_sqrt[node_dof(i, d)] = m.disc.node_inv_mass[i][d].sqrt();
         }
     }
     for i in 0..nd {
         for d in 0..3 {
-            inv_sqrt[de_dof(i, d)] = m.de_inv_mass[i].sqrt();
-            inv_sqrt[de_dof(i, 3 + d)] = m.de_inv_inertia[i].sqrt();
+            inv_sqrt[de_dof(i, d)] = m.disc.de_inv_mass[i].sqrt();
+            inv_sqrt[de_dof(i, 3 + d)] = m.disc.de_inv_inertia[i].sqrt();
         }
     }
     // hexahedra: one |stiffness| per kind, by central differences of the forces at the
     // reference box
     let kinds: Vec<[[f64; 24]; 24]> = m
+        .disc
         .hexes
         .types
         .iter()
@@ -457,7 +465,7 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
             k
         })
         .collect();
-    for (conn, &kind) in m.hexes.nodes.iter().zip(&m.hexes.kind) {
+    for (conn, &kind) in m.disc.hexes.nodes.iter().zip(&m.disc.hexes.kind) {
         let g: [usize; 24] = std::array::from_fn(|a| node_dof(conn[a / 3] as usize, a % 3));
         let w: [f64; 24] = std::array::from_fn(|a| inv_sqrt[g[a]]);
         let k = &kinds[kind as usize];
@@ -470,11 +478,11 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
     }
     // bonds: gap = u_j - u_i + theta_j x a_j - theta_i x a_i = u_j - u_i - [a_j] theta_j + [a_i] theta_i
     let skew = |a: &Vec3| Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0);
-    for b in 0..m.bonds.len() {
-        let (i, j) = (m.bonds.i[b] as usize, m.bonds.j[b] as usize);
-        let half = m.bonds.half[b];
+    for b in 0..m.disc.bonds.len() {
+        let (i, j) = (m.disc.bonds.i[b] as usize, m.disc.bonds.j[b] as usize);
+        let half = m.disc.bonds.half[b];
         let nrm = half.normalize();
-        let (kn, ks) = (m.bonds.normal[b], m.bonds.shear[b]);
+        let (kn, ks) = (m.disc.bonds.normal[b], m.disc.bonds.shear[b]);
         let s = Mat3::identity() * ks + nrm * nrm.transpose() * (kn - ks);
         let blocks = [
             (de_dof(i, 0), -Mat3::identity()),
@@ -485,7 +493,7 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
         spring_rows(&mut row, &inv_sqrt, &blocks, &s);
     }
     // four-point links: gap = u_n - u_d - theta_d x s = u_n - u_d + [s] theta_d
-    let fp = &m.four_point;
+    let fp = &m.disc.four_point;
     for l in 0..fp.len() {
         let (d, nd_) = (fp.de[l] as usize, fp.node[l] as usize);
         let blocks = [
@@ -496,7 +504,7 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
         spring_rows(&mut row, &inv_sqrt, &blocks, &(Mat3::identity() * fp.stiffness[l]));
     }
     // face-point links: the gap to the face's interpolation sum_a N_a u_a
-    let fl = &m.face_point;
+    let fl = &m.disc.face_point;
     for l in 0..fl.len() {
         let d = fl.de[l] as usize;
         let (n, w) = (&fl.nodes[l], &fl.weights[l]);
@@ -523,7 +531,7 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
         other
     };
     let mut impactor_row = 0.0;
-    if let Some(imp) = &m.impactor {
+    if let Some(imp) = &m.state.impactor {
         let factor =
             if matches!(imp.shape, crate::contact::impactor::ContactShape::Sphere { .. }) { 3f64.sqrt() } else { 1.0 };
         // free mode: the impactor is a degree of freedom of mass M (the largest coupling)
@@ -535,7 +543,7 @@ pub fn gershgorin_bound(m: &Model) -> f64 {
             impactor_row += pair(&mut row, de_dof(d as usize, 1), None, im, k * factor);
         }
     }
-    let sup = &m.supports;
+    let sup = &m.disc.supports;
     for p in 0..sup.lower.len() {
         let (a, b) = (node_dof(sup.lower[p] as usize, 1), node_dof(sup.upper[p] as usize, 1));
         pair(&mut row, a, Some(b), 0.0, sup.stiffness[p]);

@@ -21,7 +21,7 @@ impl Rng {
 
 /// Runs `model` to `t_end`, calling `sample(model)` after every step.
 pub fn run_until(model: &mut Model, t_end: f64, mut sample: impl FnMut(&Model)) {
-    while model.time < t_end - 0.5 * model.dt {
+    while model.state.time < t_end - 0.5 * model.dt {
         model.step();
         sample(model);
     }

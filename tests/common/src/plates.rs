@@ -11,7 +11,7 @@ const MM: f64 = 1e-3;
 
 /// Runs `model` to `t_end`, calling `sample(model)` after every step.
 fn run_until(model: &mut Model, t_end: f64, mut sample: impl FnMut(&Model)) {
-    while model.time < t_end - 0.5 * model.dt {
+    while model.state.time < t_end - 0.5 * model.dt {
         model.step();
         sample(model);
     }
@@ -66,15 +66,15 @@ pub fn first_frequency(s: &Scene, shape: impl Fn(f64, f64) -> f64, omega_guess: 
 /// [`first_frequency`] of a model built and threaded by the caller (at rest, time 0).
 pub fn first_frequency_of(m: &mut Model, shape: impl Fn(f64, f64) -> f64, omega_guess: f64, periods: f64) -> f64 {
     let a = m.scene.length;
-    for n in 0..m.node_x.len() {
-        if m.node_inv_mass[n][1] > 0.0 {
-            m.node_v[n].y = 1e-3 * shape(m.node_x[n].x / a, m.node_x[n].z / a);
+    for n in 0..m.state.node_x.len() {
+        if m.disc.node_inv_mass[n][1] > 0.0 {
+            m.state.node_v[n].y = 1e-3 * shape(m.state.node_x[n].x / a, m.state.node_x[n].z / a);
         }
     }
     // a DE zone moves with the plate (at rest, its DEs would ring against their links and cross
     // zero within the first microseconds)
-    for d in 0..m.de_x.len() {
-        m.de_v[d].y = 1e-3 * shape(m.de_x[d].x / a, m.de_x[d].z / a);
+    for d in 0..m.state.de_x.len() {
+        m.state.de_v[d].y = 1e-3 * shape(m.state.de_x[d].x / a, m.state.de_x[d].z / a);
     }
     let t_end = periods * 2.0 * PI / omega_guess;
     let mut crossings = vec![];
@@ -82,9 +82,9 @@ pub fn first_frequency_of(m: &mut Model, shape: impl Fn(f64, f64) -> f64, omega_
     run_until(m, t_end, |m| {
         let w = m.deflection();
         if t_prev > 0.0 && w_prev != 0.0 && (w > 0.0) != (w_prev > 0.0) {
-            crossings.push(t_prev + (m.time - t_prev) * w_prev / (w_prev - w));
+            crossings.push(t_prev + (m.state.time - t_prev) * w_prev / (w_prev - w));
         }
-        (t_prev, w_prev) = (m.time, w);
+        (t_prev, w_prev) = (m.state.time, w);
     });
     assert!(crossings.len() >= 4, "{} zero crossings", crossings.len());
     // crossings at k T / 2, k = 1, 2, ...: the least-squares slope over k
