@@ -446,7 +446,7 @@ impl Model {
     }
 
     /// Length of the last step taken, s (the stored velocities are half of it behind
-    /// [`Model::time`]).
+    /// [`State::time`]).
     pub fn last_step(&self) -> f64 {
         self.state.prev_dt
     }
@@ -490,7 +490,7 @@ impl Model {
     /// to t + h ([`clock`]), in ceil(span / dt) equal internal steps. On an invalid h or input
     /// nothing changes; a non-finite state afterwards is reported as [`DriveError::Diverged`].
     /// In motion mode the position input moves the impactor first; its work enters the energy
-    /// and a move its velocities do not explain is reported in [`Model::position_jump`].
+    /// and a move its velocities do not explain is reported in [`State::position_jump`].
     pub fn advance(&mut self, h: f64, inputs: &Inputs) -> Result<(), DriveError> {
         self.advance_guarded(h, inputs, &mut StepGuard::default())
     }
@@ -727,7 +727,7 @@ impl Model {
     }
 
     /// One step that also evaluates the energies at the step's start time (into
-    /// [`Model::energy`]).
+    /// [`State::energy`]).
     pub fn step_with_energy(&mut self) {
         self.step_impl::<true>();
     }
