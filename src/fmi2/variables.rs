@@ -759,47 +759,53 @@ pub fn set_string(inst: &mut Instance, vrs: &[u32], values: &[String]) -> Res {
     set_all::<str, String>(inst, VarType::String, vrs, values, setter, |_, _| Ok(()))
 }
 
-/// fmi2GetReal.
-pub fn get_real(inst: &mut Instance, vrs: &[u32], values: &mut [f64]) -> Res {
+/// Reads variables of one type through their rows' getters.
+fn get_all<T>(
+    inst: &mut Instance,
+    ty: VarType,
+    vrs: &[u32],
+    values: &mut [T],
+    getter: fn(&Access) -> Option<fn(&mut Instance) -> Res<T>>,
+) -> Res {
     for (&r, x) in vrs.iter().zip(values.iter_mut()) {
-        let Access::Real { get, .. } = variable(VarType::Real, r)?.access else { unreachable!("found as Real") };
+        let get = getter(&variable(ty, r)?.access).expect("found by its type");
         *x = get(inst)?;
     }
     Ok(())
+}
+
+/// fmi2GetReal.
+pub fn get_real(inst: &mut Instance, vrs: &[u32], values: &mut [f64]) -> Res {
+    get_all(inst, VarType::Real, vrs, values, |a| match a {
+        Access::Real { get, .. } => Some(*get),
+        _ => None,
+    })
 }
 
 /// fmi2GetInteger.
 pub fn get_integer(inst: &mut Instance, vrs: &[u32], values: &mut [i32]) -> Res {
-    for (&r, x) in vrs.iter().zip(values.iter_mut()) {
-        let Access::Integer { get, .. } = variable(VarType::Integer, r)?.access else {
-            unreachable!("found as Integer")
-        };
-        *x = get(inst)?;
-    }
-    Ok(())
+    get_all(inst, VarType::Integer, vrs, values, |a| match a {
+        Access::Integer { get, .. } => Some(*get),
+        _ => None,
+    })
 }
 
 /// fmi2GetBoolean.
 pub fn get_boolean(inst: &mut Instance, vrs: &[u32], values: &mut [bool]) -> Res {
-    for (&r, x) in vrs.iter().zip(values.iter_mut()) {
-        let Access::Boolean { get, .. } = variable(VarType::Boolean, r)?.access else {
-            unreachable!("found as Boolean")
-        };
-        *x = get(inst)?;
-    }
-    Ok(())
+    get_all(inst, VarType::Boolean, vrs, values, |a| match a {
+        Access::Boolean { get, .. } => Some(*get),
+        _ => None,
+    })
 }
 
 /// fmi2GetString.
 pub fn get_string(inst: &mut Instance, vrs: &[u32]) -> Res<Vec<String>> {
-    vrs.iter()
-        .map(|&r| {
-            let Access::String { get, .. } = variable(VarType::String, r)?.access else {
-                unreachable!("found as String")
-            };
-            get(inst)
-        })
-        .collect()
+    let mut values = vec![String::new(); vrs.len()];
+    get_all(inst, VarType::String, vrs, &mut values, |a| match a {
+        Access::String { get, .. } => Some(*get),
+        _ => None,
+    })?;
+    Ok(values)
 }
 
 fn escape(s: &str) -> String {
