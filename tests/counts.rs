@@ -41,3 +41,45 @@ fn four_point_coupling_has_four_links_per_interface_face() {
     let m = mesh::build(&s).unwrap();
     assert_eq!((m.four_point.len(), m.face_point.len()), (0, 2 * 120 * 20));
 }
+
+/// The graded axis (mesh::grading), moved from the library.
+mod grading {
+    use laminated_glass::mesh::grading::AxisGrading;
+
+    fn axis(length: f64, fine: [f64; 2], size: f64, growth: f64, max: f64) -> AxisGrading {
+        AxisGrading { length, fine, lines: vec![], size, growth, max }
+    }
+
+    #[test]
+    fn uniform_when_growth_is_one_and_max_is_the_size() {
+        let x = axis(1.0, [0.4, 0.6], 0.1, 1.0, 0.1).coordinates();
+        assert_eq!(x.len(), 11);
+        for (i, v) in x.iter().enumerate() {
+            assert!((v - 0.1 * i as f64).abs() < 1e-12, "{x:?}");
+        }
+    }
+
+    #[test]
+    fn graded_sizes_grow_by_at_most_the_ratio_and_stay_below_the_max() {
+        let g = AxisGrading {
+            length: 1.0,
+            fine: [0.45, 0.53],
+            lines: vec![0.47, 0.5],
+            size: 0.002,
+            growth: 1.2,
+            max: 0.05,
+        };
+        let x = g.coordinates();
+        assert_eq!((x[0], *x.last().unwrap()), (0.0, 1.0));
+        for l in [0.45, 0.47, 0.5, 0.53] {
+            assert!(x.iter().any(|&v| (v - l).abs() < 1e-12), "line {l} missing");
+        }
+        let h: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(h.iter().all(|&s| s > 0.0 && s <= 0.05 * 1.2));
+        for w in h.windows(2) {
+            let r = w[1] / w[0];
+            // the scaling of a graded span changes the ratio at its junction by its factor
+            assert!((1.0 / 1.45..=1.45).contains(&r), "ratio {r}");
+        }
+    }
+}

@@ -128,3 +128,23 @@ fn von_mises_of_uniaxial_stress_is_its_magnitude() {
     let vm = von_mises(&s);
     assert!((vm / 3.0e6 - 1.0).abs() < 1e-15, "von Mises {vm:e} Pa of a 3 MPa uniaxial stress");
 }
+
+/// The DE rotation's exponential (de::rotation, Eq. 1), moved from the library.
+mod rotation {
+    use laminated_glass::de::rotation::exp;
+    use laminated_glass::Vec3;
+    use nalgebra::UnitQuaternion;
+
+    #[test]
+    fn the_series_is_the_exponential_to_rounding() {
+        for &theta in &[1e-9, 1e-6, 1e-4, 1e-3, 0.999e-2] {
+            for axis in [Vec3::x(), Vec3::new(0.3, -0.5, 0.8).normalize()] {
+                let w = axis * theta;
+                let a = exp(&w);
+                let b = UnitQuaternion::from_scaled_axis(w);
+                let d = (a.into_inner().coords - b.into_inner().coords).amax();
+                assert!(d <= 4.0 * f64::EPSILON, "theta {theta}: differs by {d:e}");
+            }
+        }
+    }
+}

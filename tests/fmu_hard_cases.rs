@@ -445,3 +445,41 @@ fn fracture_without_de_cells_is_warned_of() {
     assert_eq!(i.do_step(0.0, 1e-5), OK);
     assert!(!i.get_boolean("crack"));
 }
+
+/// The exported functions called in this process (fmi2::abi), moved from the library: a panic inside one becomes fmi2Fatal, and the resource location's three forms.
+mod in_process {
+    use laminated_glass::fmi2::abi::*;
+    use laminated_glass::fmi2::instance::{state::FATAL, Instance};
+    use laminated_glass::fmi2::logging::Logger;
+    use laminated_glass::fmi2::types::*;
+
+    use std::path::PathBuf;
+
+    #[test]
+    fn a_panic_inside_becomes_fmi2_fatal_and_the_instance_fatal() {
+        let logger = Logger::new(None, std::ptr::null_mut(), "p");
+        let c = Box::into_raw(Box::new(Instance::new(logger, None))) as fmi2Component;
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(unsafe { fmi2GetFMUstate(c, &mut state) }, fmi2Status::fmi2OK);
+        let status = with_instance(c, "test", ANY, |_| panic!("boom"));
+        assert_eq!(status, fmi2Status::fmi2Fatal);
+        let inst = unsafe { Box::from_raw(c as *mut Instance) };
+        assert_eq!(inst.run.state, FATAL);
+        // a fatal instance refuses everything but freeing its states and itself
+        let c = Box::into_raw(inst) as fmi2Component;
+        assert_eq!(with_instance(c, "test", ANY, |_| Ok(fmi2Status::fmi2OK)), fmi2Status::fmi2Error);
+        assert_eq!(unsafe { fmi2SetFMUstate(c, state) }, fmi2Status::fmi2Error);
+        assert_eq!(unsafe { fmi2FreeFMUstate(c, &mut state) }, fmi2Status::fmi2OK);
+        assert!(state.is_null());
+        unsafe { fmi2FreeInstance(c) };
+    }
+
+    #[test]
+    fn resource_locations_in_all_three_forms() {
+        let want = Some(PathBuf::from("/tmp/fmu dir/resources"));
+        assert_eq!(resource_dir("file:///tmp/fmu%20dir/resources"), want);
+        assert_eq!(resource_dir("file:/tmp/fmu%20dir/resources"), want);
+        assert_eq!(resource_dir("file://localhost/tmp/fmu%20dir/resources"), want);
+        assert_eq!(resource_dir("http://example.org/resources"), None);
+    }
+}

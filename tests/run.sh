@@ -7,23 +7,50 @@
 # installed when it is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+target=${CARGO_TARGET_DIR:-target}
 if ! dpkg -s libclang-dev >/dev/null 2>&1; then
     sudo=$([ "$(id -u)" = 0 ] || echo sudo)
     $sudo apt-get update -q && $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q libclang-dev
 fi
-# fmu-build itself in the test profile: it shares the library the tests link (the FMU's binary
-# is built in release by cargo-zigbuild, whatever profile runs fmu-build)
-cargo run --profile test -p fmu-build -- --simulate --stop-time 1e-4
+# the Python suite's venv fills while cargo compiles (pip mostly downloads: on two cores it
+# takes little from the compiler); its log is shown if it fails
+venv=$target/venv
+mkdir -p "$target"
+(
+    [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+    "$venv/bin/pip" install -q "fmpy==0.3.*" pytest pytest-xdist "dask[distributed]" matplotlib tomli-w "pythonfmu==0.6.*" "fmu-manipulation-toolbox==2.0.*" "libcosimpy==0.0.6" "vtk==9.*"
+) >"$target/venv-install.log" 2>&1 &
+venv_job=$!
+trap 'kill "$venv_job" 2>/dev/null || true' EXIT
+# every target of the workspace in the test profile in one cargo invocation: cargo resolves
+# features per invocation, and `cargo run -p fmu-build` on its own would build the library and
+# half its dependencies a second time with fmu-build's feature set (measured: 104 s of a clean
+# clone's run). fmu-build then runs from that build (the FMU's binary itself is built in
+# release by cargo-zigbuild, whatever profile runs fmu-build).
+cargo build --profile test --workspace --bins --tests --examples
+"$target/debug/fmu-build" --simulate --stop-time 1e-4
+if ! wait "$venv_job"; then
+    cat "$target/venv-install.log"
+    echo "tests/run.sh: the Python venv could not be set up (above)" >&2
+    exit 1
+fi
+# the Python suite (two workers, each test file on one: their module fixtures are computed once)
+# runs beside the Rust one: either alone leaves a core idle at its end, waiting on its longest
+# test (test_coupled.py, ~110 s); its report follows the Rust suite's
+py_log="$target/pytest.log"
+"$venv/bin/python" -m pytest -q -n 2 --dist loadfile tests/python >"$py_log" 2>&1 &
+py_job=$!
+trap 'kill "$py_job" 2>/dev/null || true' EXIT
 # the test binaries in parallel, each test in a process of its own (cargo-nextest, on this
 # machine kind), the slowest first (tests/nextest.toml); plain cargo test where it is missing.
 # The crates have no doc tests.
+rust=0
 if cargo nextest --version >/dev/null 2>&1; then
-    cargo nextest run --workspace --no-fail-fast --config-file tests/nextest.toml
+    cargo nextest run --workspace --no-fail-fast --config-file tests/nextest.toml || rust=$?
 else
-    cargo test --workspace --no-fail-fast
+    cargo test --workspace --no-fail-fast || rust=$?
 fi
-venv=target/venv
-[ -x "$venv/bin/python" ] || python3 -m venv "$venv"
-"$venv/bin/pip" install -q "fmpy==0.3.*" pytest pytest-xdist "dask[distributed]" matplotlib tomli-w "pythonfmu==0.6.*" "fmu-manipulation-toolbox==2.0.*" "libcosimpy==0.0.6" "vtk==9.*"
-# two workers, each test file on one (their module fixtures are computed once)
-"$venv/bin/python" -m pytest -q -n 2 --dist loadfile tests/python
+py=0
+wait "$py_job" || py=$?
+cat "$py_log"
+[ "$rust" = 0 ] && [ "$py" = 0 ]

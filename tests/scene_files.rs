@@ -201,3 +201,52 @@ enabled = true
         assert!(minimal.lines().count() < preset.to_toml().lines().count(), "{name}");
     }
 }
+
+/// The accuracy levels (scene::accuracy), moved from the library.
+mod accuracy {
+    use laminated_glass::scene::{Accuracy, FeMesh, Material, Scene};
+
+    #[test]
+    fn levels_scale_the_resolution_and_compose() {
+        let w = Scene::preset("windshield_headform").unwrap();
+        let d = w.at_accuracy(Accuracy::Draft);
+        assert_eq!(d.de_radius, 2.0 * w.de_radius);
+        let fine = |s: &Scene| s.fe_mesh.as_ref().unwrap().fine_size.unwrap();
+        assert_eq!(fine(&d), 2.0 * fine(&w));
+        let growth = |s: &Scene| s.fe_mesh.as_ref().unwrap().growth;
+        assert_eq!(Accuracy::ALL.map(|a| growth(&w.at_accuracy(a))), [1.4, 1.2, 1.1]);
+        assert_eq!(d.max_fe_size(d.fe_mesh.as_ref().unwrap()), 2.0 * w.max_fe_size(w.fe_mesh.as_ref().unwrap()));
+        // the step fraction, gamma and the zone are not resolution lengths
+        assert_eq!(
+            (d.time_step_safety, d.penalty_scale, &d.de_zone),
+            (w.time_step_safety, w.penalty_scale, &w.de_zone)
+        );
+        // the DE plies keep their two layers and so the lattice (two DE layers per ply, r = 0.525
+        // mm: the rounding takes at least one DE layer per FE layer); converged halves it
+        let fe = d.fe_mesh.clone().unwrap();
+        assert_eq!([0, 1, 2].map(|i| d.fe_layers(&fe, i)), [2, 1, 2]);
+        assert_eq!(d.lattice_radius(), w.lattice_radius());
+        assert_eq!(w.at_accuracy(Accuracy::Converged).lattice_radius(), 0.5 * w.lattice_radius());
+        // a glass ply without DE cells is one layer at draft, unless the scene gives its layers
+        let mut plate = Scene::glass_block("plate", [0.1, 2e-3, 0.1], Material::GLASS);
+        plate.fe_mesh = Some(FeMesh::default());
+        let layers = |s: &Scene| s.fe_layers(s.fe_mesh.as_ref().unwrap(), 0);
+        assert_eq!(Accuracy::ALL.map(|a| layers(&plate.at_accuracy(a))), [1, 2, 2]);
+        plate.fe_mesh.as_mut().unwrap().layers = vec![3];
+        assert_eq!(layers(&plate.at_accuracy(Accuracy::Draft)), 3);
+        let c = d.at_accuracy(Accuracy::Converged);
+        assert_eq!(c, w.at_accuracy(Accuracy::Converged));
+        assert_eq!(c.de_radius, 0.5 * w.de_radius);
+        assert_eq!(c.at_accuracy(Accuracy::Balanced), w);
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for a in Accuracy::ALL {
+            assert_eq!(Accuracy::named(a.name()), Some(a));
+            let toml = toml::to_string(&std::collections::BTreeMap::from([("a", a)])).unwrap();
+            assert_eq!(toml.trim(), format!("a = \"{}\"", a.name()));
+        }
+        assert_eq!(Accuracy::named("fine"), None);
+    }
+}

@@ -90,3 +90,64 @@ fn the_fmu_is_bit_identical_for_every_threads_value() {
         assert!(run(threads) == one, "threads = {threads} differs from threads = 1");
     }
 }
+
+/// The greedy colouring of chunks (exec::colouring), moved from the library: a conflict never shares a colour.
+mod colouring {
+    use laminated_glass::exec::colouring::colour_chunks;
+
+    #[test]
+    fn slabs_take_two_colours_and_conflicts_never_share_one() {
+        // a chain of slabs, each sharing its boundary with the next
+        let chunks: Vec<Vec<u32>> = (0..10u32).map(|k| (10 * k..10 * k + 11).collect()).collect();
+        let c = colour_chunks(chunks.clone());
+        assert_eq!(c.iter().max(), Some(&1));
+        for a in 0..chunks.len() {
+            for b in a + 1..chunks.len() {
+                if chunks[a].iter().any(|e| chunks[b].contains(e)) {
+                    assert_ne!(c[a], c[b], "chunks {a} and {b} share an entity");
+                }
+            }
+        }
+    }
+}
+
+/// The thread team (exec::parallel), moved from the library: every item once, a worker's panic reaches the caller.
+mod team {
+    use laminated_glass::exec::parallel::{Scatter, SyncPtr, Team};
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    #[test]
+    fn every_item_runs_once_on_any_team_and_the_team_joins() {
+        for threads in [1, 2, 3] {
+            let team = Team::new(threads).unwrap();
+            let mut hits = vec![0u32; 1000];
+            for _ in 0..50 {
+                let p = SyncPtr::new(&mut hits);
+                team.for_each(1000, &|k| {
+                    // SAFETY: each item writes its own element
+                    let s = unsafe { Scatter::from_raw(p) };
+                    s.add(k, 1);
+                });
+            }
+            assert!(hits.iter().all(|&h| h == 50), "{threads} threads");
+        }
+    }
+
+    #[test]
+    fn a_panic_in_a_worker_reaches_the_caller_and_the_team_still_works() {
+        let team = Team::new(2).unwrap();
+        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            team.for_each(100, &|k| {
+                if k == 57 {
+                    panic!("boom");
+                }
+            })
+        }));
+        assert!(r.is_err());
+        let n = AtomicUsize::new(0);
+        team.for_each(10, &|_| {
+            n.fetch_add(1, Ordering::Relaxed);
+        });
+        assert_eq!(n.into_inner(), 10);
+    }
+}

@@ -108,30 +108,3 @@ fn add_springs(w: &mut [Vec3; 4], face: &[f64; 4], rect: &[f64; 4], k: Vec3, sig
         w[c] += k * (sign * v);
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The lumped areas of a strip add up to the strip's area, whatever lines cut it, and the
-    /// corner square of two strips is counted once.
-    #[test]
-    fn lumped_areas_sum_to_the_strips() {
-        let xs = [0.0, 0.003, 0.01, 0.025, 0.05, 0.1];
-        let zs = [0.0, 0.007, 0.02, 0.06];
-        let k = Vec3::new(1.0, 2.0, 3.0);
-        let w = 0.012;
-        let strips = [[0.0, w, 0.0, 0.06], [0.0, 0.1, 0.0, w]];
-        let id = |i: usize, k: usize| Some((i * 10 + k) as u32);
-        let bead = EdgeBead::build(&xs, &zs, &strips, k, id);
-        let area = w * 0.06 + w * 0.1 - w * w;
-        let total = bead.total_stiffness();
-        for d in 0..3 {
-            assert!((total[d] / k[d] - area).abs() < 1e-15, "{} vs {area}", total[d] / k[d]);
-        }
-        // first moment: a strip's lumped springs carry its centroid (bilinear N reproduce x)
-        let one = EdgeBead::build(&xs, &zs, &strips[..1], k, id);
-        let moment: f64 = one.nodes.iter().zip(&one.stiffness).map(|(&n, k)| xs[n as usize / 10] * k.x).sum();
-        assert!((moment / (w * 0.06) - 0.5 * w).abs() < 1e-15);
-    }
-}

@@ -13,7 +13,7 @@ const SERIES_ANGLE: f64 = 1e-2;
 
 /// The unit quaternion exp(rotation vector `w` / 2): (cos(|w|/2), sin(|w|/2) w / |w|).
 #[inline(always)]
-fn exp(w: &Vec3) -> UnitQuaternion<f64> {
+pub fn exp(w: &Vec3) -> UnitQuaternion<f64> {
     let t2 = w.norm_squared();
     if t2 < SERIES_ANGLE * SERIES_ANGLE {
         // x = |w| / 2: cos x and sin(x) / x as series in x^2
@@ -34,22 +34,4 @@ pub fn advance(q: &mut UnitQuaternion<f64>, omega: &Vec3, dt: f64) -> Mat3 {
     *q = dq * *q;
     q.renormalize_fast();
     q.to_rotation_matrix().into_inner()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_series_is_the_exponential_to_rounding() {
-        for &theta in &[1e-9, 1e-6, 1e-4, 1e-3, 0.999e-2] {
-            for axis in [Vec3::x(), Vec3::new(0.3, -0.5, 0.8).normalize()] {
-                let w = axis * theta;
-                let a = exp(&w);
-                let b = UnitQuaternion::from_scaled_axis(w);
-                let d = (a.into_inner().coords - b.into_inner().coords).amax();
-                assert!(d <= 4.0 * f64::EPSILON, "theta {theta}: differs by {d:e}");
-            }
-        }
-    }
 }

@@ -36,23 +36,3 @@ where
     }
     colour
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn slabs_take_two_colours_and_conflicts_never_share_one() {
-        // a chain of slabs, each sharing its boundary with the next
-        let chunks: Vec<Vec<u32>> = (0..10u32).map(|k| (10 * k..10 * k + 11).collect()).collect();
-        let c = colour_chunks(chunks.clone());
-        assert_eq!(c.iter().max(), Some(&1));
-        for a in 0..chunks.len() {
-            for b in a + 1..chunks.len() {
-                if chunks[a].iter().any(|e| chunks[b].contains(e)) {
-                    assert_ne!(c[a], c[b], "chunks {a} and {b} share an entity");
-                }
-            }
-        }
-    }
-}

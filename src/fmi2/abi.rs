@@ -14,7 +14,8 @@ use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
-const ANY: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
+/// Every state but fmi2Fatal's.
+pub const ANY: u32 = INSTANTIATED | INITIALIZATION_MODE | STEP_COMPLETE | STEP_FAILED | TERMINATED | ERROR;
 const SETUP: u32 = INSTANTIATED;
 const ENTER_INIT: u32 = INSTANTIATED;
 const EXIT_INIT: u32 = INITIALIZATION_MODE;
@@ -38,8 +39,9 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-/// Runs `f` on the instance behind `c` if its state is in `mask`.
-fn with_instance(
+/// Runs `f` on the instance behind `c` if its state is in `mask` (public for the tests that
+/// call it in their own process, tests/fmu_hard_cases.rs).
+pub fn with_instance(
     c: fmi2Component,
     func: &str,
     mask: u32,
@@ -115,7 +117,7 @@ unsafe fn string<'a>(p: fmi2String) -> Option<&'a str> {
 }
 
 /// resources/ from fmuResourceLocation (file:/, file:///, percent-encoded).
-fn resource_dir(location: &str) -> Option<PathBuf> {
+pub fn resource_dir(location: &str) -> Option<PathBuf> {
     let url = url::Url::parse(location).ok()?;
     if url.scheme() != "file" {
         return None;
@@ -599,38 +601,4 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     _value: *mut fmi2String,
 ) -> fmi2Status {
     unsupported(c, "fmi2GetStringStatus", "String status values")
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use std::path::PathBuf;
-
-    #[test]
-    fn a_panic_inside_becomes_fmi2_fatal_and_the_instance_fatal() {
-        let logger = Logger::new(None, std::ptr::null_mut(), "p");
-        let c = Box::into_raw(Box::new(Instance::new(logger, None))) as fmi2Component;
-        let mut state: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(unsafe { fmi2GetFMUstate(c, &mut state) }, fmi2Status::fmi2OK);
-        let status = with_instance(c, "test", ANY, |_| panic!("boom"));
-        assert_eq!(status, fmi2Status::fmi2Fatal);
-        let inst = unsafe { Box::from_raw(c as *mut Instance) };
-        assert_eq!(inst.run.state, FATAL);
-        // a fatal instance refuses everything but freeing its states and itself
-        let c = Box::into_raw(inst) as fmi2Component;
-        assert_eq!(with_instance(c, "test", ANY, |_| Ok(fmi2Status::fmi2OK)), fmi2Status::fmi2Error);
-        assert_eq!(unsafe { fmi2SetFMUstate(c, state) }, fmi2Status::fmi2Error);
-        assert_eq!(unsafe { fmi2FreeFMUstate(c, &mut state) }, fmi2Status::fmi2OK);
-        assert!(state.is_null());
-        unsafe { fmi2FreeInstance(c) };
-    }
-
-    #[test]
-    fn resource_locations_in_all_three_forms() {
-        let want = Some(PathBuf::from("/tmp/fmu dir/resources"));
-        assert_eq!(resource_dir("file:///tmp/fmu%20dir/resources"), want);
-        assert_eq!(resource_dir("file:/tmp/fmu%20dir/resources"), want);
-        assert_eq!(resource_dir("file://localhost/tmp/fmu%20dir/resources"), want);
-        assert_eq!(resource_dir("http://example.org/resources"), None);
-    }
 }

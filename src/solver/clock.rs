@@ -32,37 +32,3 @@ pub fn ticks(t: f64) -> Option<u64> {
 pub fn seconds(ticks: u64) -> f64 {
     ticks as f64 / TICKS_PER_SECOND
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_ways_hosts_form_a_time_land_on_one_tick() {
-        let h = 1e-5;
-        let mut sum = 0.0;
-        for k in 1..=10_000u64 {
-            sum += h;
-            let from_integers = (k * 10_000) as f64 / 1e9;
-            let scaled = k as f64 * h;
-            let want = Some(k * 10_000);
-            assert_eq!((ticks(sum), ticks(from_integers), ticks(scaled)), (want, want, want), "k = {k}");
-        }
-        // fmpy's 3 h
-        assert_eq!(ticks(3.0000000000000004e-05), Some(30_000));
-        assert_eq!(seconds(30_000), 3e-5);
-    }
-
-    #[test]
-    fn times_off_the_grid_round_to_the_nearest_tick_and_bad_times_to_none() {
-        assert_eq!(ticks(1.4e-9), Some(1));
-        assert_eq!(ticks(1.6e-9), Some(2));
-        assert_eq!(ticks(0.3e-9), Some(0));
-        assert_eq!(ticks(-0.4e-9), Some(0));
-        assert_eq!(ticks(-1e-9), None);
-        for bad in [f64::NAN, f64::INFINITY, 1e300, 1e7] {
-            assert_eq!(ticks(bad), None, "{bad:e}");
-        }
-        assert_eq!(ticks(seconds(MAX_TICKS)), Some(MAX_TICKS));
-    }
-}

@@ -127,9 +127,11 @@ def test_rust_master_through_rust_fmi_agrees_with_the_fmpy_master(headform_fmu, 
     above hold for the Rust master too."""
     import csv
 
-    # in the test profile, whose dependencies (the fmi crate, bindgen) `cargo test` built already:
-    # the master's speed is the FMUs'
-    subprocess.run(["cargo", "build", "--profile", "test", "-q", "-p", "headform-master"], cwd=ROOT, check=True)
+    # in the test profile, by the build tests/run.sh made of the whole workspace (the same command:
+    # nothing to do after it; `-p headform-master` alone would resolve other features and build
+    # its dependencies again): the master's speed is the FMUs'
+    subprocess.run(["cargo", "build", "--profile", "test", "-q", "--workspace", "--bins", "--tests", "--examples"],
+                   cwd=ROOT, check=True)
     exe = os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), "debug", "headform-master")
     out = tmp_path / "rust_master.csv"
     subprocess.run([exe, "--glass", FMU, "--headform", headform_fmu, "--scene", runs["scene"], "--duration", "6e-3",
