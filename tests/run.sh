@@ -12,11 +12,18 @@ if ! dpkg -s libclang-dev >/dev/null 2>&1; then
     sudo=$([ "$(id -u)" = 0 ] || echo sudo)
     $sudo apt-get update -q && $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q libclang-dev
 fi
-# the Python suite's venv fills while cargo compiles (pip mostly downloads: on two cores it
-# takes little from the compiler); its log is shown if it fails
+# the Python suite's venv, and fmu-build's zig tools (its venv and stamp as fmu-build makes
+# them), fill while cargo compiles (pip mostly downloads: on two cores it takes little from the
+# compiler); the log is shown if it fails
 venv=$target/venv
+zig=$target/zigbuild-venv
 mkdir -p "$target"
 (
+    if ! cmp -s fmu-build/zig-tools.txt "$zig/installed.txt"; then
+        [ -x "$zig/bin/python" ] || python3 -m venv "$zig"
+        "$zig/bin/pip" install -q -r fmu-build/zig-tools.txt
+        cp fmu-build/zig-tools.txt "$zig/installed.txt"
+    fi
     [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
     "$venv/bin/pip" install -q "fmpy==0.3.*" pytest pytest-xdist "dask[distributed]" matplotlib tomli-w "pythonfmu==0.6.*" "fmu-manipulation-toolbox==2.0.*" "libcosimpy==0.0.6" "vtk==9.*"
 ) >"$target/venv-install.log" 2>&1 &
@@ -28,12 +35,12 @@ trap 'kill "$venv_job" 2>/dev/null || true' EXIT
 # clone's run). fmu-build then runs from that build (the FMU's binary itself is built in
 # release by cargo-zigbuild, whatever profile runs fmu-build).
 cargo build --profile test --workspace --bins --tests --examples
-"$target/debug/fmu-build" --simulate --stop-time 1e-4
 if ! wait "$venv_job"; then
     cat "$target/venv-install.log"
-    echo "tests/run.sh: the Python venv could not be set up (above)" >&2
+    echo "tests/run.sh: the Python venvs could not be set up (above)" >&2
     exit 1
 fi
+"$target/debug/fmu-build" --simulate --stop-time 1e-4
 # the Python suite (two workers, each test file on one: their module fixtures are computed once)
 # runs beside the Rust one: either alone leaves a core idle at its end, waiting on its longest
 # test (test_coupled.py, ~110 s); its report follows the Rust suite's

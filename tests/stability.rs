@@ -112,7 +112,9 @@ fn automatic_step_is_below_the_stability_limit() {
     }
 }
 
-/// `STABILITY_STEPS` (default 20,000; docs/engine.md's run: 10^5) steps of every scene of the suite
+/// `STABILITY_STEPS` (default 10,000: 50 times the few hundred steps in which an instability
+/// leaves the bound, and past every fracture scene's crack onset, 60-300 us, by 1.2 ms or more;
+/// docs/engine.md's run: 10^5) steps of every scene of the suite
 /// (`STABILITY_SAFETY` another `time_step_safety` for all)
 /// at the automatic step, at r = 1 mm, on one thread (a run is bit-identical on any number,
 /// tests/threads.rs; on two, two of these tests side by side on two cores took 1.6x as long). The balance
@@ -139,7 +141,7 @@ fn every_scene_runs_many_steps_with_a_bounded_balance_last_third() {
 
 /// The scenes of the suite whose index is `third` modulo 3, many steps each (see above).
 fn many_steps_with_a_bounded_balance(third: usize) {
-    let steps: u32 = std::env::var("STABILITY_STEPS").ok().and_then(|v| v.parse().ok()).unwrap_or(20_000);
+    let steps: u32 = std::env::var("STABILITY_STEPS").ok().and_then(|v| v.parse().ok()).unwrap_or(10_000);
     // `STABILITY_SAFETY`: another fraction of the limit for every scene (to see how a drift
     // depends on the step)
     let safety: Option<f64> = std::env::var("STABILITY_SAFETY").ok().and_then(|v| v.parse().ok());

@@ -45,8 +45,9 @@ struct Args {
 const GLIBC_FLOOR: (u32, u32) = (2, 17);
 /// The zigbuild target: the host's triple with the glibc version to link against.
 const ZIG_TARGET: &str = "x86_64-unknown-linux-gnu.2.17";
-/// The PyPI packages of the old-host build, pinned to the versions it was checked with.
-const ZIG_PACKAGES: [&str; 2] = ["ziglang==0.17.1", "cargo-zigbuild==0.24.1"];
+/// The PyPI packages of the old-host build, pinned to the versions it was checked with, one per
+/// line (a pip requirements file: tests/run.sh installs them ahead, while cargo compiles).
+const ZIG_REQUIREMENTS: &str = include_str!("../zig-tools.txt");
 
 const ALLOWED: [&str; 7] =
     ["libc.so.6", "libm.so.6", "libpthread.so.0", "libdl.so.2", "libgcc_s.so.1", "ld-linux-x86-64.so.2", "librt.so.1"];
@@ -128,9 +129,11 @@ fn glibc_beyond_floor(versions: &[(String, String)]) -> (Vec<String>, Option<(u3
 fn zig_tools() -> Result<PathBuf, String> {
     let venv = target_dir().join("zigbuild-venv");
     let bin = venv.join("bin");
+    // the stamp is the requirements file, as installed (by this function or by tests/run.sh)
     let stamp = venv.join("installed.txt");
-    let want = ZIG_PACKAGES.join(" ");
-    if std::fs::read_to_string(&stamp).ok().as_deref() == Some(want.as_str()) && bin.join("cargo-zigbuild").exists() {
+    let packages: Vec<&str> = ZIG_REQUIREMENTS.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
+    let want = packages.join(" ");
+    if std::fs::read_to_string(&stamp).ok().as_deref() == Some(ZIG_REQUIREMENTS) && bin.join("cargo-zigbuild").exists() {
         return Ok(bin);
     }
     let run = |cmd: &mut Command, what: &str| -> Result<(), String> {
@@ -145,8 +148,8 @@ fn zig_tools() -> Result<PathBuf, String> {
         run(Command::new("python3").args(["-m", "venv"]).arg(&venv), "python3 -m venv")?;
     }
     println!("fmu-build: installing {want} into {}", venv.display());
-    run(Command::new(bin.join("pip")).args(["install", "-q"]).args(ZIG_PACKAGES), "pip install")?;
-    std::fs::write(&stamp, want).map_err(|e| e.to_string())?;
+    run(Command::new(bin.join("pip")).args(["install", "-q"]).args(&packages), "pip install")?;
+    std::fs::write(&stamp, ZIG_REQUIREMENTS).map_err(|e| e.to_string())?;
     Ok(bin)
 }
 
