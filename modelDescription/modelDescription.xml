@@ -128,7 +128,7 @@
       <Integer/>
     </ScalarVariable>
     <!-- 27 -->
-    <ScalarVariable name="threads" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available; 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)">
+    <ScalarVariable name="threads" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available (or the environment's LAMINATED_GLASS_THREADS, 1-256); 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)">
       <Integer min="0" max="256" start="0"/>
     </ScalarVariable>
     <!-- 28 -->

@@ -151,3 +151,31 @@ mod team {
         assert_eq!(n.into_inner(), 10);
     }
 }
+
+/// `threads = 0` is `LAMINATED_GLASS_THREADS` when that holds a count in 1..=256 (tests/run.sh
+/// sets 1: four test processes share two cores), else the cores available; any other value is
+/// ignored. (The variable is set in this test's own process: nextest runs each test alone in
+/// one; under plain `cargo test` another test of this file may see it, which changes its thread
+/// count and not its results.)
+#[test]
+fn threads_zero_reads_the_environment_then_the_cores() {
+    use laminated_glass::exec::parallel::{default_threads, THREADS_ENV};
+    let saved = std::env::var_os(THREADS_ENV);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut s = Scene::preset("three_point_bending").unwrap();
+    s.de_radius = 1e-3;
+    let mut m = Model::new(&s).unwrap();
+    for (value, want) in [("3", 3), (" 2 ", 2), ("256", 256), ("0", cores), ("257", cores), ("many", cores), ("-1", cores)] {
+        std::env::set_var(THREADS_ENV, value);
+        assert_eq!(default_threads(), want, "{THREADS_ENV}={value:?}");
+        if want <= 3 {
+            m.set_threads(0).unwrap();
+            assert_eq!(m.threads(), want, "{THREADS_ENV}={value:?}");
+        }
+    }
+    std::env::remove_var(THREADS_ENV);
+    assert_eq!(default_threads(), cores);
+    if let Some(v) = saved {
+        std::env::set_var(THREADS_ENV, v);
+    }
+}

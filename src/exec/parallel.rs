@@ -94,6 +94,22 @@ impl std::fmt::Debug for Threads {
     }
 }
 
+/// The environment variable that sets what a thread count of 0 means (like `OMP_NUM_THREADS` or
+/// `RAYON_NUM_THREADS`): a host that runs several instances side by side, a container with a
+/// core quota, a test suite that runs several tests at once.
+pub const THREADS_ENV: &str = "LAMINATED_GLASS_THREADS";
+
+/// The thread count that `threads = 0` stands for: [`THREADS_ENV`] if it holds a whole number in
+/// 1..=256, else the cores available to this process (`available_parallelism`: its affinity
+/// mask and cgroup quota). Any other value of the variable is ignored.
+pub fn default_threads() -> usize {
+    std::env::var(THREADS_ENV)
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        .filter(|n| (1..=256).contains(n))
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+}
+
 /// How long a worker spins for the next job before it sleeps (a step's forks follow each other
 /// within microseconds; between communication steps the host may do anything). Not at all in a
 /// team larger than the host's cores.

@@ -370,7 +370,7 @@ pub static VARIABLES: &[Variable] = &[
         unit: None,
         start: Some("0"),
         range: Range::Within(0.0, 256.0, "0: the cores available"),
-        description: "worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available; 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)",
+        description: "worker threads of this instance, started at initialisation and joined by fmi2FreeInstance; 0: the cores available (or the environment's LAMINATED_GLASS_THREADS, 1-256); 1 for sweeps that run many instances side by side; results are bit-identical for every count (at most 256)",
         access: Access::Integer { get: |i| { i.built()?; Ok(i.run.params.threads) }, set: Some(Setter::unchecked(|i, &v| { i.run.params.threads = v; match i.run.model.as_mut() { Some(m) => Instance::start_threads(m, v), None => Ok(()) } })) },
     },
     Variable {

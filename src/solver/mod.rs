@@ -423,11 +423,12 @@ impl Model {
         w.lattice.fit(nd);
     }
 
-    /// Steps this model on `threads` threads (0: as many as the host has cores; 1: the caller's
+    /// Steps this model on `threads` threads (0: [`parallel::default_threads`], the host's cores
+    /// unless `LAMINATED_GLASS_THREADS` says otherwise; 1: the caller's
     /// thread alone). Results are bit-identical for every thread count. The threads are joined
     /// when the model (and every clone of it) is dropped.
     pub fn set_threads(&mut self, threads: usize) -> std::io::Result<()> {
-        let n = if threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads };
+        let n = if threads == 0 { parallel::default_threads() } else { threads };
         self.work.team = parallel::Threads::new(n)?;
         Ok(())
     }
