@@ -168,7 +168,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let (mut vtk_frame, mut next_vtk) = (0, 0.0);
     let clock = std::time::Instant::now();
     // plain steps, the energies evaluated at the output times: the same trajectory as any other
-    // run of the scene (tests/fracture.rs), whatever the output interval
+    // run of the scene (tests/suite/fracture.rs), whatever the output interval
     let mut next_out = 0.0;
     while next_out <= duration + 0.5 * model.dt {
         if model.state.time < next_out - 0.5 * model.dt {

@@ -1,6 +1,6 @@
 //! The grading study of the plate mesh: error against element count and wall time for the knobs
 //! of `fe_mesh` (largest in-plane size, growth ratio, layers per ply), each on the two closed
-//! forms of `tests/plate.rs`:
+//! forms of `tests/suite/plate.rs`:
 //!
 //! * static: the centre deflection of a simply supported 200 x 2 x 200 mm glass plate under
 //!   1 N on a central 2 x 2 mm square, by dynamic relaxation, against Navier's series

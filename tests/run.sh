@@ -44,7 +44,7 @@ fi
 # from here four test processes share two cores (two Rust tests, two pytest workers): an
 # instance's threads = 0, every core, would put eight threads on them, and spinning workers of
 # one test took the cores of the others (fmi_fuzz ran 188 s instead of 94). Results are
-# bit-identical on any count (tests/threads.rs sets its counts explicitly).
+# bit-identical on any count (tests/suite/threads.rs sets its counts explicitly).
 export LAMINATED_GLASS_THREADS=1
 # the Python suite (two workers, each test file on one: their module fixtures are computed once)
 # runs beside the Rust one: either alone leaves a core idle at its end, waiting on its longest

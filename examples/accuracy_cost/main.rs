@@ -12,7 +12,7 @@
 //!   modal superposition) over the record, over its peak; beside it the same against the
 //!   Euler-Bernoulli modal solution (10 modes), which leaves out shear deformation and rotary
 //!   inertia (of relative order (h / L)^2 = 1%, and growing with the phase they shift).
-//! * `plate`: the 100 x 2 x 100 mm simply supported glass plate of `tests/plate.rs` on the
+//! * `plate`: the 100 x 2 x 100 mm simply supported glass plate of `tests/suite/plate.rs` on the
 //!   graded mesh, its first natural frequency from free vibration. Error: against the 3D
 //!   solid's first eigenfrequency; beside it against Mindlin's plate (shear factor 5/6).
 //!

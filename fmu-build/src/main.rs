@@ -133,7 +133,8 @@ fn zig_tools() -> Result<PathBuf, String> {
     let stamp = venv.join("installed.txt");
     let packages: Vec<&str> = ZIG_REQUIREMENTS.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
     let want = packages.join(" ");
-    if std::fs::read_to_string(&stamp).ok().as_deref() == Some(ZIG_REQUIREMENTS) && bin.join("cargo-zigbuild").exists() {
+    if std::fs::read_to_string(&stamp).ok().as_deref() == Some(ZIG_REQUIREMENTS) && bin.join("cargo-zigbuild").exists()
+    {
         return Ok(bin);
     }
     let run = |cmd: &mut Command, what: &str| -> Result<(), String> {

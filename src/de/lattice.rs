@@ -14,7 +14,7 @@
 //! each spring acts on the two spheres it joins, each carries half of Eq. (2)'s kind-2
 //! constant; in general the edge's constant is split among the diagonals that exist through it.
 //! Only then does the lattice reproduce the isotropic continuum: C11 = lambda + 2 mu,
-//! C12 = lambda, C44 = mu exactly (see `tests/de_lattice.rs`). With the full constant on every
+//! C12 = lambda, C44 = mu exactly (see `tests/suite/de_lattice.rs`). With the full constant on every
 //! kind-2 spring the lattice would be 5/3 too stiff at nu = 0 and anisotropic otherwise.
 
 use crate::material::Material;

@@ -5,12 +5,15 @@
 //! * [`incompatible_modes`]: that hourglass stiffness, taken from the Wilson-Taylor
 //!   incompatible-mode element so that the element is exact in pure bending and does not lock
 //!   volumetrically;
+//! * [`crack_faces`]: where the FE glass may crack (the faces between glass hexahedra, their
+//!   traction, node splitting; issue 27, docs/crack-growth.md);
 //! * [`material`]: the St. Venant-Kirchhoff law (linear elasticity made objective);
 //! * [`visco_hyperelastic`]: Mooney-Rivlin with a Prony-series relaxation of its isochoric
 //!   stress (Simo 1987), the finite-strain interlayer law (its closed-form tests in
-//!   tests/visco_hyperelastic.rs; not yet a scene's PVB).
+//!   tests/suite/visco_hyperelastic.rs; not yet a scene's PVB).
 
 pub mod box_kernel;
+pub mod crack_faces;
 pub mod element;
 pub mod hexahedron;
 pub mod incompatible_modes;

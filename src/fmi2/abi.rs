@@ -40,7 +40,7 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// Runs `f` on the instance behind `c` if its state is in `mask` (public for the tests that
-/// call it in their own process, tests/fmu_hard_cases.rs).
+/// call it in their own process, tests/suite/fmu_hard_cases.rs).
 pub fn with_instance(
     c: fmi2Component,
     func: &str,

@@ -202,8 +202,7 @@ impl Instance {
 
     /// Starts the model's threads (0: the cores available) unless it has them already.
     pub(crate) fn start_threads(m: &mut Model, threads: i32) -> Res {
-        let want =
-            if threads == 0 { crate::exec::parallel::default_threads() } else { threads as usize };
+        let want = if threads == 0 { crate::exec::parallel::default_threads() } else { threads as usize };
         if m.threads() != want {
             m.set_threads(want).map_err(|e| format!("could not start {want} threads (threads = {threads}): {e}"))?;
         }

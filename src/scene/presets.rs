@@ -31,7 +31,7 @@ impl Scene {
     /// A sigma_c (1 - delta_max / delta_c) / delta_max: 7-100 times the intact bond's k_n at these
     /// meshes (the critical separation 0.2 um is far below the onset stretch sigma_c L / E, 1.35
     /// um at r = 0.5 mm). At 0.9 the laminated beam at r = 1 mm runs away after its lower ply
-    /// fragments (2.5 ms, `tests/stability.rs`); at 0.5 every fracture scene of the stability
+    /// fragments (2.5 ms, `tests/suite/stability.rs`); at 0.5 every fracture scene of the stability
     /// suite keeps its balance.
     pub const FRACTURE_TIME_STEP_SAFETY: f64 = 0.5;
 
@@ -216,7 +216,7 @@ impl Scene {
     /// 1.2, at most 4 x 4.96 mm) with a fine size of 2.1 mm, two DE cells per FE face side
     /// (r = 0.525 mm: two DE layers per glass ply), which halves the FE elements of the fine
     /// strips against the DE cell size (the faces carry the DE faces' links, section 3's Remark,
-    /// tested in `tests/interface.rs`).
+    /// tested in `tests/suite/interface.rs`).
     ///
     /// Steps: the fracture presets' 0.5 of the measured limit, and the FE far field (the
     /// hexahedra away from the zone's links, the impactor and the beads) at twice that

@@ -81,7 +81,7 @@ impl StableStep {
 }
 
 /// The most Lanczos iterations at initialisation; the iteration stops earlier once the top
-/// Ritz value (omega^2) moves by less than 1e-5 over 5 iterations (`tests/stability.rs` checks
+/// Ritz value (omega^2) moves by less than 1e-5 over 5 iterations (`tests/suite/stability.rs` checks
 /// every preset's omega against 180 iterations, to 1e-4).
 pub const LANCZOS_ITERATIONS: usize = 60;
 

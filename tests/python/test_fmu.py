@@ -73,8 +73,8 @@ def test_simulate_fmu_each_preset_and_input_mode(scene, mode):
     0 to 100 us with outputs every 10 us: exactly the 11 samples at k H, finite, the glass moved,
     and the energy balance (kinetic + elastic - external work, at communication points) kept
     within 0.5% of the run's energy scale, the impactor's initial kinetic energy plus the largest
-    |external_work|. 0.5% is the elastic bound of the Rust suite (tests/stability.rs,
-    tests/drive.rs, docs/robustness.md, hard cases); measured at most 0.24% (three_point_bending in motion
+    |external_work|. 0.5% is the elastic bound of the Rust suite (tests/suite/stability.rs,
+    tests/suite/drive.rs, docs/robustness.md, hard cases); measured at most 0.24% (three_point_bending in motion
     mode), 0.16% with the step load of force mode, 0.01% in free mode: the energy error of the
     central-difference scheme at contact events (supports and impactor), bounded and far below
     what an instability or a work term left out gives (100% or more)."""
@@ -243,16 +243,16 @@ def test_fracture_outputs_through_fmpy():
     the elastic run with no crack.
 
     Onset: the library's value for this scene and r is the committed regression value of
-    tests/fracture.rs, 96.84 us (plain steps of dt = 143.46 ns, half the measured stability
+    tests/suite/fracture.rs, 96.84 us (plain steps of dt = 143.46 ns, half the measured stability
     limit). The FMU takes each 10 us communication step in 70 equal internal steps of 142.86 ns
-    instead, 0.42% shorter: a step cut by 20% moves this onset by 0.03 us (tests/fracture.rs),
+    instead, 0.42% shorter: a step cut by 20% moves this onset by 0.03 us (tests/suite/fracture.rs),
     so this one by ~0.001 us, and each run records the onset at the first of its step times at
     or after the bond's stress reached the strength, up to one step (0.14 us) late, so the two
     differ by less than one step. Measured: 96.857 us, 0.017 us after the library's. Tolerance
-    0.2 us, about 1.4 steps (the pin is that of tests/fracture.rs: when the library's onset
+    0.2 us, about 1.4 steps (the pin is that of tests/suite/fracture.rs: when the library's onset
     moves, both are updated together).
 
-    Balance: within 2% of the impact energy (4.9 J), the bound of tests/fracture.rs through
+    Balance: within 2% of the impact energy (4.9 J), the bound of tests/suite/fracture.rs through
     fracture (the bond state switches make the scheme's energy error first order in dt);
     measured 0.065% (3.2e-3 J), and the fracture energy (0.10 J) exceeds the drift, so the
     balance does account for it."""
@@ -377,7 +377,7 @@ def test_de_zone_parameter_overrides_the_scene(zone):
     """FE only, DE only (supports pressing on DE cells) and the auto zone through fmpy, on the
     elastic preset with a converged coupling (gamma = 1/mm): the deflection at 50 us agrees with
     the preset's own zone to 1%, the difference of two discretisations each ~0.5% from
-    Euler-Bernoulli (tests/cantilever.rs); measured: 0.10%, 0.11%, 0.06%."""
+    Euler-Bernoulli (tests/suite/cantilever.rs); measured: 0.10%, 0.11%, 0.06%."""
     out = ["deflection", "contact_force"]
     start = {"de_radius": 1e-3, "penalty_scale": 1.0}
     base = simulate_fmu(FMU, start_values=start, stop_time=5e-5, output_interval=H, output=out)

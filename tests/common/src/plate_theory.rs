@@ -1,4 +1,4 @@
-//! Closed forms of plate theory for square plates (shared by `tests/plate.rs` and
+//! Closed forms of plate theory for square plates (shared by `tests/suite/plate.rs` and
 //! `examples/plate_grading.rs`): Kirchhoff's (thin plates), which the validation bounds
 //! refer to, and Mindlin's (transverse shear and rotary inertia, shear factor 5/6), which the
 //! 3D solid tends to as the mesh is refined and which the grading study measures errors against.

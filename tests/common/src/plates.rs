@@ -1,4 +1,4 @@
-//! Square plates on the graded mesh and how they are measured (shared by `tests/plate.rs` and
+//! Square plates on the graded mesh and how they are measured (shared by `tests/suite/plate.rs` and
 //! `examples/plate_grading.rs`): a static deflection by dynamic relaxation, a first natural
 //! frequency from free vibration.
 #![allow(dead_code)]

@@ -112,14 +112,14 @@ fn auto_zone_reproduces_whole_glass_de_and_costs_less() {
         peak(&auto, force)
     );
     // Tolerances. Deflection 1% RMS and peak: FE and lattice discretisations of the same beam at
-    // r = 1 mm each sit ~0.5% from Euler-Bernoulli on the cantilever (tests/cantilever.rs, the
+    // r = 1 mm each sit ~0.5% from Euler-Bernoulli on the cantilever (tests/suite/cantilever.rs, the
     // docs/scenes.md), so two of them may differ by ~1%. Contact force 5% RMS, 2% peak: the penalty
     // contact rings at a period of a few us, sampled here every 1 us, and the ringing's phase
     // differs between discretisations (FE only differs from whole-glass DE by ~2% too). Onset 5%:
-    // refining r = 1 -> 0.5 mm moves it by 5% (93.6 -> 89.1 us, tests/fracture.rs), the model's
+    // refining r = 1 -> 0.5 mm moves it by 5% (93.6 -> 89.1 us, tests/suite/fracture.rs), the model's
     // own resolution of that time. Place: the beam is symmetric about x = 100 mm, so the place is
     // the first bond's distance from that plane (a bond at 96 or 104 mm is the same result);
-    // refining r = 1 -> 0.5 mm moves it by 3 mm (4 -> 1 mm, tests/fracture.rs) and a place is
+    // refining r = 1 -> 0.5 mm moves it by 3 mm (4 -> 1 mm, tests/suite/fracture.rs) and a place is
     // quantized in cells of 2 mm here: two cells, 4 mm, for each run and between them.
     assert!(d_auto < 0.01, "deflection RMS {d_auto}");
     assert!((peak(&auto, defl) / peak(&whole, defl) - 1.0).abs() < 0.01);

@@ -31,7 +31,7 @@ fn other_cantilever() -> Scene {
     let mut s = Scene::glass_block("aluminosilicate cantilever", [l, h, b], glass);
     s.de_radius = 1e-3;
     s.de_zone = DeZone::Box { min: [0.0, 3e-3, 0.0], max: [l, 5e-3, b] };
-    // converged at r = 1 mm (tests/cantilever.rs, the penalty-scale sweep)
+    // converged at r = 1 mm (tests/suite/cantilever.rs, the penalty-scale sweep)
     s.penalty_scale = 0.1;
     s.clamp_left_end = true;
     s.force_patch =
@@ -99,7 +99,7 @@ fn cantilever_of_another_size_and_material_matches_euler_bernoulli() {
         peak.0,
         peak.1
     );
-    // 3%, the reasons of tests/cantilever.rs (same h/L = 0.1: shear deformation 0.7%, the clamp's
+    // 3%, the reasons of tests/suite/cantilever.rs (same h/L = 0.1: shear deformation 0.7%, the clamp's
     // Poisson restraint, the load offset; the rest discretisation and interface)
     for e in errs.into_iter().chain([peak.0 / peak.1 - 1.0]) {
         assert!(e.abs() < 0.03, "{errs:?}, peak {peak:?}");

@@ -3,7 +3,7 @@
 //! hexahedron once, nothing but hexahedra on the far field's nodes, the ratio within the
 //! hexahedra's own limit), a plate's first frequency against Kirchhoff's closed form and against
 //! the single-rate run, the energy balance through an impact that breaks the glass, and a saved
-//! state that continues mid-cycle as the run it was saved from. Momentum: `tests/consistency.rs`.
+//! state that continues mid-cycle as the run it was saved from. Momentum: `tests/suite/consistency.rs`.
 
 use lg_testkit as common;
 
@@ -84,7 +84,7 @@ fn split_holds_every_hexahedron_once_and_only_hexahedra_on_far_nodes() {
 /// differential equations", SIAM J. Sci. Comput. 20 (1998) 930-963). The bound is 3.5x that.
 ///
 /// Against Kirchhoff's closed form within 2%: the FE plate alone is 0.65% below it
-/// (`tests/plate.rs` c: lumped masses, 4 mm elements), and this DE zone, 10 x 10 mm at the
+/// (`tests/suite/plate.rs` c: lumped masses, 4 mm elements), and this DE zone, 10 x 10 mm at the
 /// centre, lowers the frequency by another 1.0% (measured single rate, at r = 0.5 mm and at
 /// r = t / 6); measured here -1.66%.
 #[test]
@@ -123,7 +123,7 @@ fn plate_frequency_with_a_far_field_at_twice_the_step() {
 /// breaks both plies and pushes through. The balance K + E - W + D stays within 1% of the
 /// impact's 277 J (the issue's bound), and no worse than 2x the single-rate run's (measured:
 /// 1.15e-1 J single rate, 5.5e-2 J multi-rate; the fracture runs' error is first order in dt
-/// through the state switches, `tests/fracture.rs`, and the far field switches nothing).
+/// through the state switches, `tests/suite/fracture.rs`, and the far field switches nothing).
 #[test]
 fn energy_balance_through_an_impact_within_1_percent() {
     let run = |max: u32| {

@@ -6,7 +6,7 @@
 //! its drift is measured against the run's energy scale (the largest of the initial energy, the
 //! external work and the energy the glass took up). The central-difference scheme's energy error
 //! is a bounded oscillation of order (omega dt)^2 at the step's fraction of the stability limit
-//! (0.5 to 0.7, `tests/stability.rs`): the elastic runs of `stability.rs` stay within 0.5%, the
+//! (0.5 to 0.7, `tests/suite/stability.rs`): the elastic runs of `stability.rs` stay within 0.5%, the
 //! fracture runs of `fracture.rs` within 2% (bond breaking releases energy within a step). The
 //! bounds here are those two, stated per case; a case that breaks them is unstable.
 
@@ -139,7 +139,7 @@ fn a_headform_at_11_m_s_on_every_preset() {
     // elastic bound (0.5%) on the elastic presets and the fracture bound (2%) on the others.
     for name in Scene::PRESETS {
         if name == "windshield_headform" {
-            // the headform scene itself: tests/windshield.rs runs it
+            // the headform scene itself: tests/suite/windshield.rs runs it
             continue;
         }
         let mut s = Scene::preset(name).unwrap();

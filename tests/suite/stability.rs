@@ -68,7 +68,7 @@ fn suite(r: f64) -> Vec<Scene> {
     let mut out = vec![];
     for name in laminated_glass::scene::Scene::PRESETS {
         if name == "windshield_headform" {
-            // the plate preset shrunk (its layers, mesh, bead and fracture kept; tests/windshield.rs
+            // the plate preset shrunk (its layers, mesh, bead and fracture kept; tests/suite/windshield.rs
             // runs it whole): once, four-point coupling
             // (its FE far field at twice the step, solver::multi_rate), and once at one step
             out.push(common::plates::shrunk_windshield());
@@ -117,10 +117,10 @@ fn automatic_step_is_below_the_stability_limit() {
 /// docs/engine.md's run: 10^5) steps of every scene of the suite
 /// (`STABILITY_SAFETY` another `time_step_safety` for all)
 /// at the automatic step, at r = 1 mm, on one thread (a run is bit-identical on any number,
-/// tests/threads.rs; on two, two of these tests side by side on two cores took 1.6x as long). The balance
+/// tests/suite/threads.rs; on two, two of these tests side by side on two cores took 1.6x as long). The balance
 /// E_kin + E_pot - W_ext + D, with the kinetic energy in the scheme's conserved form, stays
 /// within 2% of the energy put in (the impactor's kinetic energy, or the load's largest work):
-/// the bound of the fracture runs (tests/fracture.rs: the state switches make their error first
+/// the bound of the fracture runs (tests/suite/fracture.rs: the state switches make their error first
 /// order in dt), measured below 0.5% for every elastic scene (printed). An instability grows
 /// without bound and leaves it within a few hundred steps. The suite's scenes in three tests
 /// (every third scene each), which a parallel runner runs side by side.

@@ -132,7 +132,7 @@ fn motion_mode_follows_the_inputs_and_balances_energy() {
     // of the two half-step kinetic energies, off by (w dt)^2 / 8 of a mode's energy: at most
     // (0.55 x 2)^2 / 8 = 15% for the stiffest mode at dt = 0.55 of the stability limit, but the
     // impact puts only a small share of the work there). 0.5% of the work, the elastic bound
-    // of tests/stability.rs; measured 7.4e-5 of the work.
+    // of tests/suite/stability.rs; measured 7.4e-5 of the work.
     let w = m.state.energy.external_work;
     println!("motion mode: followed to {follow:.1e} m; balance {worst:.3e} J of work {w:.3e} J ({:.2e})", worst / w);
     assert!(w > 0.0 && worst < 5e-3 * w, "balance {worst:e} J of work {w:e} J");

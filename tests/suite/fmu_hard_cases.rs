@@ -68,7 +68,7 @@ fn deflection_at_ratio(fmu: &Fmu, scene: &str, h: f64, t_end: f64, multi_rate: i
 /// change the scheme's error only: 1% of the deflection (the scheme's error at dt is (omega
 /// dt)^2 ~ 1e-3 of the lowest modes that carry it). Steps of 1e-4 to 1e-2 s run 10 ms in one,
 /// ten and a hundred communication steps: finite, balance within 0.5% of the impact energy (the
-/// elastic bound of tests/stability.rs: the scheme's energy error at dt = 0.5 of the limit).
+/// elastic bound of tests/suite/stability.rs: the scheme's energy error at dt = 0.5 of the limit).
 #[test]
 fn communication_steps_from_1e_9_to_1e_2_seconds() {
     let fmu = fmu();
@@ -180,8 +180,8 @@ fn jump_run(fmu: &Fmu, jump: f64, at: usize) -> (i32, String, f64, f64, f64) {
 /// the jump is warned of and its work (the contact energy it creates at the glass's
 /// configuration, exact for the penalty) enters external_work. In the middle of a run, a jump of
 /// 10 um keeps the glass linear and the balance holds to 0.5% of the work (the elastic bound of
-/// tests/stability.rs); the 1 mm puts 741 J into the few nodes under the block, which
-/// move a cell per step and tear the glass apart: 2% (the bound of tests/fracture.rs, energy
+/// tests/suite/stability.rs); the 1 mm puts 741 J into the few nodes under the block, which
+/// move a cell per step and tear the glass apart: 2% (the bound of tests/suite/fracture.rs, energy
 /// released within a step). At t = 0 the scheme starts with a half kick (v_1/2 = v_0 + dt/2
 /// a_0) from the loaded state, and its invariant, which the balance measures (K in the form
 /// v_{n-1/2} . v_{n+1/2}), starts lower by m (dt a_0)^2 / 8: a fraction (w dt)^2 / 4 of the

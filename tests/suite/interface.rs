@@ -13,7 +13,7 @@
 //! * d: a free plate with a non-conforming DE zone keeps its linear and angular momentum.
 //!
 //! The link forces are checked against finite differences of the link energy in
-//! `tests/consistency.rs`.
+//! `tests/suite/consistency.rs`.
 
 use lg_testkit as common;
 
@@ -303,7 +303,7 @@ fn d_free_plate_with_a_non_conforming_zone_keeps_its_momenta() {
     // plate's size
     let (sp, sl) = (mass * 0.1, mass * 0.1 * 0.03);
     println!("momenta over 300 steps: linear {:.1e}, angular {:.1e} of their scales", dp / sp, dl / sl);
-    // the links' forces sum to zero and their moments too (tests/consistency.rs); what remains
+    // the links' forces sum to zero and their moments too (tests/suite/consistency.rs); what remains
     // is round-off accumulated over the steps
     assert!(dp < 1e-12 * sp && dl < 1e-10 * sl, "{dp:e} {dl:e}");
 }

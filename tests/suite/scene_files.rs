@@ -93,7 +93,7 @@ fn every_zone_and_shape_variant_reads_from_toml() {
 /// The packaged FMU's resources/ holds exactly the presets, one `<name>.toml` each, and each
 /// file reads (parsed and validated by `Scene::from_file`) as the built-in preset, field for
 /// field: what an importer finds there is what `scene = "<name>"` runs. The directory is the
-/// FMU archive unpacked by `fmu-build --simulate` (as for `tests/fmu_import.rs`).
+/// FMU archive unpacked by `fmu-build --simulate` (as for `tests/suite/fmu_import.rs`).
 #[test]
 fn fmu_resources_hold_the_presets() {
     let dir = common::unpacked_fmu().join("resources");

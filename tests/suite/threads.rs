@@ -165,7 +165,9 @@ fn threads_zero_reads_the_environment_then_the_cores() {
     let mut s = Scene::preset("three_point_bending").unwrap();
     s.de_radius = 1e-3;
     let mut m = Model::new(&s).unwrap();
-    for (value, want) in [("3", 3), (" 2 ", 2), ("256", 256), ("0", cores), ("257", cores), ("many", cores), ("-1", cores)] {
+    for (value, want) in
+        [("3", 3), (" 2 ", 2), ("256", 256), ("0", cores), ("257", cores), ("many", cores), ("-1", cores)]
+    {
         std::env::set_var(THREADS_ENV, value);
         assert_eq!(default_threads(), want, "{THREADS_ENV}={value:?}");
         if want <= 3 {

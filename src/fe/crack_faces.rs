@@ -1,0 +1,175 @@
+//! Where the FE glass may crack: the faces between glass hexahedra, the traction on them, and
+//! how a node splits once faces around it have cracked (issue 27; the design and its cost in
+//! docs/crack-growth.md).
+//!
+//! Fracture is inserted into the FE glass extrinsically, with the DE bonds' law
+//! ([`crate::material::cohesive`], section 2.3, Eq. 3-7), so that a crack leaving the DE zone
+//! meets one material: a face between two glass hexahedra becomes cohesive when the normal
+//! traction on it reaches the strength sigma_c (mode I onset, as a DE bond's: shear alone does not
+//! start a crack, [`crate::de::fracture`]). Candidates are the faces normal to x and z: a glass
+//! ply cracks through its thickness (radial and ring cracks), not parallel to its surface.
+//!
+//! # The traction
+//! A one-point element's stress is its centroid's: in bending, the mid-depth of its layer, half
+//! the surface stress of a ply of two layers. The check therefore reads the stress at the face's
+//! four corners from each element's trilinear deformation field (exact in pure bending on a box,
+//! where the incompatible modes only remove the parasitic shear) and takes the two elements' mean
+//! at each corner; the face's traction is the largest of the four.
+//!
+//! # Node splitting
+//! A node is copied when its incident hexahedra (at most 8) fall into several groups that no
+//! uncracked face joins ([`node_groups`]): around a node of the plate's interior the 4 in-plane
+//! quadrants form a ring, so one cracked face (a crack tip) leaves it whole and two split it in
+//! two; at the plate's edge the quadrants form a path, and one cracked face splits it.
+
+use super::incompatible_modes::NODE_SIGNS;
+use super::ElementType;
+use crate::{Mat3, Vec3};
+use std::collections::HashMap;
+
+/// A face shared by two glass hexahedra, normal to x or z.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CandidateFace {
+    /// The two hexahedra: the one on the face's lower side (smaller x or z) first.
+    pub elements: [u32; 2],
+    /// The face's four nodes.
+    pub nodes: [u32; 4],
+    /// The face's normal: 0 for x, 2 for z.
+    pub axis: u8,
+    /// Reference area, m^2.
+    pub area: f64,
+    /// Reference centre, m.
+    pub centre: Vec3,
+}
+
+/// The faces normal to x or z shared by two hexahedra for which `glass(e)` holds, in the order of
+/// their lower element and then of the axis. `nodes` are the hexahedra's nodes in
+/// [`NODE_SIGNS`] order, `x0` the reference positions (axis-aligned boxes).
+pub fn candidate_faces(nodes: &[[u32; 8]], x0: &[Vec3], glass: impl Fn(usize) -> bool) -> Vec<CandidateFace> {
+    // the upper face (+ side) of each glass element along x and z, keyed by its sorted nodes
+    let side = |e: usize, axis: usize, sign: f64| -> [u32; 4] {
+        let mut f = [0u32; 4];
+        let mut k = 0;
+        for (a, s) in NODE_SIGNS.iter().enumerate() {
+            if s[axis] == sign {
+                f[k] = nodes[e][a];
+                k += 1;
+            }
+        }
+        f
+    };
+    let sorted = |mut f: [u32; 4]| {
+        f.sort_unstable();
+        f
+    };
+    let mut upper: HashMap<([u32; 4], u8), u32> = HashMap::new();
+    for e in (0..nodes.len()).filter(|&e| glass(e)) {
+        for axis in [0u8, 2] {
+            upper.insert((sorted(side(e, axis as usize, 1.0)), axis), e as u32);
+        }
+    }
+    let mut out = vec![];
+    for e in (0..nodes.len()).filter(|&e| glass(e)) {
+        for axis in [0u8, 2] {
+            let lower_side = side(e, axis as usize, -1.0);
+            if let Some(&below) = upper.get(&(sorted(lower_side), axis)) {
+                let p: [Vec3; 4] = lower_side.map(|n| x0[n as usize]);
+                let (lo, hi) = p.iter().fold((p[0], p[0]), |(lo, hi), q| (lo.inf(q), hi.sup(q)));
+                let d = hi - lo;
+                let area = if axis == 0 { d.y * d.z } else { d.x * d.y };
+                out.push(CandidateFace {
+                    elements: [below, e as u32],
+                    nodes: lower_side,
+                    axis,
+                    area,
+                    centre: (lo + hi) * 0.5,
+                });
+            }
+        }
+    }
+    out.sort_by_key(|f| (f.elements[0], f.axis));
+    out
+}
+
+/// The deformation gradient of a box element of type `ty` with nodal positions `x` at the
+/// natural coordinates `xi` in [-1, 1]^3 (trilinear interpolation; at the centroid it is
+/// [`ElementType::deformation_gradient`]).
+pub fn deformation_gradient_at(ty: &ElementType, x: &[Vec3; 8], xi: [f64; 3]) -> Mat3 {
+    let mut f = Mat3::zeros();
+    for (a, s) in NODE_SIGNS.iter().enumerate() {
+        let n = [1.0 + s[0] * xi[0], 1.0 + s[1] * xi[1], 1.0 + s[2] * xi[2]];
+        // dN_a / dX_k = s_k (2 / h_k) prod_{m != k} n_m / 8
+        let grad = Vec3::new(
+            s[0] * 2.0 / ty.size[0] * n[1] * n[2] / 8.0,
+            s[1] * 2.0 / ty.size[1] * n[0] * n[2] / 8.0,
+            s[2] * 2.0 / ty.size[2] * n[0] * n[1] / 8.0,
+        );
+        f += x[a] * grad.transpose();
+    }
+    f
+}
+
+/// The Cauchy stress of a St. Venant-Kirchhoff box element at the natural coordinates `xi`, Pa.
+pub fn stress_at(ty: &ElementType, x: &[Vec3; 8], xi: [f64; 3]) -> Mat3 {
+    let def = deformation_gradient_at(ty, x, xi);
+    let p1 = super::material::svk_energy_and_stress(ty.lambda, ty.mu, &def).1;
+    super::material::cauchy_stress(&p1, &def)
+}
+
+/// The normal traction on `face`, Pa: at each of its four corners the mean of the two elements'
+/// normal stress there, the largest of the four (see the module doc). `types`, `kind` and
+/// `nodes` are the hexahedra's, `x` the current positions.
+pub fn face_traction(face: &CandidateFace, types: &[ElementType], kind: &[u16], nodes: &[[u32; 8]], x: &[Vec3]) -> f64 {
+    let axis = face.axis as usize;
+    let (lower, upper) = (face.elements[0] as usize, face.elements[1] as usize);
+    let gather = |e: usize| -> [Vec3; 8] { std::array::from_fn(|a| x[nodes[e][a] as usize]) };
+    let (xl, xu) = (gather(lower), gather(upper));
+    let (tl, tu) = (&types[kind[lower] as usize], &types[kind[upper] as usize]);
+    let mut worst = f64::NEG_INFINITY;
+    // the face's corners: the lower element's + side, the upper's - side, same other signs
+    for s in NODE_SIGNS.iter().filter(|s| s[axis] == 1.0) {
+        let mut xi_l = *s;
+        let mut xi_u = *s;
+        xi_l[axis] = 1.0;
+        xi_u[axis] = -1.0;
+        let sl = stress_at(tl, &xl, xi_l)[(axis, axis)];
+        let su = stress_at(tu, &xu, xi_u)[(axis, axis)];
+        worst = worst.max(0.5 * (sl + su));
+    }
+    worst
+}
+
+/// The groups of the elements `incident` to one node that stay joined through uncracked faces:
+/// `joined(a, b)` tells whether elements a and b share an uncracked face containing the node.
+/// One group: the node stays whole; several: it is copied, one copy per group. Groups are in
+/// the order of their first element in `incident`, each in `incident`'s order.
+pub fn node_groups(incident: &[u32], joined: impl Fn(u32, u32) -> bool) -> Vec<Vec<u32>> {
+    let n = incident.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
+        }
+        i
+    }
+    for a in 0..n {
+        for b in a + 1..n {
+            if joined(incident[a], incident[b]) {
+                let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+                if ra != rb {
+                    parent[ra.max(rb)] = ra.min(rb);
+                }
+            }
+        }
+    }
+    let mut groups: Vec<(usize, Vec<u32>)> = vec![];
+    for (i, &e) in incident.iter().enumerate() {
+        let r = root(&mut parent, i);
+        match groups.iter_mut().find(|(g, _)| *g == r) {
+            Some((_, members)) => members.push(e),
+            None => groups.push((r, vec![e])),
+        }
+    }
+    groups.into_iter().map(|(_, m)| m).collect()
+}
