@@ -12,18 +12,16 @@ if ! dpkg -s libclang-dev >/dev/null 2>&1; then
     sudo=$([ "$(id -u)" = 0 ] || echo sudo)
     $sudo apt-get update -q && $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q libclang-dev
 fi
-# the Python suite's venv, and fmu-build's zig tools (its venv and stamp as fmu-build makes
-# them), fill while cargo compiles (pip mostly downloads: on two cores it takes little from the
-# compiler); the log is shown if it fails
+# the Python suite's venv, and fmu-build's zig tools in the venv fmu-build uses, fill while
+# cargo compiles (pip mostly downloads: on two cores it takes little from the compiler); the
+# log is shown if it fails. fmu-build keeps its own stamp: its pip install then finds every
+# package in place.
 venv=$target/venv
 zig=$target/zigbuild-venv
 mkdir -p "$target"
 (
-    if ! cmp -s fmu-build/zig-tools.txt "$zig/installed.txt"; then
-        [ -x "$zig/bin/python" ] || python3 -m venv "$zig"
-        "$zig/bin/pip" install -q -r fmu-build/zig-tools.txt
-        cp fmu-build/zig-tools.txt "$zig/installed.txt"
-    fi
+    [ -x "$zig/bin/python" ] || python3 -m venv "$zig"
+    "$zig/bin/pip" install -q -r fmu-build/zig-tools.txt
     [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
     "$venv/bin/pip" install -q "fmpy==0.3.*" pytest pytest-xdist "dask[distributed]" matplotlib tomli-w "pythonfmu==0.6.*" "fmu-manipulation-toolbox==2.0.*" "libcosimpy==0.0.6" "vtk==9.*"
 ) >"$target/venv-install.log" 2>&1 &

@@ -129,7 +129,8 @@ fn glibc_beyond_floor(versions: &[(String, String)]) -> (Vec<String>, Option<(u3
 fn zig_tools() -> Result<PathBuf, String> {
     let venv = target_dir().join("zigbuild-venv");
     let bin = venv.join("bin");
-    // the stamp is the requirements file, as installed (by this function or by tests/run.sh)
+    // the stamp is the requirements file as this function installed it (tests/run.sh installs the
+    // packages ahead, without a stamp: the pip install below then finds them in place)
     let stamp = venv.join("installed.txt");
     let packages: Vec<&str> = ZIG_REQUIREMENTS.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
     let want = packages.join(" ");
