@@ -122,8 +122,13 @@ fn variants() -> Vec<(&'static str, Vec<Variant>)> {
                 vec![
                     v("combined, fracture, no interlayer (monolithic 24 mm)", |s| {
                         let glass = s.plies[0].material;
-                        s.plies =
-                            vec![Ply { thickness: 24e-3, material: glass, glass: true, visco_hyperelastic: None }];
+                        s.plies = vec![Ply {
+                            thickness: 24e-3,
+                            material: glass,
+                            glass: true,
+                            visco_hyperelastic: None,
+                            tin_side: Default::default(),
+                        }];
                     }),
                     v("combined, fracture, supports fixed", |s| s.support_mode = SupportMode::Fixed),
                 ],

@@ -33,6 +33,7 @@ use super::bond::BondState;
 use super::bond::{Block, Bonds, Chunk, Group, Schedule};
 use crate::exec::parallel::{Scatter, SyncPtr, Team};
 use crate::exec::simd::{isa_variants, Isa, Lanes};
+use crate::material::subcritical_growth::GrowthStep;
 use crate::{Mat3, Vec3};
 
 /// Target number of bonds per chunk.
@@ -708,8 +709,54 @@ fn elastic<const L: usize, const FMA: bool, const ENERGY: bool>(
 /// The fracture state the connective kernel reads and the onsets it flags.
 struct Connective<'a> {
     state: &'a [BondState],
-    critical: &'a [f64],
+    critical: Onset<'a>,
     pending: &'a Scatter<'a, bool>,
+}
+
+/// Where the connective kernel reads each bond's onset stretch.
+enum Onset<'a> {
+    /// Fixed onset stretches.
+    Fixed(&'a [f64]),
+    /// Onset stretches and strengths that fall by subcritical growth over this step
+    /// ([`crate::material::subcritical_growth`]), the flawed bonds' only.
+    Growing { critical: Scatter<'a, f64>, strength: Scatter<'a, f64>, flawed: &'a [bool], step: GrowthStep },
+}
+
+impl Onset<'_> {
+    /// Whether bond `b` at the stretch `stretch` reaches its onset, growing its flaw first.
+    #[inline(always)]
+    fn reached(&self, b: usize, stretch: f64) -> bool {
+        match self {
+            Onset::Fixed(c) => stretch >= c[b],
+            Onset::Growing { critical, strength, flawed, step } => {
+                let c = critical.get(b);
+                if stretch >= c {
+                    return true;
+                }
+                if !flawed[b] || stretch < step.threshold_ratio * c || stretch <= 0.0 {
+                    return false;
+                }
+                // the bond's stress is its strength times stretch / c: its flaw grows, and
+                // fails at the stress reached if it has grown through it (`GrowthStep::grown`)
+                let s = strength.get(b);
+                let ratio = stretch / c;
+                let f = step.factor(ratio, s).max(ratio);
+                critical.set(b, c * f);
+                strength.set(b, s * f);
+                stretch >= c * f
+            }
+        }
+    }
+}
+
+/// The onset stretches the connective kernel reads: fixed, or with the strengths and the flawed
+/// bonds whose flaws grow over the step ([`accumulate_connective`]).
+pub enum OnsetArg<'a> {
+    /// The bonds' onset stretches, m.
+    Fixed(&'a [f64]),
+    /// The onset stretches (m) and strengths (Pa), updated by the step's growth of the flawed
+    /// bonds.
+    Growing { critical: &'a mut [f64], strength: &'a mut [f64], flawed: &'a [bool], step: GrowthStep },
 }
 
 /// A block's connective bonds under fracture; returns (energy, onsets flagged).
@@ -738,7 +785,7 @@ fn connective_block<const L: usize, const FMA: bool, const EDGE: bool, const STR
     let mut r = evaluate::<L, FMA, EDGE, STRIDED>(s, b, pose, kn, ks);
     let mut flagged = 0;
     for l in 0..L {
-        if live >> l & 1 == 1 && r.stretch.0[l] >= args.critical[lanes[l] as usize] {
+        if live >> l & 1 == 1 && args.critical.reached(lanes[l] as usize, r.stretch.0[l]) {
             // the onset: no force this evaluation
             args.pending.set(lanes[l] as usize, true);
             flagged += 1;
@@ -831,15 +878,16 @@ pub(super) fn elastic_chunk<const ENERGY: bool>(s: &Schedule, k: usize, pose: Po
 }
 
 /// The connective bonds under fracture: like [`Bonds::accumulate`] for the bonds in the connective
-/// state, except that a bond whose stretch reaches its `critical` stretch applies no force and
-/// is flagged in `pending` (indexed by bond), and `flagged[k]` counts chunk k's; returns the
-/// energy of the bonds applied if `ENERGY`.
+/// state, except that a bond whose stretch reaches its onset stretch (`critical`, after the
+/// step's growth of its flaw if it grows) applies no force and is flagged in `pending` (indexed
+/// by bond), and `flagged[k]` counts chunk k's; returns the energy of the bonds applied if
+/// `ENERGY`.
 #[allow(clippy::too_many_arguments)]
 pub fn accumulate_connective<const ENERGY: bool>(
     bonds: &Bonds,
     team: Option<&Team>,
     state: &[BondState],
-    critical: &[f64],
+    critical: OnsetArg,
     x: &[Vec3],
     rot: &[Mat3],
     f: &mut [Vec3],
@@ -852,9 +900,22 @@ pub fn accumulate_connective<const ENERGY: bool>(
     let s = &bonds.schedule;
     assert!(s.isa.is_some() || bonds.is_empty(), "Bonds::schedule not called");
     let (pp, cp) = (SyncPtr::new(pending), SyncPtr::new(flagged));
+    let onset = match critical {
+        OnsetArg::Fixed(c) => Ok(c),
+        OnsetArg::Growing { critical, strength, flawed, step } => {
+            Err((SyncPtr::new(critical), SyncPtr::new(strength), flawed, step))
+        }
+    };
     run(s, team, x, rot, f, m, partial, scratch, &|k, pose, out| {
         // SAFETY: a chunk flags its own bonds and counts into its own entry
         let (pending, flagged) = unsafe { (Scatter::from_raw(pp), Scatter::from_raw(cp)) };
+        let critical = match onset {
+            Ok(c) => Onset::Fixed(c),
+            // SAFETY: a chunk grows its own bonds' flaws
+            Err((c, st, flawed, step)) => unsafe {
+                Onset::Growing { critical: Scatter::from_raw(c), strength: Scatter::from_raw(st), flawed, step }
+            },
+        };
         let args = Connective { state, critical, pending: &pending };
         let (energy, n) = match s.isa {
             #[cfg(target_arch = "x86_64")]

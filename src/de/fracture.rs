@@ -18,6 +18,15 @@
 //! Shear alone does not start a crack: glass fails in tension (mode I); once the bond is
 //! cohesive, the mixed-mode law of [`crate::material::cohesive`] governs.
 //!
+//! # Each bond's strength
+//! sigma_c is the bond's own ([`Fracture::with_strengths`]: drawn from the Weibull law of the
+//! glass surface it is at, [`crate::solver::glass_strength`]), and its cohesive law starts from
+//! it. A flawed bond's strength may fall over time by subcritical growth of its flaw
+//! ([`crate::material::subcritical_growth`]): at every evaluation, over the time since the last
+//! one at the stress it has now (a right-endpoint rule; re-evaluating at one time grows
+//! nothing), while the stress is at least K_th / K_IC of the strength; a flaw grown through the
+//! stress fails at that stress, which its cohesive law then starts from.
+//!
 //! # Energy
 //! The cohesive separation is measured from the onset (extrinsic law), so the connective spring's
 //! energy at onset, 1/2 k_n delta_n^2 + 1/2 k_s |delta_s|^2, is no longer recoverable: it is
@@ -36,11 +45,12 @@
 //! the bond takes from the DEs.
 
 use super::bond::{bond_forces, BondState};
-use super::bond_kernel::LatticeScratch;
+use super::bond_kernel::{LatticeScratch, OnsetArg};
 use super::fragment_contact::contact_force;
 use super::Bonds;
 use crate::exec::parallel::{colour_sum, Scatter, SyncPtr, Team};
 use crate::material::cohesive::CohesiveLaw;
+use crate::material::subcritical_growth::SubcriticalGrowth;
 use crate::{Mat3, Vec3};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -70,9 +80,17 @@ pub struct Fracture {
     pub onset_time: Vec<f64>,
     /// Time each bond broke, s (-1 if it has not).
     pub break_time: Vec<f64>,
-    /// Onset stretch sigma_c L / E of each bond, m.
+    /// Onset stretch sigma_c L / E of each bond at the start, m (sigma_c its strength).
     #[serde(skip)]
     critical_stretch: Arc<Vec<f64>>,
+    /// Strength sigma_c of each bond at the start, Pa.
+    #[serde(skip)]
+    strength: Arc<Vec<f64>>,
+    /// Whether each bond's strength is a surface flaw's, which grows subcritically.
+    #[serde(skip)]
+    flawed: Arc<Vec<bool>>,
+    /// Subcritical growth of the flawed bonds (their strengths as they fall), if on.
+    growth: Option<BondGrowth>,
     /// Equivalent area A = k_n L / E of each bond, m^2.
     #[serde(skip)]
     area: Arc<Vec<f64>>,
@@ -84,6 +102,8 @@ pub struct Fracture {
     flagged: Vec<u32>,
     // cohesive bonds (SoA)
     coh_bond: Vec<u32>,
+    /// The strength the law starts from (the bond's at its onset), Pa.
+    coh_strength: Vec<f64>,
     /// Gap at onset in DE i's body frame, m.
     coh_onset_gap: Vec<Vec3>,
     /// History variable delta_eff^max, m.
@@ -113,24 +133,60 @@ pub struct Fracture {
     broken_work: f64,
 }
 
+/// The subcritical growth of the flawed bonds: their strengths and onset stretches now.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct BondGrowth {
+    /// The law.
+    law: SubcriticalGrowth,
+    /// Time of the last growth, s.
+    time: f64,
+    /// Strength of each bond, Pa.
+    strength: Vec<f64>,
+    /// Onset stretch of each bond, m.
+    critical: Vec<f64>,
+}
+
 impl Fracture {
     /// Fracture state for `bonds` (all connective), of DEs with plies `de_ply`; `ply_modulus`
-    /// holds the Young's modulus of each ply, Pa.
+    /// holds the Young's modulus of each ply, Pa. Every bond has the law's strength.
     pub fn new(law: CohesiveLaw, bonds: &Bonds, de_ply: Vec<u8>, ply_modulus: &[f64]) -> Fracture {
         let n = bonds.len();
+        Fracture::with_strengths(law, bonds, de_ply, ply_modulus, vec![law.strength; n], vec![false; n], None)
+    }
+
+    /// [`Fracture::new`] with the strength of each bond (Pa) in place of the law's, the bonds
+    /// whose strength is a surface flaw's (`flawed`), and the subcritical growth of those flaws.
+    pub fn with_strengths(
+        law: CohesiveLaw,
+        bonds: &Bonds,
+        de_ply: Vec<u8>,
+        ply_modulus: &[f64],
+        strength: Vec<f64>,
+        flawed: Vec<bool>,
+        growth: Option<SubcriticalGrowth>,
+    ) -> Fracture {
+        let n = bonds.len();
+        assert!(strength.len() == n && flawed.len() == n, "a strength and a flaw flag per bond");
         let length: Vec<f64> = bonds.half.iter().map(|h| 2.0 * h.norm()).collect();
         let modulus: Vec<f64> = bonds.i.iter().map(|&i| ply_modulus[de_ply[i as usize] as usize]).collect();
+        let critical: Vec<f64> = (0..n).map(|b| strength[b] * length[b] / modulus[b]).collect();
+        let growth =
+            growth.map(|law| BondGrowth { law, time: 0.0, strength: strength.clone(), critical: critical.clone() });
         Fracture {
             law,
             state: vec![BondState::Connective; n],
             onset_time: vec![-1.0; n],
             break_time: vec![-1.0; n],
-            critical_stretch: Arc::new(length.iter().zip(&modulus).map(|(l, e)| law.strength * l / e).collect()),
+            critical_stretch: Arc::new(critical),
+            strength: Arc::new(strength),
+            flawed: Arc::new(flawed),
+            growth,
             area: Arc::new((0..n).map(|b| bonds.normal[b] * length[b] / modulus[b]).collect()),
             slot: vec![NONE; n],
             pending: vec![false; n],
             flagged: vec![0; bonds.schedule.chunks()],
             coh_bond: Vec::with_capacity(n),
+            coh_strength: Vec::with_capacity(n),
             coh_onset_gap: Vec::with_capacity(n),
             coh_max: Vec::with_capacity(n),
             coh_force: Vec::with_capacity(n),
@@ -151,6 +207,7 @@ impl Fracture {
         let n = self.state.len();
         self.coh_bond.reserve(n - self.coh_bond.len());
         let k = n - self.coh_bond.len();
+        self.coh_strength.reserve(k);
         self.coh_onset_gap.reserve(k);
         self.coh_max.reserve(k);
         self.coh_force.reserve(k);
@@ -168,10 +225,14 @@ impl Fracture {
             || self.law != base.law
             || self.flagged.len() != chunks
             || self.contact_per_chunk.len() != chunks
+            || self.growth.is_some() != base.growth.is_some()
+            || self.growth.as_ref().is_some_and(|g| g.strength.len() != n || g.critical.len() != n)
         {
             return Err("the saved fracture state does not match the model's bonds or law".into());
         }
         self.critical_stretch = Arc::clone(&base.critical_stretch);
+        self.strength = Arc::clone(&base.strength);
+        self.flawed = Arc::clone(&base.flawed);
         self.area = Arc::clone(&base.area);
         self.de_ply = Arc::clone(&base.de_ply);
         self.reserve();
@@ -181,6 +242,21 @@ impl Fracture {
     /// Equivalent area A of bond `b`, m^2.
     pub fn area(&self, b: usize) -> f64 {
         self.area[b]
+    }
+
+    /// Strength of bond `b` at the start, Pa.
+    pub fn initial_strength(&self, b: usize) -> f64 {
+        self.strength[b]
+    }
+
+    /// Strength of bond `b` now (lower than at the start once its flaw has grown), Pa.
+    pub fn strength(&self, b: usize) -> f64 {
+        self.growth.as_ref().map_or(self.strength[b], |g| g.strength[b])
+    }
+
+    /// Whether bond `b`'s strength is a surface flaw's (which grows with subcritical growth on).
+    pub fn is_flawed(&self, b: usize) -> bool {
+        self.flawed[b]
     }
 
     /// Time at which the first bond left the connective state, s.
@@ -299,11 +375,30 @@ impl Fracture {
         // connective bonds: the vectorised elastic kernel of `Bonds::accumulate`, flagging the
         // bonds that reach their onset stretch (and counting them per chunk); those start their
         // cohesive state afterwards, in bond order, with no force this evaluation
+        // the flaws grow over the time since the last evaluation (none at a second evaluation
+        // at the same time)
+        let critical = match self.growth.as_mut() {
+            None => OnsetArg::Fixed(&self.critical_stretch),
+            Some(g) => {
+                let dt = time - g.time;
+                g.time = time;
+                if dt > 0.0 {
+                    OnsetArg::Growing {
+                        critical: &mut g.critical,
+                        strength: &mut g.strength,
+                        flawed: &self.flawed,
+                        step: g.law.step(dt),
+                    }
+                } else {
+                    OnsetArg::Fixed(&g.critical)
+                }
+            }
+        };
         e.connective = super::bond_kernel::accumulate_connective::<ENERGY>(
             bonds,
             team,
             &self.state,
-            &self.critical_stretch,
+            critical,
             x,
             rot,
             f,
@@ -338,7 +433,8 @@ impl Fracture {
             let sep = (x[j] + arm_j) - (x[i] + arm_i) - onset;
             let dx = x[j] - x[i];
             let n = dx / dx.norm();
-            let resp = self.law.response(&sep, &n, self.area[b], self.coh_max[k]);
+            let law = CohesiveLaw { strength: self.coh_strength[k], ..self.law };
+            let resp = law.response(&sep, &n, self.area[b], self.coh_max[k]);
             let g = resp.force;
             self.coh_work[k] += 0.5 * (self.coh_force[k] + g).dot(&(sep - self.coh_separation[k]));
             self.coh_force[k] = g;
@@ -394,6 +490,7 @@ impl Fracture {
         self.onset_energy += energy;
         self.slot[b] = self.coh_bond.len() as u32;
         self.coh_bond.push(b as u32);
+        self.coh_strength.push(self.strength(b));
         self.coh_onset_gap.push(onset_gap_local);
         self.coh_max.push(0.0);
         self.coh_force.push(Vec3::zeros());
@@ -410,6 +507,7 @@ impl Fracture {
         self.broken_per_ply[self.de_ply[bonds.i[b] as usize] as usize] += 1;
         self.slot[b] = NONE;
         self.coh_bond.swap_remove(k);
+        self.coh_strength.swap_remove(k);
         self.coh_onset_gap.swap_remove(k);
         self.coh_max.swap_remove(k);
         self.coh_force.swap_remove(k);

@@ -33,6 +33,13 @@ pub struct Ply {
     /// every field; TOML leaves a `None` out by itself.)
     #[serde(default)]
     pub visco_hyperelastic: Option<ViscoHyperelasticSettings>,
+    /// Of a glass ply, its tin side (the face that lay on the float bath, with the larger flaws:
+    /// [`SurfaceStrength`]); the other face is the air side. Default `below` (the bottom face,
+    /// smaller y): for a laminate struck from above, the inner ply's bottom face, where bending
+    /// under a headform pulls hardest, is then the weaker side (the conservative choice; which
+    /// way a windshield maker lays its plies is not known to us).
+    #[serde(default)]
+    pub tin_side: Side,
 }
 
 /// The parameters of an interlayer's [`crate::material::visco_hyperelastic`] law. In TOML:
@@ -187,11 +194,12 @@ pub enum Coupling {
     SurfaceCenter,
 }
 
-/// Which side of the beam a support block sits on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// Which side of the beam a support block sits on; which face of a ply is its tin side.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Side {
-    /// Under the bottom face (y < 0).
+    /// Under the bottom face (y < 0); a ply's bottom face. The default.
+    #[default]
     Below,
     /// On the top face.
     Above,
@@ -516,6 +524,60 @@ pub struct FractureSettings {
     /// 4: a crack front at glass's terminal speed, about 1,500 m/s (Schardin 1959), crosses a
     /// 1 mm element in about 9 steps of 8e-8 s, so onsets move by at most 3 steps.
     pub check_every: u32,
+    /// Seed of the glass's random strengths (`surface_strength`), a whole number in
+    /// [0, 2^63 - 1] (what a TOML integer holds); default 0. The same seed gives the same
+    /// strengths, bit for bit, on any number of threads ([`crate::solver::glass_strength`]).
+    pub seed: u64,
+    /// The strength of the glass surfaces as Weibull laws, drawn per DE bond and FE face
+    /// ([`SurfaceStrength`], docs/glass-strength.md); default none: every bond and face has
+    /// `tensile_strength` (the deterministic mode of every preset but `windshield_headform`).
+    pub surface_strength: Option<SurfaceStrength>,
+}
+
+/// The strength of a glass ply's two faces, the air side and the tin side ([`Ply::tin_side`]),
+/// each a Weibull law ([`crate::material::weibull`]); in TOML `[fracture.surface_strength]` with
+/// any of the fields. A DE bond with a DE in a ply's outer layer of cells, or an FE face of an
+/// element on a ply's face, draws its strength from that face's law, scaled to the surface area
+/// it stands for (a bond at both faces, of a ply one cell thick, takes the weaker draw); the
+/// glass inside (neither) keeps `fracture.tensile_strength`, the strength through which a crack
+/// started at the surface runs on (glass breaks from its surface flaws; set `tensile_strength` at
+/// least as high as the surfaces' strengths in a ply of more than two cells, else cracks start
+/// inside). The plies' edges take the law of the face they are on (the source gives no edge
+/// figures; Brokmann et al. 2023 measure edges apart).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SurfaceStrength {
+    /// The air side's law; default [`crate::material::WeibullLaw::AIR_SIDE`] (Krohn et al.
+    /// 2002: scale 243 MPa).
+    pub air: crate::material::WeibullLaw,
+    /// The tin side's law; default [`crate::material::WeibullLaw::TIN_SIDE`] (114 MPa).
+    pub tin: crate::material::WeibullLaw,
+    /// Subcritical growth of the surface flaws (the strength then depends on the loading rate:
+    /// [`crate::material::subcritical_growth`]); default none: the drawn strengths hold at any
+    /// rate. With it, a drawn strength is the strength at `test_stress_rate` and is turned into
+    /// the flaw's inert strength. In TOML `crack_growth = {}` for the handbook's constants.
+    pub crack_growth: Option<crate::material::SubcriticalGrowth>,
+    /// The constant stress rate of the tests the laws were fitted to, Pa/s, with
+    /// `crack_growth`; default 2e6 (2 MPa/s: the rate of EN 1288-5's coaxial double-ring test,
+    /// which Brokmann et al. 2023 test at; Krohn et al.'s rate not read).
+    pub test_stress_rate: f64,
+}
+
+impl SurfaceStrength {
+    /// Krohn et al.'s air and tin sides with the handbook's subcritical growth, tested at
+    /// 2 MPa/s: what `windshield_headform` uses.
+    pub const FLOAT_GLASS: SurfaceStrength = SurfaceStrength {
+        air: crate::material::WeibullLaw::AIR_SIDE,
+        tin: crate::material::WeibullLaw::TIN_SIDE,
+        crack_growth: Some(crate::material::SubcriticalGrowth::HANDBOOK),
+        test_stress_rate: 2e6,
+    };
+}
+
+impl Default for SurfaceStrength {
+    fn default() -> SurfaceStrength {
+        SurfaceStrength { crack_growth: None, ..SurfaceStrength::FLOAT_GLASS }
+    }
 }
 
 impl Default for FractureSettings {
@@ -527,6 +589,8 @@ impl Default for FractureSettings {
             shear_factor: 1.0,
             fe_glass: false,
             check_every: 4,
+            seed: 0,
+            surface_strength: None,
         }
     }
 }
@@ -759,6 +823,20 @@ pub mod ranges {
     pub const TENSILE_STRENGTH: (f64, f64) = (1e3, 1e11);
     /// Fracture energy, N/m.
     pub const FRACTURE_ENERGY: (f64, f64) = (1e-3, 1e6);
+    /// Weibull modulus m of a surface strength.
+    pub const WEIBULL_MODULUS: (f64, f64) = (0.0, 1e3);
+    /// Reference area of a Weibull law, m^2.
+    pub const REFERENCE_AREA: (f64, f64) = (0.0, 1e2);
+    /// Crack velocity exponent n of subcritical growth (n = 2 makes B infinite).
+    pub const GROWTH_EXPONENT: (f64, f64) = (2.0, 200.0);
+    /// Crack velocity v0, m/s.
+    pub const GROWTH_VELOCITY: (f64, f64) = (0.0, 1e3);
+    /// Fracture toughness K_IC, Pa m^0.5.
+    pub const TOUGHNESS: (f64, f64) = (1e3, 1e9);
+    /// Geometry factor Y of a flaw.
+    pub const GEOMETRY_FACTOR: (f64, f64) = (0.0, 10.0);
+    /// Stress rate of a strength test, Pa/s.
+    pub const STRESS_RATE: (f64, f64) = (0.0, 1e15);
     /// Shear factor eta.
     pub const SHEAR_FACTOR: (f64, f64) = (1e-3, 1e3);
     /// Longest duration, field-output interval or rise time, s.

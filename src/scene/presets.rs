@@ -6,7 +6,7 @@
 use super::{
     Accuracy, Bead, Coupling, DeZone, EdgeSupport, EdgeSupports, FeMesh, ForcePatch, FractureSettings, HicSettings,
     Impactor, ImpactorShape, InputMode, Material, MultiRate, Ply, Scene, SceneError, Side, Support, SupportMode,
-    ViscoHyperelasticSettings,
+    SurfaceStrength, ViscoHyperelasticSettings,
 };
 
 const MM: f64 = 1e-3;
@@ -92,7 +92,8 @@ impl Scene {
         let mut s = Scene::base(name);
         s.length = size[0];
         s.width = size[2];
-        s.plies = vec![Ply { thickness: size[1], material, glass: true, visco_hyperelastic: None }];
+        s.plies =
+            vec![Ply { thickness: size[1], material, glass: true, visco_hyperelastic: None, tin_side: Side::Below }];
         s.probe = [0.5 * size[0], 0.5 * size[1], 0.5 * size[2]];
         s.stress_probe = s.probe;
         s
@@ -135,9 +136,27 @@ impl Scene {
     /// again (m).
     fn laminate(glass: f64, interlayer: f64) -> Vec<Ply> {
         vec![
-            Ply { thickness: glass, material: Material::GLASS, glass: true, visco_hyperelastic: None },
-            Ply { thickness: interlayer, material: Material::PVB, glass: false, visco_hyperelastic: None },
-            Ply { thickness: glass, material: Material::GLASS, glass: true, visco_hyperelastic: None },
+            Ply {
+                thickness: glass,
+                material: Material::GLASS,
+                glass: true,
+                visco_hyperelastic: None,
+                tin_side: Side::Below,
+            },
+            Ply {
+                thickness: interlayer,
+                material: Material::PVB,
+                glass: false,
+                visco_hyperelastic: None,
+                tin_side: Side::Below,
+            },
+            Ply {
+                thickness: glass,
+                material: Material::GLASS,
+                glass: true,
+                visco_hyperelastic: None,
+                tin_side: Side::Below,
+            },
         ]
     }
 
@@ -229,6 +248,11 @@ impl Scene {
     /// strips against the DE cell size (the faces carry the DE faces' links, section 3's Remark,
     /// tested in `tests/suite/interface.rs`).
     ///
+    /// Strength: the glass as it is, not one number: each ply's air and tin side (the tin side
+    /// below, [`Ply::tin_side`]) draws a strength per DE bond and FE face from its Weibull law,
+    /// with subcritical crack growth ([`SurfaceStrength::FLOAT_GLASS`], docs/glass-strength.md),
+    /// seed 0 (`fracture.seed`, the FMU's `seed`).
+    ///
     /// Steps: the fracture presets' 0.5 of the measured limit, and the FE far field (the
     /// hexahedra away from the zone's links, the impactor and the beads) at twice that
     /// ([`MultiRate`], `max_ratio` 2: 0.89 of the hexahedra's own limit).
@@ -248,6 +272,7 @@ impl Scene {
         s.impactor = Some(Impactor::headform(0.5 * l));
         s.fracture.enabled = true;
         s.fracture.fe_glass = true;
+        s.fracture.surface_strength = Some(SurfaceStrength::FLOAT_GLASS);
         s.time_step_safety = Scene::FRACTURE_TIME_STEP_SAFETY;
         s.multi_rate = MultiRate { max_ratio: 2, ..MultiRate::OFF };
         // the deflection of the interlayer's bottom face (FE nodes: the glass at the centre breaks

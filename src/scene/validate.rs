@@ -7,7 +7,7 @@
 use super::ranges::*;
 use super::{
     Bead, DeZone, EdgeSupport, FeMesh, FieldOutput, ForcePatch, FractureSettings, HicSettings, Impactor, ImpactorShape,
-    Material, MultiRate, Ply, Scene, SceneError, Support, ZoneBox,
+    Material, MultiRate, Ply, Scene, SceneError, Support, SurfaceStrength, ZoneBox,
 };
 
 type Res = Result<(), SceneError>;
@@ -203,7 +203,55 @@ impl FractureSettings {
         c.within("fracture.fracture_energy", self.fracture_energy, "N/m", lo, hi, false)?;
         let (lo, hi) = SHEAR_FACTOR;
         c.within("fracture.shear_factor", self.shear_factor, "-", lo, hi, false)?;
-        c.within("fracture.check_every", self.check_every as f64, "steps", 1.0, 1000.0, false)
+        c.within("fracture.check_every", self.check_every as f64, "steps", 1.0, 1000.0, false)?;
+        if self.seed > i64::MAX as u64 {
+            return Err(c.invalid_text(
+                "fracture.seed",
+                self.seed.to_string(),
+                "-",
+                format!("a whole number in [0, {}] (what a TOML integer holds)", i64::MAX),
+            ));
+        }
+        match &self.surface_strength {
+            Some(s) => s.validate(c),
+            None => Ok(()),
+        }
+    }
+}
+
+impl SurfaceStrength {
+    /// Each side's Weibull law and the subcritical growth's constants in their physical ranges.
+    fn validate(&self, c: &Check) -> Res {
+        let f = "fracture.surface_strength";
+        for (side, law) in [("air", &self.air), ("tin", &self.tin)] {
+            let (lo, hi) = TENSILE_STRENGTH;
+            c.within(&format!("{f}.{side}.scale"), law.scale, "Pa", lo, hi, false)?;
+            let (lo, hi) = WEIBULL_MODULUS;
+            c.within(&format!("{f}.{side}.modulus"), law.modulus, "-", lo, hi, true)?;
+            c.within(&format!("{f}.{side}.threshold"), law.threshold, "Pa", 0.0, TENSILE_STRENGTH.1, false)?;
+            let (lo, hi) = REFERENCE_AREA;
+            c.within(&format!("{f}.{side}.reference_area"), law.reference_area, "m^2", lo, hi, true)?;
+        }
+        let Some(g) = &self.crack_growth else { return Ok(()) };
+        let f = format!("{f}.crack_growth");
+        let (lo, hi) = GROWTH_EXPONENT;
+        c.within(&format!("{f}.exponent"), g.exponent, "-", lo, hi, true)?;
+        let (lo, hi) = GROWTH_VELOCITY;
+        c.within(&format!("{f}.velocity"), g.velocity, "m/s", lo, hi, true)?;
+        let (lo, hi) = TOUGHNESS;
+        c.within(&format!("{f}.toughness"), g.toughness, "Pa m^0.5", lo, hi, false)?;
+        if !(g.threshold >= 0.0 && g.threshold < g.toughness) {
+            return Err(c.invalid(
+                &format!("{f}.threshold"),
+                g.threshold,
+                "Pa m^0.5",
+                format!("in [0, toughness = {:e}) Pa m^0.5", g.toughness),
+            ));
+        }
+        let (lo, hi) = GEOMETRY_FACTOR;
+        c.within(&format!("{f}.geometry_factor"), g.geometry_factor, "-", lo, hi, true)?;
+        let (lo, hi) = STRESS_RATE;
+        c.within("fracture.surface_strength.test_stress_rate", self.test_stress_rate, "Pa/s", lo, hi, true)
     }
 }
 

@@ -200,8 +200,7 @@ pub fn memory_estimate(scene: &Scene) -> f64 {
     let visco_thickness: f64 = scene.plies.iter().filter(|p| p.visco_hyperelastic.is_some()).map(|p| p.thickness).sum();
     let visco = cells * visco_thickness / scene.thickness().max(f64::MIN_POSITIVE) * VISCO_HEX;
     let fr = &scene.fracture;
-    let cracks =
-        if fr.enabled || fr.fe_glass { cells * FACE_CRACK_HEX + nodes * FACE_CRACK_NODE } else { 0.0 };
+    let cracks = if fr.enabled || fr.fe_glass { cells * FACE_CRACK_HEX + nodes * FACE_CRACK_NODE } else { 0.0 };
     GROWTH * (nodes * NODE + cells * HEX + de * (DE + 9.0 * bond) + extra + far + visco + cracks) + cells * CELL
 }
 

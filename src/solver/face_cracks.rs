@@ -13,7 +13,7 @@
 //!
 //! # Insertion: extrinsic, the DE bonds' law
 //! A cracked face carries the law of the DE bonds ([`crate::material::cohesive`], Eq. 3-7, the
-//! same sigma_c, G_f and eta) at its four corners, each with a quarter of the face's area: the
+//! same G_f and eta, and sigma_c the face's own: [`super::glass_strength`]) at its four corners, each with a quarter of the face's area: the
 //! separation of a corner is the gap between the two copies of its node (zero at insertion:
 //! nothing jumps), its normal the lower element's edge along the face's axis. Once a corner's
 //! separation reaches delta_c = 2 G_f / sigma_c it carries no traction; in compression the copies
@@ -202,6 +202,12 @@ pub struct FaceCracks {
     pub law: CohesiveLaw,
     /// Cracks are inserted (`fracture.fe_glass`), or the glass is only watched.
     pub insert: bool,
+    /// The strength of each candidate face, Pa: the law's, or drawn per face
+    /// ([`super::glass_strength`]); lowered by the growth of its flaw, if on.
+    pub strength: Vec<f64>,
+    /// Subcritical growth of the flawed faces' strengths at each check, if on.
+    #[serde(default)]
+    pub growth: Option<super::glass_strength::FaceGrowth>,
     /// Steps between checks.
     pub check_every: u32,
     /// Time each candidate face cracked, s (-1 if it has not).
@@ -243,6 +249,8 @@ impl FaceCracks {
         FaceCracks {
             law,
             insert,
+            strength: vec![law.strength; topo.faces.len()],
+            growth: None,
             check_every: check_every.max(1),
             onset_time: vec![-1.0; topo.faces.len()],
             order: vec![],
@@ -276,6 +284,7 @@ impl FaceCracks {
         let mut e = FaceEnergy::default();
         for (i, &face) in self.order.iter().enumerate() {
             let fc = &topo.faces[face as usize];
+            let law = CohesiveLaw { strength: self.strength[face as usize], ..self.law };
             let axis = fc.axis as usize;
             let [lower, upper] = fc.elements.map(|e| e as usize);
             let ty = &h.types[h.kind[lower] as usize];
@@ -290,7 +299,7 @@ impl FaceCracks {
                 let c = 4 * i + k;
                 let gap = x[nu] - x[nl];
                 let n = corner_normal(h, lower, al, axis, x);
-                let r = self.law.response(&gap, &n, area, self.corner_max[c]);
+                let r = law.response(&gap, &n, area, self.corner_max[c]);
                 self.corner_max[c] = r.max_separation;
                 let coh = r.force;
                 self.work += 0.5 * (self.corner_force[c] + coh).dot(&(gap - self.corner_gap[c]));
@@ -343,16 +352,18 @@ fn corner_normal(h: &crate::fe::HexForces, lower: usize, al: usize, axis: usize,
 /// insertion of those that reach it (see the module doc). Called by the step when due.
 pub fn check_and_insert(model: &mut Model) {
     let Some(topo) = &model.disc.faces else { return };
-    let Some(fc) = &model.state.face_cracks else { return };
+    let state = &mut model.state;
+    let Some(fc) = state.face_cracks.as_mut() else { return };
     let h = &model.disc.hexes;
-    let x = &model.state.node_x;
+    let x = &state.node_x;
     let corner = &mut model.work.corner_stress;
     for &e in &topo.glass {
         let ty = &h.types[h.kind[e as usize] as usize];
         corner[e as usize] = corner_normal_stress(ty, &h.gather(e as usize, x));
     }
-    let strength = fc.law.strength;
-    let time = model.state.time;
+    let time = state.time;
+    // the flaws grow over the time since the last check at the traction of this one
+    let growth = fc.growth.as_mut().and_then(|g| g.step(time));
     let mut new = vec![];
     let mut worst: Option<Exceedance> = None;
     for (i, face) in topo.faces.iter().enumerate() {
@@ -365,7 +376,12 @@ pub fn check_and_insert(model: &mut Model) {
         for [al, au] in corner_locals(face.axis) {
             t = t.max(0.5 * (corner[lower][al][component] + corner[upper][au][component]));
         }
-        if t >= strength {
+        if let (Some(step), Some(g)) = (&growth, &fc.growth) {
+            if g.flawed[i] {
+                fc.strength[i] = step.grown(fc.strength[i], t);
+            }
+        }
+        if t >= fc.strength[i] {
             if fc.insert {
                 new.push(i as u32);
             } else if worst.is_none_or(|w| t > w.traction) {
@@ -401,7 +417,7 @@ pub fn insert(model: &mut Model, faces: &[u32]) {
         let lower = face.elements[0] as usize;
         for [al, _] in corner_locals(face.axis) {
             let n = corner_normal(h, lower, al, face.axis as usize, &model.state.node_x);
-            fc.corner_force.push(n * (fc.law.strength * 0.25 * face.area));
+            fc.corner_force.push(n * (fc.strength[f as usize] * 0.25 * face.area));
         }
     }
     fc.batch_end.push(fc.order.len() as u32);

@@ -18,6 +18,7 @@ pub mod drive;
 pub mod energy;
 pub mod face_cracks;
 pub mod field_output;
+pub mod glass_strength;
 pub mod multi_rate;
 pub mod time_step;
 pub mod viscosity;
@@ -298,7 +299,10 @@ impl Model {
             m.de_inertia.iter().zip(&m.de_fixed).map(|(&i, &f)| if f { 0.0 } else { 1.0 / i }).collect();
         let fracture = (scene.fracture.enabled && !m.bonds.is_empty()).then(|| {
             let modulus: Vec<f64> = scene.plies.iter().map(|p| p.material.youngs_modulus).collect();
-            Fracture::new(scene.fracture.law(), &m.bonds, std::mem::take(&mut m.de_ply), &modulus)
+            let drawn = glass_strength::bond_strengths(&scene, &m.bonds, &m.de_x, &m.de_ply);
+            let growth = scene.fracture.surface_strength.and_then(|s| s.crack_growth);
+            let (law, plies) = (scene.fracture.law(), std::mem::take(&mut m.de_ply));
+            Fracture::with_strengths(law, &m.bonds, plies, &modulus, drawn.strength, drawn.flawed, growth)
         });
         let visco_elements = m.hexes.visco.len();
         let head_injury = m
@@ -374,7 +378,15 @@ impl Model {
         let fr = &model.scene.fracture;
         if (fr.enabled || fr.fe_glass) && disc.hex_glass.iter().any(|&g| g) {
             let topo = face_cracks::FaceTopology::new(disc, multi_rate::busy_nodes(disc, &model.state));
-            model.state.face_cracks = Some(face_cracks::FaceCracks::new(fr.law(), fr.fe_glass, fr.check_every, &topo));
+            let mut fc = face_cracks::FaceCracks::new(fr.law(), fr.fe_glass, fr.check_every, &topo);
+            let drawn = glass_strength::face_strengths(&model.scene, disc, &topo.faces);
+            fc.strength = drawn.strength;
+            fc.growth = fr.surface_strength.and_then(|s| s.crack_growth).map(|law| glass_strength::FaceGrowth {
+                law,
+                flawed: drawn.flawed,
+                time: 0.0,
+            });
+            model.state.face_cracks = Some(fc);
             disc.faces = Some(topo);
         }
         model.size_scratch();

@@ -281,9 +281,27 @@ fn a_graded_plate_struck_at_an_angle_runs_through_the_fmu() {
     use laminated_glass::scene::{EdgeSupport, EdgeSupports, FeMesh, Impactor, Ply};
     let mut s = Scene::glass_block("plate", [0.1, 4.96e-3, 0.08], Material::GLASS);
     s.plies = vec![
-        Ply { thickness: 2.1e-3, material: Material::GLASS, glass: true, visco_hyperelastic: None },
-        Ply { thickness: 0.76e-3, material: Material::PVB, glass: false, visco_hyperelastic: None },
-        Ply { thickness: 2.1e-3, material: Material::GLASS, glass: true, visco_hyperelastic: None },
+        Ply {
+            thickness: 2.1e-3,
+            material: Material::GLASS,
+            glass: true,
+            visco_hyperelastic: None,
+            tin_side: Default::default(),
+        },
+        Ply {
+            thickness: 0.76e-3,
+            material: Material::PVB,
+            glass: false,
+            visco_hyperelastic: None,
+            tin_side: Default::default(),
+        },
+        Ply {
+            thickness: 2.1e-3,
+            material: Material::GLASS,
+            glass: true,
+            visco_hyperelastic: None,
+            tin_side: Default::default(),
+        },
     ];
     s.de_radius = 0.5e-3;
     s.fe_mesh = Some(FeMesh::default());

@@ -112,9 +112,15 @@ fn d_laminated_plate_between_its_two_exact_limits_within_2_percent() {
     {
         let mut s = plate(a, 2.0 * tg + ti, 8e-3, EdgeSupport::SimplySupported);
         s.plies = vec![
-            Ply { thickness: tg, material: GLASS, glass: true, visco_hyperelastic: None },
-            Ply { thickness: ti, material: interlayer, glass: false, visco_hyperelastic: None },
-            Ply { thickness: tg, material: GLASS, glass: true, visco_hyperelastic: None },
+            Ply { thickness: tg, material: GLASS, glass: true, visco_hyperelastic: None, tin_side: Default::default() },
+            Ply {
+                thickness: ti,
+                material: interlayer,
+                glass: false,
+                visco_hyperelastic: None,
+                tin_side: Default::default(),
+            },
+            Ply { thickness: tg, material: GLASS, glass: true, visco_hyperelastic: None, tin_side: Default::default() },
         ];
         s.probe = [0.5 * a, 0.5 * tg, 0.5 * a];
         let exact = navier_centre_deflection(p, a, c, d);
