@@ -125,6 +125,9 @@ impl Instance {
         if let Some(f) = p.fracture {
             scene.fracture.enabled = f;
         }
+        if let Some(seed) = p.seed {
+            scene.fracture.seed = seed as u64;
+        }
         if let Some(z) = de_zone_named(&p.de_zone).map_err(|e| format!("parameter {e}"))? {
             scene.de_zone = z;
         }

@@ -44,6 +44,8 @@ pub struct Parameters {
     pub impactor_initial_velocity: Option<f64>,
     pub time_step_safety: Option<f64>,
     pub fracture: Option<bool>,
+    /// None: the scene's `fracture.seed`.
+    pub seed: Option<u32>,
     /// "scene", "none", "whole" or "auto".
     pub de_zone: String,
     /// Empty: the scene's field output.
@@ -75,6 +77,7 @@ impl Default for Parameters {
             impactor_initial_velocity: None,
             time_step_safety: None,
             fracture: None,
+            seed: None,
             de_zone: "scene".into(),
             field_output_directory: String::new(),
             field_output_interval: None,
@@ -186,8 +189,9 @@ pub struct Snapshot {
 /// First bytes of a serialized FMU state: magic and format version.
 const STATE_MAGIC: &[u8; 8] = b"LGFMUST\0";
 /// 11: the model as scene, step and `State` (issue 26: the split into discretisation, state and workspace);
-/// 12: the FE glass's cracked faces in the state (issue 27).
-const STATE_VERSION: u32 = 12;
+/// 12: the FE glass's cracked faces in the state (issue 27); 13: the glass's strength per bond
+/// and face, its seed and subcritical growth (issue 27 item 5).
+const STATE_VERSION: u32 = 13;
 /// Magic, version, body length (u64 LE), CRC-32 of the body (u32 LE).
 const STATE_HEADER: usize = 8 + 4 + 8 + 4;
 

@@ -274,6 +274,16 @@ pub static VARIABLES: &[Variable] = &[
         access: Access::Boolean { get: |i| Ok(i.built()?.scene.fracture.enabled), set: Some(Setter::unchecked(|i, &v| { i.run.params.fracture = Some(v); Ok(()) })) },
     },
     Variable {
+        name: "seed",
+        vr: 8,
+        causality: Causality::Parameter,
+        unit: None,
+        start: Some("-1"),
+        range: Range::Within(-1.0, i32::MAX as f64, "-1: the scene's"),
+        description: "seed of the glass's random strengths (a scene's fracture.surface_strength, windshield_headform's: a Weibull law per ply face drawn per DE bond and FE face, docs/glass-strength.md): the same seed gives the same run bit for bit on any thread count; -1: the scene's fracture.seed (0 for every preset)",
+        access: Access::Integer { get: |i| { i.built()?; Ok(i.run.params.seed.map_or(-1, |s| s as i32)) }, set: Some(Setter::unchecked(|i, &v| { i.run.params.seed = (v >= 0).then_some(v as u32); Ok(()) })) },
+    },
+    Variable {
         name: "de_zone",
         vr: 2,
         causality: Causality::Parameter,

@@ -163,11 +163,12 @@ impl GrowthStep {
     }
 
     /// The strength (Pa) of a flaw of strength `strength` after the step under the normal stress
-    /// `stress` (Pa): unchanged below the threshold.
+    /// `stress` (Pa): unchanged below the threshold, and `stress` if it has grown through it (it
+    /// fails at the stress reached).
     #[inline]
     pub fn grown(&self, strength: f64, stress: f64) -> f64 {
         if stress >= self.threshold_ratio * strength && stress > 0.0 && stress < strength {
-            strength * self.factor(stress / strength, strength)
+            (strength * self.factor(stress / strength, strength)).max(stress)
         } else {
             strength
         }

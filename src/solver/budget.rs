@@ -123,8 +123,12 @@ pub mod item_bytes {
     /// bytes, over a lane use of 0.85-0.93, and an eighth of a 32-byte block).
     pub const BOND: f64 = 8.0 + 24.0 + 16.0 + 8.0 + 28.0 / 0.85 + 4.0;
     /// What fracture adds per bond: state, history, onset data, contact rest length and the
-    /// reserved lists (measured: 140 B per bond between the elastic and the fracture preset).
-    pub const FRACTURE_BOND: f64 = 140.0;
+    /// reserved lists (measured: 140 B per bond between the elastic and the fracture preset),
+    /// and each bond's strength, flaw flag and the reserved list's strength at onset
+    /// ([`crate::solver::glass_strength`]: 17 B).
+    pub const FRACTURE_BOND: f64 = 140.0 + 17.0;
+    /// What subcritical growth adds per bond: its strength and onset stretch as they fall.
+    pub const GROWTH_BOND: f64 = 16.0;
     /// A cell of the builder's grid (ply, DE flag, node and DE maps).
     pub const CELL: f64 = 1.0 + 1.0 + 4.0 + 4.0;
     /// An element kind: its constants (1,872 bytes: the 12 x 12 hourglass stiffness, its 24
@@ -148,8 +152,9 @@ pub mod item_bytes {
     /// What the FE glass's crack faces add per hexahedron in a scene with fracture
     /// ([`crate::solver::face_cracks`]): its nodes before any split, lanes and far-field home,
     /// glass and ply flags, the check's corner stresses (128 bytes), 1.5 candidate faces of 64
-    /// bytes with their map entry and onset time, and the lane index's scratch at the build.
-    pub const FACE_CRACK_HEX: f64 = 32.0 + 28.0 + 8.0 + 2.0 + 128.0 + 1.5 * (64.0 + 32.0 + 8.0) + 56.0;
+    /// bytes with their map entry, onset time, strength and flaw flag, and the lane index's
+    /// scratch at the build.
+    pub const FACE_CRACK_HEX: f64 = 32.0 + 28.0 + 8.0 + 2.0 + 128.0 + 1.5 * (64.0 + 32.0 + 8.0 + 9.0) + 56.0;
     /// What they add per FE node: its hexahedra (8 indices), origin, busy and pinned flags.
     pub const FACE_CRACK_NODE: f64 = 32.0 + 4.0 + 2.0;
     /// Factor for vectors grown by pushing (capacity up to twice the length).
@@ -191,7 +196,8 @@ pub fn memory_estimate(scene: &Scene) -> f64 {
             (graded_item_counts(scene, &lines, fe), graded_extra_bytes(scene, &lines))
         }
     };
-    let bond = BOND + if scene.fracture.enabled { FRACTURE_BOND } else { 0.0 };
+    let growth = scene.fracture.surface_strength.is_some_and(|s| s.crack_growth.is_some());
+    let bond = BOND + if scene.fracture.enabled { FRACTURE_BOND + if growth { GROWTH_BOND } else { 0.0 } } else { 0.0 };
     // multi-rate: the hexahedra once more in two sets with their schedules, the far field's
     // force array and the Lanczos vectors of the hexahedra's own limit
     let far = if scene.multi_rate.max_ratio > 1 { cells * MULTI_RATE_HEX + nodes * MULTI_RATE_NODE } else { 0.0 };

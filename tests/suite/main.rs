@@ -20,6 +20,7 @@ mod fmu_hard_cases;
 mod fmu_import;
 mod fmu_scenes;
 mod fracture;
+mod glass_strength;
 mod hard_cases;
 mod head_injury;
 mod interface;
