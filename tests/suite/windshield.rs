@@ -1,6 +1,7 @@
 //! The `windshield_headform` preset: what it builds (against the numbers its description
-//! implies), and its first 40 us, when the glass starts to break: the struck ply under the
-//! contact, then the inner ply in bending. The whole 10 ms run is the `windshield` example
+//! implies), and its first 40 us with one strength, when the glass starts to break: the struck
+//! ply under the contact, then the inner ply in bending; and to 70 us with its drawn strengths
+//! (docs/glass-strength.md). The whole 10 ms run is the `windshield` example
 //! (docs/plates.md).
 
 use laminated_glass::scene::{Scene, ZoneBox};
@@ -42,7 +43,9 @@ fn the_preset_builds_the_plate_it_describes() {
     assert!((m.kinetic_energy_synchronized() - 0.5 * 4.5 * 11.1 * 11.1).abs() < 1e-9);
 }
 
-/// The first 40 us. The struck ply breaks under the contact in the first steps (a rigid
+/// The first 40 us, with the deterministic strength (Table 1's sigma_c = 100 MPa for every bond
+/// and face: the preset's until issue 27 item 5; its own Weibull strengths are the next test's).
+/// The struck ply breaks under the contact in the first steps (a rigid
 /// sphere on the lattice: the contact DE's bonds), the inner ply at the bottom centre once the
 /// plate bends, at a deflection far below the thickness (the premise of the auto zone's size).
 /// Regression values of this run (ours alone): onsets 1.55 us (struck ply) and 17.46 us (inner
@@ -55,7 +58,8 @@ fn the_preset_builds_the_plate_it_describes() {
 /// 0.001% here).
 #[test]
 fn the_struck_ply_breaks_under_the_contact_then_the_inner_ply_in_bending() {
-    let s = Scene::preset("windshield_headform").unwrap();
+    let mut s = Scene::preset("windshield_headform").unwrap();
+    s.fracture.surface_strength = None;
     let mut m = Model::new(&s).unwrap();
     m.set_threads(0).unwrap();
     m.step_with_energy();
@@ -81,5 +85,33 @@ fn the_struck_ply_breaks_under_the_contact_then_the_inner_ply_in_bending() {
     assert!((struck - 1.55e-6).abs() <= 2.0 * m.dt, "struck ply onset {struck:e} s");
     assert!((inner / 17.46e-6 - 1.0).abs() < 1e-2, "inner ply onset {inner:e} s");
     assert!(at_inner.abs() < 0.2 * s.thickness(), "the inner ply breaks at {at_inner:e} m");
+    assert!(drift < 1e-3 * 277.0, "balance drift {drift:e} J");
+}
+
+/// The preset as it ships, its glass's strengths drawn (seed 0: the air and tin sides' Weibull
+/// laws with subcritical growth, docs/glass-strength.md), to 70 us: the same order as with one
+/// strength, the struck ply under the contact first, the inner ply in bending next, both later
+/// (the drawn strengths at a cell's face are 2-3 times Table 1's 100 MPa, and at these rates
+/// the flaws hardly grow). Regression values of this run (ours alone): onsets 43.82 us (struck
+/// ply) and 64.87 us (inner ply); bounds as above (the instruction set's rounding may move a
+/// discrete onset by a step or two), and the balance within 0.1% of 277 J.
+#[test]
+fn with_its_drawn_strengths_the_plies_break_later_in_the_same_order() {
+    let s = Scene::preset("windshield_headform").unwrap();
+    let mut m = Model::new(&s).unwrap();
+    m.set_threads(0).unwrap();
+    m.step_with_energy();
+    let e0 = m.state.energy.balance();
+    while m.state.time < 70e-6 {
+        m.step();
+    }
+    m.step_with_energy();
+    let drift = (m.state.energy.balance() - e0).abs();
+    let report = m.crack_report().unwrap();
+    let onset = |ply: usize| report.iter().find(|p| p.ply == ply).and_then(|p| p.onset_time).unwrap();
+    let (inner, struck) = (onset(0), onset(2));
+    println!("onsets: struck ply {:.3} us, inner ply {:.3} us; balance drift {drift:.2e} J", struck * 1e6, inner * 1e6);
+    assert!((struck / 43.82e-6 - 1.0).abs() < 1e-2, "struck ply onset {struck:e} s");
+    assert!((inner / 64.87e-6 - 1.0).abs() < 1e-2, "inner ply onset {inner:e} s");
     assert!(drift < 1e-3 * 277.0, "balance drift {drift:e} J");
 }
