@@ -1,6 +1,7 @@
 //! (f) The time-step loop does not allocate: a counting global allocator sees no allocation
 //! during 500 steps (with and without energy evaluation) of the combined three-point bending
-//! model, of the cantilever (force patch, clamp, links) and of the multi-rate fracture beam.
+//! model, of the cantilever (force patch, clamp, links) and of the multi-rate fracture beam; through
+//! fracture, with one strength and with drawn strengths whose flaws grow.
 
 use laminated_glass::scene::{Coupling, Scene};
 use laminated_glass::solver::Model;
@@ -72,6 +73,18 @@ fn stepping_does_not_allocate() {
     let mut copy = m.clone();
     copy.state.fracture.as_mut().unwrap().reserve();
     assert_eq!(allocations_during(&mut copy, 200), 0, "fracture, after a copy");
+    // the drawn strengths with subcritical growth: the flawed bonds' strengths fall in the kernel
+    let mut s = Scene::preset("three_point_bending_fracture").unwrap();
+    s.de_radius = 1e-3;
+    s.fracture.surface_strength = Some(laminated_glass::scene::SurfaceStrength::FLOAT_GLASS);
+    let mut m = Model::new(&s).unwrap();
+    // (stronger surfaces: the onset comes later than with one strength)
+    let n = (250e-6 / m.dt) as usize;
+    assert_eq!(allocations_during(&mut m, n), 0, "drawn strengths with growth");
+    let fr = m.state.fracture.as_ref().unwrap();
+    let grown = (0..m.disc.bonds.len()).filter(|&b| fr.strength(b) < fr.initial_strength(b)).count();
+    println!("drawn strengths: {grown} flaws grown, {} bonds broken", fr.broken_bonds());
+    assert!(grown > 0 && fr.broken_bonds() > 0, "the run must grow flaws ({grown}) and fracture");
     // whole-glass DE with supports in contact with DE cells and a sphere impactor
     let mut s = Scene::three_point_bending();
     s.de_radius = 1e-3;

@@ -225,6 +225,35 @@ fn the_run_is_the_same_on_one_and_two_threads() {
     assert!(windshield_run(2, 1) == windshield_run(2, 2), "one and two threads differ");
 }
 
+/// A state saved mid-run (the flaws' strengths as they have fallen, the faces' growth clock) and
+/// restored onto a fresh model of the scene steps on bit for bit.
+#[test]
+fn a_restored_state_keeps_the_grown_strengths_and_steps_on_bit_for_bit() {
+    let s = common::plates::shrunk_windshield();
+    let mut m = Model::new(&s).unwrap();
+    while m.state.time < 20e-6 {
+        m.step();
+    }
+    let fr = m.state.fracture.as_ref().unwrap();
+    let grown = (0..m.disc.bonds.len()).filter(|&b| fr.strength(b) < fr.initial_strength(b)).count();
+    assert!(grown > 0, "some flaws must have grown by now");
+    let mut restored = m.held();
+    restored.state = postcard::from_bytes(&postcard::to_stdvec(&m.state).unwrap()).unwrap();
+    restored.attach(&Model::new(&s).unwrap()).unwrap();
+    for _ in 0..150 {
+        m.step();
+        restored.step();
+    }
+    let strengths = |m: &Model| {
+        let fr = m.state.fracture.as_ref().unwrap();
+        (0..m.disc.bonds.len()).map(|b| fr.strength(b)).collect::<Vec<f64>>()
+    };
+    println!("{grown} flaws grown at 20 us");
+    assert_eq!(strengths(&restored), strengths(&m));
+    assert_eq!(restored.state.de_x, m.state.de_x);
+    assert_eq!(restored.state.face_cracks.as_ref().unwrap().strength, m.state.face_cracks.as_ref().unwrap().strength);
+}
+
 /// n = 16, no threshold: a flaw that fails at sigma_f under the constant stress rate `rate` has
 /// the inert strength s_I = (sigma_f^(n-2) + sigma_f^(n+1) / ((n + 1) B rate))^(1/(n-2)) (the
 /// rate law integrated by hand: d(s^(n-2)) = -sigma^n dt / B with sigma = rate t).
