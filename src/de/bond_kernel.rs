@@ -713,39 +713,71 @@ struct Connective<'a> {
     pending: &'a Scatter<'a, bool>,
 }
 
-/// Where the connective kernel reads each bond's onset stretch.
+/// Where the connective kernel reads each bond's onset stretch: chosen once per chunk, so that
+/// each rule's lane loop is compiled for it alone.
 enum Onset<'a> {
     /// Fixed onset stretches.
-    Fixed(&'a [f64]),
-    /// Onset stretches and strengths that fall by subcritical growth over this step
-    /// ([`crate::material::subcritical_growth`]), the flawed bonds' only.
-    Growing { critical: Scatter<'a, f64>, strength: Scatter<'a, f64>, flawed: &'a [bool], step: GrowthStep },
+    Fixed(FixedOnset<'a>),
+    /// Onset stretches and strengths that fall by subcritical growth over this step.
+    Growing(GrowingOnset<'a>),
 }
 
-impl Onset<'_> {
-    /// Whether bond `b` at the stretch `stretch` reaches its onset, growing its flaw first.
+/// How the connective kernel decides a bond's onset.
+trait OnsetRule {
+    /// Whether bond `b` at the stretch `stretch` reaches its onset (growing its flaw first).
+    fn reached(&self, b: usize, stretch: f64) -> bool;
+}
+
+/// The bonds' fixed onset stretches, m.
+struct FixedOnset<'a>(&'a [f64]);
+
+impl OnsetRule for FixedOnset<'_> {
     #[inline(always)]
     fn reached(&self, b: usize, stretch: f64) -> bool {
-        match self {
-            Onset::Fixed(c) => stretch >= c[b],
-            Onset::Growing { critical, strength, flawed, step } => {
-                let c = critical.get(b);
-                if stretch >= c {
-                    return true;
-                }
-                if !flawed[b] || stretch < step.threshold_ratio * c || stretch <= 0.0 {
-                    return false;
-                }
-                // the bond's stress is its strength times stretch / c: its flaw grows, and
-                // fails at the stress reached if it has grown through it (`GrowthStep::grown`)
-                let s = strength.get(b);
-                let ratio = stretch / c;
-                let f = step.factor(ratio, s).max(ratio);
-                critical.set(b, c * f);
-                strength.set(b, s * f);
-                stretch >= c * f
-            }
+        stretch >= self.0[b]
+    }
+}
+
+/// Onset stretches (m) and strengths (Pa) that fall by subcritical growth over this step
+/// ([`crate::material::subcritical_growth`]), the flawed bonds' only.
+struct GrowingOnset<'a> {
+    critical: Scatter<'a, f64>,
+    strength: Scatter<'a, f64>,
+    flawed: &'a [bool],
+    step: GrowthStep,
+}
+
+impl OnsetRule for GrowingOnset<'_> {
+    #[inline(always)]
+    fn reached(&self, b: usize, stretch: f64) -> bool {
+        let c = self.critical.get(b);
+        // most bonds are below the threshold: a compare, and no memory read beyond the stretch
+        if stretch >= c {
+            true
+        } else if stretch < self.step.threshold_ratio * c || stretch <= 0.0 {
+            false
+        } else {
+            self.grow(b, stretch, c)
         }
+    }
+}
+
+impl GrowingOnset<'_> {
+    /// Bond `b` at `stretch`, above the threshold but below its onset stretch `c`: a flawed
+    /// bond's stress is its strength times stretch / c, its flaw grows, and fails at the stress
+    /// reached if it has grown through it (`GrowthStep::grown`).
+    #[cold]
+    #[inline(never)]
+    fn grow(&self, b: usize, stretch: f64, c: f64) -> bool {
+        if !self.flawed[b] {
+            return false;
+        }
+        let s = self.strength.get(b);
+        let ratio = stretch / c;
+        let f = self.step.factor(ratio, s).max(ratio);
+        self.critical.set(b, c * f);
+        self.strength.set(b, s * f);
+        stretch >= c * f
     }
 }
 
@@ -767,6 +799,7 @@ fn connective_block<const L: usize, const FMA: bool, const EDGE: bool, const STR
     pose: Pose,
     out: &Scatter<f64>,
     args: &Connective,
+    rule: &impl OnsetRule,
     tile: &mut TileSum<L>,
 ) -> (f64, usize) {
     let lanes = &s.lane_bond[b * L..b * L + L];
@@ -785,7 +818,7 @@ fn connective_block<const L: usize, const FMA: bool, const EDGE: bool, const STR
     let mut r = evaluate::<L, FMA, EDGE, STRIDED>(s, b, pose, kn, ks);
     let mut flagged = 0;
     for l in 0..L {
-        if live >> l & 1 == 1 && args.critical.reached(lanes[l] as usize, r.stretch.0[l]) {
+        if live >> l & 1 == 1 && rule.reached(lanes[l] as usize, r.stretch.0[l]) {
             // the onset: no force this evaluation
             args.pending.set(lanes[l] as usize, true);
             flagged += 1;
@@ -818,10 +851,26 @@ fn connective_blocks<const L: usize, const FMA: bool, const ENERGY: bool>(
     out: &Scatter<f64>,
     args: &Connective,
 ) -> (f64, usize) {
+    match &args.critical {
+        Onset::Fixed(rule) => connective_blocks_with::<L, FMA, ENERGY>(s, k, pose, out, args, rule),
+        Onset::Growing(rule) => connective_blocks_with::<L, FMA, ENERGY>(s, k, pose, out, args, rule),
+    }
+}
+
+/// [`connective_blocks`] with the onset `rule`.
+#[inline(always)]
+fn connective_blocks_with<const L: usize, const FMA: bool, const ENERGY: bool>(
+    s: &Schedule,
+    k: usize,
+    pose: Pose,
+    out: &Scatter<f64>,
+    args: &Connective,
+    rule: &impl OnsetRule,
+) -> (f64, usize) {
     let (mut energy, mut flagged) = (0.0, 0);
     let mut tile = TileSum::new();
     for b in s.chunk_start[k] as usize..s.chunk_start[k + 1] as usize {
-        let (e, n) = by_kind!(s.blocks[b], connective_block::<L, FMA>(s, b, pose, out, args, &mut tile));
+        let (e, n) = by_kind!(s.blocks[b], connective_block::<L, FMA>(s, b, pose, out, args, rule, &mut tile));
         if ENERGY {
             energy += e;
         }
@@ -910,10 +959,15 @@ pub fn accumulate_connective<const ENERGY: bool>(
         // SAFETY: a chunk flags its own bonds and counts into its own entry
         let (pending, flagged) = unsafe { (Scatter::from_raw(pp), Scatter::from_raw(cp)) };
         let critical = match onset {
-            Ok(c) => Onset::Fixed(c),
+            Ok(c) => Onset::Fixed(FixedOnset(c)),
             // SAFETY: a chunk grows its own bonds' flaws
             Err((c, st, flawed, step)) => unsafe {
-                Onset::Growing { critical: Scatter::from_raw(c), strength: Scatter::from_raw(st), flawed, step }
+                Onset::Growing(GrowingOnset {
+                    critical: Scatter::from_raw(c),
+                    strength: Scatter::from_raw(st),
+                    flawed,
+                    step,
+                })
             },
         };
         let args = Connective { state, critical, pending: &pending };

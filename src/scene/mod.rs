@@ -576,7 +576,8 @@ impl SurfaceStrength {
 
 impl Default for SurfaceStrength {
     fn default() -> SurfaceStrength {
-        SurfaceStrength { crack_growth: None, ..SurfaceStrength::FLOAT_GLASS }
+        let f = SurfaceStrength::FLOAT_GLASS;
+        SurfaceStrength { air: f.air, tin: f.tin, crack_growth: None, test_stress_rate: f.test_stress_rate }
     }
 }
 
