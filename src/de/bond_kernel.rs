@@ -33,6 +33,7 @@ use super::bond::BondState;
 use super::bond::{Block, Bonds, Chunk, Group, Schedule};
 use crate::exec::parallel::{Scatter, SyncPtr, Team};
 use crate::exec::simd::{isa_variants, Isa, Lanes};
+use crate::material::subcritical_growth::GrowthStep;
 use crate::{Mat3, Vec3};
 
 /// Target number of bonds per chunk.
@@ -708,8 +709,86 @@ fn elastic<const L: usize, const FMA: bool, const ENERGY: bool>(
 /// The fracture state the connective kernel reads and the onsets it flags.
 struct Connective<'a> {
     state: &'a [BondState],
-    critical: &'a [f64],
+    critical: Onset<'a>,
     pending: &'a Scatter<'a, bool>,
+}
+
+/// Where the connective kernel reads each bond's onset stretch: chosen once per chunk, so that
+/// each rule's lane loop is compiled for it alone.
+enum Onset<'a> {
+    /// Fixed onset stretches.
+    Fixed(FixedOnset<'a>),
+    /// Onset stretches and strengths that fall by subcritical growth over this step.
+    Growing(GrowingOnset<'a>),
+}
+
+/// How the connective kernel decides a bond's onset.
+trait OnsetRule {
+    /// Whether bond `b` at the stretch `stretch` reaches its onset (growing its flaw first).
+    fn reached(&self, b: usize, stretch: f64) -> bool;
+}
+
+/// The bonds' fixed onset stretches, m.
+struct FixedOnset<'a>(&'a [f64]);
+
+impl OnsetRule for FixedOnset<'_> {
+    #[inline(always)]
+    fn reached(&self, b: usize, stretch: f64) -> bool {
+        stretch >= self.0[b]
+    }
+}
+
+/// Onset stretches (m) and strengths (Pa) that fall by subcritical growth over this step
+/// ([`crate::material::subcritical_growth`]), the flawed bonds' only.
+struct GrowingOnset<'a> {
+    critical: Scatter<'a, f64>,
+    strength: Scatter<'a, f64>,
+    flawed: &'a [bool],
+    step: GrowthStep,
+}
+
+impl OnsetRule for GrowingOnset<'_> {
+    #[inline(always)]
+    fn reached(&self, b: usize, stretch: f64) -> bool {
+        let c = self.critical.get(b);
+        // most bonds are below the threshold: a compare, and no memory read beyond the stretch
+        if stretch >= c {
+            true
+        } else if stretch < self.step.threshold_ratio * c || stretch <= 0.0 {
+            false
+        } else {
+            self.grow(b, stretch, c)
+        }
+    }
+}
+
+impl GrowingOnset<'_> {
+    /// Bond `b` at `stretch`, above the threshold but below its onset stretch `c`: a flawed
+    /// bond's stress is its strength times stretch / c, its flaw grows, and fails at the stress
+    /// reached if it has grown through it (`GrowthStep::grown`).
+    #[cold]
+    #[inline(never)]
+    fn grow(&self, b: usize, stretch: f64, c: f64) -> bool {
+        if !self.flawed[b] {
+            return false;
+        }
+        let s = self.strength.get(b);
+        let ratio = stretch / c;
+        let f = self.step.factor(ratio, s).max(ratio);
+        self.critical.set(b, c * f);
+        self.strength.set(b, s * f);
+        stretch >= c * f
+    }
+}
+
+/// The onset stretches the connective kernel reads: fixed, or with the strengths and the flawed
+/// bonds whose flaws grow over the step ([`accumulate_connective`]).
+pub enum OnsetArg<'a> {
+    /// The bonds' onset stretches, m.
+    Fixed(&'a [f64]),
+    /// The onset stretches (m) and strengths (Pa), updated by the step's growth of the flawed
+    /// bonds.
+    Growing { critical: &'a mut [f64], strength: &'a mut [f64], flawed: &'a [bool], step: GrowthStep },
 }
 
 /// A block's connective bonds under fracture; returns (energy, onsets flagged).
@@ -720,6 +799,7 @@ fn connective_block<const L: usize, const FMA: bool, const EDGE: bool, const STR
     pose: Pose,
     out: &Scatter<f64>,
     args: &Connective,
+    rule: &impl OnsetRule,
     tile: &mut TileSum<L>,
 ) -> (f64, usize) {
     let lanes = &s.lane_bond[b * L..b * L + L];
@@ -738,7 +818,7 @@ fn connective_block<const L: usize, const FMA: bool, const EDGE: bool, const STR
     let mut r = evaluate::<L, FMA, EDGE, STRIDED>(s, b, pose, kn, ks);
     let mut flagged = 0;
     for l in 0..L {
-        if live >> l & 1 == 1 && r.stretch.0[l] >= args.critical[lanes[l] as usize] {
+        if live >> l & 1 == 1 && rule.reached(lanes[l] as usize, r.stretch.0[l]) {
             // the onset: no force this evaluation
             args.pending.set(lanes[l] as usize, true);
             flagged += 1;
@@ -771,10 +851,26 @@ fn connective_blocks<const L: usize, const FMA: bool, const ENERGY: bool>(
     out: &Scatter<f64>,
     args: &Connective,
 ) -> (f64, usize) {
+    match &args.critical {
+        Onset::Fixed(rule) => connective_blocks_with::<L, FMA, ENERGY>(s, k, pose, out, args, rule),
+        Onset::Growing(rule) => connective_blocks_with::<L, FMA, ENERGY>(s, k, pose, out, args, rule),
+    }
+}
+
+/// [`connective_blocks`] with the onset `rule`.
+#[inline(always)]
+fn connective_blocks_with<const L: usize, const FMA: bool, const ENERGY: bool>(
+    s: &Schedule,
+    k: usize,
+    pose: Pose,
+    out: &Scatter<f64>,
+    args: &Connective,
+    rule: &impl OnsetRule,
+) -> (f64, usize) {
     let (mut energy, mut flagged) = (0.0, 0);
     let mut tile = TileSum::new();
     for b in s.chunk_start[k] as usize..s.chunk_start[k + 1] as usize {
-        let (e, n) = by_kind!(s.blocks[b], connective_block::<L, FMA>(s, b, pose, out, args, &mut tile));
+        let (e, n) = by_kind!(s.blocks[b], connective_block::<L, FMA>(s, b, pose, out, args, rule, &mut tile));
         if ENERGY {
             energy += e;
         }
@@ -831,15 +927,16 @@ pub(super) fn elastic_chunk<const ENERGY: bool>(s: &Schedule, k: usize, pose: Po
 }
 
 /// The connective bonds under fracture: like [`Bonds::accumulate`] for the bonds in the connective
-/// state, except that a bond whose stretch reaches its `critical` stretch applies no force and
-/// is flagged in `pending` (indexed by bond), and `flagged[k]` counts chunk k's; returns the
-/// energy of the bonds applied if `ENERGY`.
+/// state, except that a bond whose stretch reaches its onset stretch (`critical`, after the
+/// step's growth of its flaw if it grows) applies no force and is flagged in `pending` (indexed
+/// by bond), and `flagged[k]` counts chunk k's; returns the energy of the bonds applied if
+/// `ENERGY`.
 #[allow(clippy::too_many_arguments)]
 pub fn accumulate_connective<const ENERGY: bool>(
     bonds: &Bonds,
     team: Option<&Team>,
     state: &[BondState],
-    critical: &[f64],
+    critical: OnsetArg,
     x: &[Vec3],
     rot: &[Mat3],
     f: &mut [Vec3],
@@ -852,9 +949,27 @@ pub fn accumulate_connective<const ENERGY: bool>(
     let s = &bonds.schedule;
     assert!(s.isa.is_some() || bonds.is_empty(), "Bonds::schedule not called");
     let (pp, cp) = (SyncPtr::new(pending), SyncPtr::new(flagged));
+    let onset = match critical {
+        OnsetArg::Fixed(c) => Ok(c),
+        OnsetArg::Growing { critical, strength, flawed, step } => {
+            Err((SyncPtr::new(critical), SyncPtr::new(strength), flawed, step))
+        }
+    };
     run(s, team, x, rot, f, m, partial, scratch, &|k, pose, out| {
         // SAFETY: a chunk flags its own bonds and counts into its own entry
         let (pending, flagged) = unsafe { (Scatter::from_raw(pp), Scatter::from_raw(cp)) };
+        let critical = match onset {
+            Ok(c) => Onset::Fixed(FixedOnset(c)),
+            // SAFETY: a chunk grows its own bonds' flaws
+            Err((c, st, flawed, step)) => unsafe {
+                Onset::Growing(GrowingOnset {
+                    critical: Scatter::from_raw(c),
+                    strength: Scatter::from_raw(st),
+                    flawed,
+                    step,
+                })
+            },
+        };
         let args = Connective { state, critical, pending: &pending };
         let (energy, n) = match s.isa {
             #[cfg(target_arch = "x86_64")]

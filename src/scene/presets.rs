@@ -6,7 +6,7 @@
 use super::{
     Accuracy, Bead, Coupling, DeZone, EdgeSupport, EdgeSupports, FeMesh, ForcePatch, FractureSettings, HicSettings,
     Impactor, ImpactorShape, InputMode, Material, MultiRate, Ply, Scene, SceneError, Side, Support, SupportMode,
-    ViscoHyperelasticSettings,
+    SurfaceStrength, ViscoHyperelasticSettings,
 };
 
 const MM: f64 = 1e-3;
@@ -105,7 +105,8 @@ impl Scene {
         let mut s = Scene::base(name);
         s.length = size[0];
         s.width = size[2];
-        s.plies = vec![Ply { thickness: size[1], material, glass: true, visco_hyperelastic: None }];
+        s.plies =
+            vec![Ply { thickness: size[1], material, glass: true, visco_hyperelastic: None, tin_side: Side::Below }];
         s.probe = [0.5 * size[0], 0.5 * size[1], 0.5 * size[2]];
         s.stress_probe = s.probe;
         s
@@ -148,9 +149,27 @@ impl Scene {
     /// again (m).
     fn laminate(glass: f64, interlayer: f64) -> Vec<Ply> {
         vec![
-            Ply { thickness: glass, material: Material::GLASS, glass: true, visco_hyperelastic: None },
-            Ply { thickness: interlayer, material: Material::PVB, glass: false, visco_hyperelastic: None },
-            Ply { thickness: glass, material: Material::GLASS, glass: true, visco_hyperelastic: None },
+            Ply {
+                thickness: glass,
+                material: Material::GLASS,
+                glass: true,
+                visco_hyperelastic: None,
+                tin_side: Side::Below,
+            },
+            Ply {
+                thickness: interlayer,
+                material: Material::PVB,
+                glass: false,
+                visco_hyperelastic: None,
+                tin_side: Side::Below,
+            },
+            Ply {
+                thickness: glass,
+                material: Material::GLASS,
+                glass: true,
+                visco_hyperelastic: None,
+                tin_side: Side::Below,
+            },
         ]
     }
 
@@ -247,6 +266,11 @@ impl Scene {
     /// strips against the DE cell size (the faces carry the DE faces' links, section 3's Remark,
     /// tested in `tests/suite/interface.rs`).
     ///
+    /// Strength: the glass as it is, not one number: each ply's air and tin side (the tin side
+    /// below, [`Ply::tin_side`]) draws a strength per DE bond and FE face from its Weibull law,
+    /// with subcritical crack growth ([`SurfaceStrength::FLOAT_GLASS`], docs/glass-strength.md),
+    /// seed 0 (`fracture.seed`, the FMU's `seed`).
+    ///
     /// Steps: the fracture presets' 0.5 of the measured limit, and the FE far field (the
     /// hexahedra away from the zone's links, the impactor and the beads) at twice that
     /// ([`MultiRate`], `max_ratio` 2: 0.89 of the hexahedra's own limit).
@@ -268,6 +292,7 @@ impl Scene {
         // the FE glass stays unbreakable here until its cracks are stable on this plate (a
         // one-hexahedron fragment at the headform runs away in the shrunk windshield at 1.05 ms:
         // docs/crack-growth.md); a scene sets `fracture.fe_glass = true` to crack it
+        s.fracture.surface_strength = Some(SurfaceStrength::FLOAT_GLASS);
         s.time_step_safety = Scene::FRACTURE_TIME_STEP_SAFETY;
         s.multi_rate = MultiRate { max_ratio: 2, ..MultiRate::OFF };
         // the deflection of the interlayer's bottom face (FE nodes: the glass at the centre breaks
@@ -319,7 +344,13 @@ impl Scene {
         s.length = side;
         s.width = side;
         s.de_radius = 2.0 * MM;
-        s.plies = vec![Ply { thickness, material: Material::IMPACTOR, glass: false, visco_hyperelastic: None }];
+        s.plies = vec![Ply {
+            thickness,
+            material: Material::IMPACTOR,
+            glass: false,
+            visco_hyperelastic: None,
+            tin_side: Side::Below,
+        }];
         s.supports = vec![Support { x: [0.0, side], height: 4.0 * MM, side: Side::Below }];
         s.support_mode = SupportMode::Fixed;
         s.impactor =

@@ -183,6 +183,8 @@ fn a_restored_state_replays_its_splits_and_steps_on_bit_for_bit() {
 fn the_copies_of_a_node_under_the_head_share_its_contact() {
     let mut s = common::plates::shrunk_windshield();
     s.fracture.fe_glass = true;
+    // one strength (Table 1's): with the preset's drawn ones no node under the head splits in 1 ms
+    s.fracture.surface_strength = None;
     s.impactor.as_mut().unwrap().skin_thickness = 3.0 * MM;
     let mut m = Model::new(&s).unwrap();
     let imp0 = m.state.impactor.clone().unwrap();

@@ -465,6 +465,11 @@ fn outputs_move_with_exactly_the_knowns_they_declare() {
         let against = if name == "multi_rate" { &slower } else { &base };
         assert_ne!(&initial_values(&|i| assert_eq!(set(i), OK, "{name}")), against, "{name} moved no initial value");
     }
+    // the seed draws the glass's strengths, which act from the first step on and show in no
+    // initial value (its effect on a run: glass_strength::); declared a dependency all the same,
+    // as the initial unknowns depend on the scene it seeds
+    assert_eq!(initial_values(&|i| assert_eq!(i.set_integer("seed", 7), OK, "seed")), base, "seed");
+    seen.insert("seed");
     let mut listed = model_parameters.clone();
     listed.sort();
     assert_eq!(seen.into_iter().collect::<Vec<_>>(), listed, "every declared parameter tried");

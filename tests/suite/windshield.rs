@@ -2,7 +2,8 @@
 //! implies), and how the glass starts to break: with the headform's skin (the preset), the inner
 //! ply in bending and then the struck ply, after 0.3 ms; under the rigid sphere (the preset
 //! before the skin), the struck ply under the contact in the first steps, then the inner ply in
-//! bending. The whole 10 ms run is the `windshield` example (docs/plates.md).
+//! bending, with one strength (Table 1's) and with the strengths drawn per bond and face
+//! (docs/glass-strength.md). The whole pulse is the `windshield` example (docs/plates.md).
 
 use laminated_glass::scene::{Scene, ZoneBox};
 use laminated_glass::solver::Model;
@@ -80,7 +81,9 @@ fn onsets(s: &Scene, until: f64) -> (f64, f64, f64, f64) {
     (inner, struck, at_inner, drift)
 }
 
-/// The preset, with the headform's 14 mm skin: the skin spreads the head's force over a
+/// The preset, with the headform's 14 mm skin and one strength (Table 1's; with the drawn ones,
+/// 2-3 times higher at a cell's face, neither ply breaks before 0.4 ms: the whole pulse's
+/// figures are the `windshield` example's, docs/plates.md): the skin spreads the head's force over a
 /// contact circle of some 20 mm (its pressure, a few MPa, is far below the glass's strength), so
 /// no ply breaks under the contact; the plate bends until the inner ply's bottom face reaches the
 /// strength at the centre, at a deflection of 0.16 H, and the struck ply follows 40 us later.
@@ -91,7 +94,8 @@ fn onsets(s: &Scene, until: f64) -> (f64, f64, f64, f64) {
 /// headform's 277 J (measured 1.5e-2 J, 5e-5 of it).
 #[test]
 fn with_the_skin_the_inner_ply_breaks_first_in_bending_then_the_struck_ply() {
-    let s = Scene::preset("windshield_headform").unwrap();
+    let mut s = Scene::preset("windshield_headform").unwrap();
+    s.fracture.surface_strength = None;
     let (inner, struck, at_inner, drift) = onsets(&s, 400e-6);
     let dt = 8.1603e-8;
     assert!(
@@ -108,7 +112,8 @@ fn with_the_skin_the_inner_ply_breaks_first_in_bending_then_the_struck_ply() {
 }
 
 /// The preset's plate under the rigid sphere (`skin_thickness` 0, the preset before the skin),
-/// its first 40 us. The struck ply breaks under the contact in the first steps (a rigid sphere on
+/// with one strength (Table 1's sigma_c = 100 MPa for every bond and face, the preset's before
+/// issue 27 item 5), its first 40 us. The struck ply breaks under the contact in the first steps (a rigid sphere on
 /// the lattice: the contact DE's bonds), the inner ply at the bottom centre once the plate bends,
 /// at a deflection far below the thickness (the premise of the auto zone's size). Regression
 /// values of this run (ours alone): onsets 1.55 us (struck ply) and 17.46 us (inner ply), with the
@@ -122,11 +127,36 @@ fn with_the_skin_the_inner_ply_breaks_first_in_bending_then_the_struck_ply() {
 fn under_a_rigid_sphere_the_struck_ply_breaks_under_the_contact_then_the_inner_ply_in_bending() {
     let mut s = Scene::preset("windshield_headform").unwrap();
     s.impactor.as_mut().unwrap().skin_thickness = 0.0;
+    s.fracture.surface_strength = None;
     let (inner, struck, at_inner, drift) = onsets(&s, 40e-6);
     // the preset's step, with or without the skin (the_preset_builds_the_plate_it_describes)
     let dt = 8.1603e-8;
     assert!((struck - 1.55e-6).abs() <= 2.0 * dt, "struck ply onset {struck:e} s");
     assert!((inner / 17.46e-6 - 1.0).abs() < 1e-2, "inner ply onset {inner:e} s");
     assert!(at_inner.abs() < 0.2 * s.thickness(), "the inner ply breaks at {at_inner:e} m");
+    assert!(drift < 1e-3 * 277.0, "balance drift {drift:e} J");
+}
+
+/// The rigid sphere again, with the preset's drawn strengths (seed 0: the air and tin sides'
+/// Weibull laws with subcritical growth, docs/glass-strength.md), to 70 us: the same order as with
+/// one strength, both later (the drawn strengths at a cell's face are 2-3 times Table 1's 100 MPa,
+/// and at these rates the flaws hardly grow). Regression values of this run (ours alone): onsets
+/// 43.82 us (struck ply) and 64.87 us (inner ply); bounds as above (the instruction set's rounding
+/// may move a discrete onset by a step or two), and the balance within 0.1% of 277 J.
+#[test]
+fn under_a_rigid_sphere_with_drawn_strengths_the_plies_break_later_in_the_same_order() {
+    let mut s = Scene::preset("windshield_headform").unwrap();
+    s.impactor.as_mut().unwrap().skin_thickness = 0.0;
+    assert!(s.fracture.surface_strength.is_some(), "the preset draws its strengths");
+    let (inner, struck, _, drift) = onsets(&s, 70e-6);
+    let dt = 8.1603e-8;
+    assert!(
+        (struck / 43.82e-6 - 1.0).abs() < 1e-2 || (struck - 43.82e-6).abs() <= 2.0 * dt,
+        "struck ply onset {struck:e} s"
+    );
+    assert!(
+        (inner / 64.87e-6 - 1.0).abs() < 1e-2 || (inner - 64.87e-6).abs() <= 2.0 * dt,
+        "inner ply onset {inner:e} s"
+    );
     assert!(drift < 1e-3 * 277.0, "balance drift {drift:e} J");
 }
