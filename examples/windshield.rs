@@ -32,6 +32,14 @@ struct Args {
     /// scene's.
     #[arg(long)]
     accuracy: Option<String>,
+    /// Crack the FE glass too (scene `fracture.fe_glass`: cohesive faces wherever the glass
+    /// outside the DE zone reaches its strength, docs/crack-growth.md).
+    #[arg(long)]
+    fe_glass: bool,
+    /// No DE zone (scene `de_zone = "none"`): the glass is FE only (with `--fe-glass`, it cracks
+    /// by its faces alone).
+    #[arg(long)]
+    no_de_zone: bool,
     /// Threads (0: the cores available).
     #[arg(long, default_value_t = 0)]
     threads: usize,
@@ -122,6 +130,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             min: [x - half, 0.0, z - half],
             max: [x + half, scene.thickness(), z + half],
         };
+    }
+    if args.fe_glass {
+        scene.fracture.fe_glass = true;
+    }
+    if args.no_de_zone {
+        scene.de_zone = laminated_glass::scene::DeZone::None;
     }
     if let Some(r) = args.multi_rate {
         scene.multi_rate.max_ratio = r;

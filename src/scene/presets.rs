@@ -246,7 +246,8 @@ impl Scene {
     /// ([`Impactor::headform`]: 4.5 kg, R = 82.5 mm, its 14 mm vinyl skin as certified,
     /// docs/headform.md) at 11.1 m/s (40 km/h), fracture on (Table 1's glass) in the `auto` zone
     /// of both glass plies ([`Scene::auto_zone`]) (the FE glass beyond it unbreakable for now:
-    /// `fracture.fe_glass`, [`crate::solver::face_cracks`], is not yet stable here), the whole pulse:
+    /// `fracture.fe_glass`, [`crate::solver::face_cracks`], still puts energy in at insertion
+    /// here), the whole pulse:
     /// until the head has left the glass (`end_at_separation`) or 20 ms. `deflection` is the
     /// interlayer's bottom face at the centre.
     ///
@@ -289,8 +290,9 @@ impl Scene {
         s.bead = Bead::DEFAULT;
         s.impactor = Some(Impactor::headform(0.5 * l));
         s.fracture.enabled = true;
-        // the FE glass stays unbreakable here until its cracks are stable on this plate (a
-        // one-hexahedron fragment at the headform runs away in the shrunk windshield at 1.05 ms:
+        // the FE glass stays unbreakable here until its cracks' insertion is energy-clean (stable
+        // since the closed corners' penalty was bounded and tapered, but a corner closing after
+        // its insertion is pulled shut by sigma_c: -10 J of fracture energy FE only at draft,
         // docs/crack-growth.md); a scene sets `fracture.fe_glass = true` to crack it
         s.fracture.surface_strength = Some(SurfaceStrength::FLOAT_GLASS);
         s.time_step_safety = Scene::FRACTURE_TIME_STEP_SAFETY;

@@ -219,6 +219,12 @@ pub struct FaceCracks {
     pub corner_force: Vec<Vec3>,
     /// Work of the cohesive forces on the separations (trapezoidal rule), J.
     pub work: f64,
+    /// Per corner: whether its copies have passed each other (an overlap of 2 `reach`), after
+    /// which the corner no longer pushes.
+    pub corner_released: Vec<bool>,
+    /// The contact energy the corners held when they were released, J (dissipated: the
+    /// fragments that slid past each other took the rest of their energy with them).
+    pub released: f64,
     /// Nodes copied by the splits.
     pub copies: u32,
     /// Checks done.
@@ -254,6 +260,8 @@ impl FaceCracks {
             corner_gap: vec![],
             corner_force: vec![],
             work: 0.0,
+            corner_released: vec![],
+            released: 0.0,
             copies: 0,
             checks: 0,
             first_exceedance: None,
@@ -261,9 +269,10 @@ impl FaceCracks {
         }
     }
 
-    /// Energy dissipated by the cracked faces, J: the cohesive work less what is recoverable.
+    /// Energy dissipated by the cracked faces, J: the cohesive work less what is recoverable,
+    /// and the contact energy of the corners released.
     pub fn dissipated(&self, recoverable: f64) -> f64 {
-        self.work - recoverable
+        self.work + self.released - recoverable
     }
 
     /// Whether the check is due at step `steps` (never again once unbreakable glass has been
@@ -274,7 +283,13 @@ impl FaceCracks {
 
     /// Adds the cohesive and contact forces of the cracked faces' corners to `f`, updating their
     /// histories (idempotent at one configuration: the work's increment is zero there).
-    pub fn accumulate<const ENERGY: bool>(&mut self, disc: &Discretisation, x: &[Vec3], f: &mut [Vec3]) -> FaceEnergy {
+    pub fn accumulate<const ENERGY: bool>(
+        &mut self,
+        disc: &Discretisation,
+        x: &[Vec3],
+        f: &mut [Vec3],
+        dt: f64,
+    ) -> FaceEnergy {
         let Some(topo) = &disc.faces else { return FaceEnergy::default() };
         let h = &disc.hexes;
         let mut e = FaceEnergy::default();
@@ -285,7 +300,16 @@ impl FaceCracks {
             let [lower, upper] = fc.elements.map(|e| e as usize);
             let ty = &h.types[h.kind[lower] as usize];
             let area = 0.25 * fc.area;
-            let k_contact = ty.material.youngs_modulus * area / ty.size[axis];
+            // the corner's penalty: the glass's own stiffness over the element's depth, at most
+            // what the step carries. A node may sit at the corners of 12 cracked faces, each
+            // pressing it against a copy of at most its mass m: by Gershgorin the corners add at
+            // most 24 k / m to its omega^2, which with the hexahedron's own (2 c / l_min)^2 must
+            // stay within (2 * 0.9 / dt)^2 (several corners on one light copy at E A / h ran a
+            // fragment unstable on the shrunk windshield: docs/crack-growth.md)
+            let k_glass = ty.material.youngs_modulus * area / ty.size[axis];
+            let l_min = ty.size[0].min(ty.size[1]).min(ty.size[2]);
+            let hex = 2.0 * dt * ty.material.wave_speed() / l_min;
+            let kappa = (1.8 * 1.8 - hex * hex).max(0.0) / 24.0 / (dt * dt);
             // the overlap the penalty resists before it lets go: a tenth of the element along the
             // normal (a strain of 10%, far past what glass carries in compression)
             let reach = 0.1 * ty.size[axis];
@@ -295,40 +319,53 @@ impl FaceCracks {
                     continue;
                 }
                 let c = 4 * i + k;
+                let k_contact =
+                    if dt > 0.0 { k_glass.min(kappa * disc.node_mass[nl].min(disc.node_mass[nu])) } else { k_glass };
                 let gap = x[nu] - x[nl];
                 let (n, edge_length) = corner_normal(h, lower, al, axis, x);
                 let r = law.response(&gap, &n, area, self.corner_max[c]);
                 self.corner_max[c] = r.max_separation;
                 let coh = r.force;
                 self.work += 0.5 * (self.corner_force[c] + coh).dot(&(gap - self.corner_gap[c]));
-                self.corner_gap[c] = gap;
+                let previous = std::mem::replace(&mut self.corner_gap[c], gap);
                 self.corner_force[c] = coh;
                 let dn = gap.dot(&n);
                 let mut force = coh;
                 // closed: the copies push apart, by the penalty up to an overlap of `reach`, then
-                // less and less, nothing beyond 2 `reach` (pieces that have passed each other no
-                // longer meet at this corner; the potential stays at its plateau k reach^2 there): a
-                // potential of the overlap dn = gap . n alone, continuous and bounded. n turns with the lower element's edge, so the edge's two
-                // nodes take d(dn)/d(edge) = (gap - n dn) / |edge| times the push too: the force
-                // is the potential's whole gradient (without it a piece turning while pressed on
-                // gains energy)
-                if dn < 0.0 && dn > -2.0 * reach {
-                    let (push, energy) = if dn > -reach {
-                        (k_contact * dn, 0.5 * k_contact * dn * dn)
+                // less and less, nothing from 2 `reach` on, and only while the corners still face
+                // each other: the potential U = w(s) U_n(dn) of the overlap dn = gap . n, tapered
+                // smoothly (w: 1 to 0, C1) as the tangential offset s = |gap - n dn| grows from a
+                // quarter to half of the face's smaller side; continuous and bounded. At an
+                // overlap of 2 `reach` the pieces have passed each other: the corner is released
+                // for good and its energy, w k reach^2, counted dissipated (a plateau that stayed
+                // stored would need no force along dn but one along s, k reach^2 w'(s), which the
+                // lever below turned into tens of kN on pieces centimetres apart). n turns with
+                // the lower element's edge, so the edge's two nodes take U's gradient through n
+                // too (without it a piece turning while pressed on gains energy): d(dn)/d(edge)
+                // = (gap - n dn) / |edge| and d(s)/d(edge) = -dn t / |edge|, levers the taper
+                // and the release keep below 2 reach / |edge|.
+                let side = ty.size[(axis + 1) % 3].min(ty.size[(axis + 2) % 3]);
+                let contact = CornerContact { k: k_contact, reach, s0: 0.25 * side, s1: 0.5 * side };
+                let ds = gap - n * dn;
+                let s = ds.norm();
+                if dn < 0.0 && s < contact.s1 && !self.corner_released[c] {
+                    if dn <= -2.0 * reach {
+                        // released: what the corner held at its last evaluation (along this n)
+                        self.corner_released[c] = true;
+                        let dn0 = previous.dot(&n);
+                        self.released += contact.potential(dn0, (previous - n * dn0).norm()).0;
                     } else {
-                        let beyond = 2.0 * reach + dn;
-                        (-k_contact * beyond, k_contact * reach * reach - 0.5 * k_contact * beyond * beyond)
-                    };
-                    force += n * push;
-                    let turn = (gap - n * dn) * (push / edge_length);
-                    f[nl] -= turn;
-                    f[h.nodes[lower][NEIGHBOUR[al][axis]] as usize] += turn;
-                    if ENERGY {
-                        e.contact += energy;
+                        let (u, a, b) = contact.potential(dn, s);
+                        let t = if s > 0.0 { ds / s } else { Vec3::zeros() };
+                        // dU/d(gap) = a n + b t; dU/d(edge) = (a s - b dn) t / |edge|
+                        force += n * a + t * b;
+                        let turn = t * ((a * s - b * dn) / edge_length);
+                        f[nl] -= turn;
+                        f[h.nodes[lower][NEIGHBOUR[al][axis]] as usize] += turn;
+                        if ENERGY {
+                            e.contact += u;
+                        }
                     }
-                } else if ENERGY && dn <= -2.0 * reach {
-                    // the potential's plateau (what letting go leaves stored, for continuity)
-                    e.contact += k_contact * reach * reach;
                 }
                 if ENERGY {
                     e.cohesive += 0.5 * coh.dot(&gap);
@@ -351,6 +388,42 @@ impl FaceCracks {
             radius = radius.max((fc.centre.x - centre.0).hypot(fc.centre.z - centre.1));
         }
         (self.order.len(), area, radius)
+    }
+}
+
+/// The penalty that keeps a cracked face's closed corners apart: stiffness `k` (N/m) up to an
+/// overlap `reach` (m), less and less to none at 2 `reach`, tapered smoothly to none as the
+/// tangential offset grows from `s0` to `s1` (m). See [`FaceCracks::accumulate`].
+#[derive(Clone, Copy, Debug)]
+pub struct CornerContact {
+    pub k: f64,
+    pub reach: f64,
+    pub s0: f64,
+    pub s1: f64,
+}
+
+impl CornerContact {
+    /// The potential U = w(s) U_n(dn) at an overlap `dn` < 0 (m) and a tangential offset `s`
+    /// (m), and its derivatives: (U, dU/d(dn), dU/ds), J, N, N. Zero where dn >= 0, s >= s1 or
+    /// dn <= -2 reach (there the corner is released).
+    pub fn potential(&self, dn: f64, s: f64) -> (f64, f64, f64) {
+        let (k, reach) = (self.k, self.reach);
+        if dn >= 0.0 || s >= self.s1 || dn <= -2.0 * reach {
+            return (0.0, 0.0, 0.0);
+        }
+        let (un, dun) = if dn > -reach {
+            (0.5 * k * dn * dn, k * dn)
+        } else {
+            let beyond = 2.0 * reach + dn;
+            (k * reach * reach - 0.5 * k * beyond * beyond, -k * beyond)
+        };
+        let (w, dw) = if s <= self.s0 {
+            (1.0, 0.0)
+        } else {
+            let u = (s - self.s0) / (self.s1 - self.s0);
+            (1.0 - u * u * (3.0 - 2.0 * u), 6.0 * u * (u - 1.0) / (self.s1 - self.s0))
+        };
+        (w * un, w * dun, un * dw)
     }
 }
 
@@ -424,6 +497,7 @@ pub fn insert(model: &mut Model, faces: &[u32]) {
         fc.onset_time[f as usize] = time;
         fc.order.push(f);
         fc.corner_max.extend([0.0; 4]);
+        fc.corner_released.extend([false; 4]);
         fc.corner_gap.extend([Vec3::zeros(); 4]);
         // at zero separation the law's traction is sigma_c along the normal (the work of the
         // first opening starts from it)

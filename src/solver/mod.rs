@@ -782,7 +782,7 @@ impl Model {
             e.fe += self.disc.hexes.visco_forces::<ENERGY>(&self.state.node_x, &mut self.work.node_f, history);
         }
         if let Some(fc) = &mut self.state.face_cracks {
-            let faces = fc.accumulate::<ENERGY>(&self.disc, &self.state.node_x, &mut self.work.node_f);
+            let faces = fc.accumulate::<ENERGY>(&self.disc, &self.state.node_x, &mut self.work.node_f, self.dt);
             e.cohesive += faces.cohesive;
             e.contact += faces.contact;
         }

@@ -206,3 +206,103 @@ fn the_copies_of_a_node_under_the_head_share_its_contact() {
     assert!((sum(&imp.node_stiffness) / sum(&imp0.node_stiffness) - 1.0).abs() < 1e-12);
     assert!((sum(&imp.node_area) / sum(&imp0.node_area) - 1.0).abs() < 1e-12);
 }
+
+/// A closed corner's penalty is the gradient of its contact energy, with the normal turning with
+/// the lower element's edge and the taper in the tangential offset (docs/crack-growth.md): the
+/// face between two 1 mm glass cubes cracked and opened past delta_c (its cohesive law spent),
+/// then pressed shut by an overlap and slid, the lower cube turned by 0.03 rad so that the normal
+/// turns; the forces on the 16 nodes against central differences of the potential (h = 1 nm: the
+/// truncation is h^2 U''' ~ 1e-12 of the forces, the round-off eps U / h ~ 1e-8 N against forces
+/// of ~100 N; bound 1e-6 of the largest force). The cases sit inside each branch: overlaps of
+/// 0.05 and 0.15 mm (reach 0.1 mm), offsets of 0 and 0.1 mm (untapered; s0 = 0.25 mm) and 0.35
+/// mm (tapered; s1 = 0.5 mm).
+#[test]
+fn a_closed_corners_forces_are_the_gradient_of_its_contact_energy() {
+    let mut s = Scene::glass_block("pair", [2.0 * MM, 1.0 * MM, 1.0 * MM], Material::GLASS);
+    s.de_zone = DeZone::None;
+    s.fracture.fe_glass = true;
+    let mut m = Model::new(&s).unwrap();
+    face_cracks::insert(&mut m, &[0]);
+    let face = m.disc.faces.as_ref().unwrap().faces[0];
+    let upper = m.disc.hexes.nodes[face.elements[1] as usize].map(|n| n as usize);
+    let lower = m.disc.hexes.nodes[face.elements[0] as usize].map(|n| n as usize);
+    let x0: Vec<Vec3> = m.state.node_x.clone();
+    let dc = s.fracture.law().critical_separation();
+    for &n in &upper {
+        m.state.node_x[n] = x0[n] + Vec3::x() * (2.0 * dc);
+    }
+    m.compute_forces::<true>();
+    assert!(m.state.face_cracks.as_ref().unwrap().corner_max.iter().all(|&d| d >= dc), "the law spent");
+    let centre = face.centre;
+    let (c, sn) = (0.03f64.cos(), 0.03f64.sin());
+    let mut pressed = 0;
+    for (overlap, slide) in [(0.05, 0.0), (0.05, 0.35), (0.15, 0.1), (0.15, 0.35)] {
+        for &n in &lower {
+            let r = x0[n] - centre;
+            m.state.node_x[n] = centre + Vec3::new(c * r.x - sn * r.y, sn * r.x + c * r.y, r.z);
+        }
+        for &n in &upper {
+            m.state.node_x[n] = x0[n] + Vec3::new(-overlap * MM, slide * MM, 0.5 * slide * MM);
+        }
+        let u = |m: &mut Model| m.compute_forces::<true>().total();
+        u(&mut m);
+        let f = m.work.node_f.clone();
+        let fmax = lower.iter().chain(&upper).map(|&n| f[n].norm()).fold(0.0, f64::max);
+        let h = 1e-9;
+        let mut worst: f64 = 0.0;
+        for &n in lower.iter().chain(&upper) {
+            for d in 0..3 {
+                let x = m.state.node_x[n][d];
+                m.state.node_x[n][d] = x + h;
+                let up = u(&mut m);
+                m.state.node_x[n][d] = x - h;
+                let down = u(&mut m);
+                m.state.node_x[n][d] = x;
+                worst = worst.max((-(up - down) / (2.0 * h) - f[n][d]).abs());
+            }
+        }
+        let e = m.compute_forces::<true>();
+        println!("overlap {overlap} mm, slide {slide} mm: contact {:.4e} J, largest force {fmax:.3e} N, gradient error {worst:.2e} N", e.contact);
+        assert!(worst < 1e-6 * fmax, "overlap {overlap} mm, slide {slide} mm: {worst:e} N of {fmax:e} N");
+        pressed += (e.contact > 0.0) as u32;
+    }
+    assert_eq!(pressed, 4, "every case presses");
+    assert!(!m.state.face_cracks.as_ref().unwrap().corner_released.iter().any(|&r| r), "none released");
+}
+
+/// The shrunk windshield (`tests/common`, 60 x 48 mm under the 4.5 kg head at 11.1 m/s, R = 10
+/// mm) with its FE glass cracking, at one rate and one strength: a fragment of one hexahedron at
+/// the head ran away at 1.05 ms here before the closed corners' penalty was bounded by the step
+/// and tapered with the tangential offset, and released once the pieces passed (its lever on
+/// pieces centimetres apart gave tens of kN: docs/crack-growth.md). To 1.2 ms: every state
+/// finite, the head's speed and every node's bounded (measured: the fastest node under 100 m/s;
+/// the runaway reached 5 km/s), the balance within 1e-3 of the 277 J put in (measured 0.07 J).
+#[test]
+fn the_shrunk_windshield_cracking_its_fe_glass_stays_stable_past_the_old_runaway() {
+    let mut s = common::plates::shrunk_windshield();
+    s.fracture.fe_glass = true;
+    s.fracture.surface_strength = None;
+    s.multi_rate.max_ratio = 1;
+    let mut m = Model::new(&s).unwrap();
+    m.set_threads(0).unwrap();
+    m.step_with_energy();
+    let e0 = m.state.energy.balance();
+    let mut fastest: f64 = 0.0;
+    while m.state.time < 1.2e-3 {
+        m.step();
+        if m.state.steps % 500 == 0 {
+            fastest = fastest.max(m.state.node_v.iter().map(|v| v.norm()).fold(0.0, f64::max));
+        }
+    }
+    m.step_with_energy();
+    let drift = (m.state.energy.balance() - e0).abs();
+    let faces = m.cracks().faces;
+    println!(
+        "to {:.3} ms: {faces} faces cracked, fastest node {fastest:.1} m/s, balance drift {drift:.3e} J",
+        m.state.time * 1e3
+    );
+    assert!(m.state_is_finite());
+    assert!(faces > 1000, "the glass at the head cracked: {faces} faces");
+    assert!(fastest < 300.0, "a node at {fastest} m/s");
+    assert!(drift < 1e-3 * 277.0, "balance drift {drift:e} J");
+}
