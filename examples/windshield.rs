@@ -40,6 +40,10 @@ struct Args {
     /// by its faces alone).
     #[arg(long)]
     no_de_zone: bool,
+    /// How far the FE mesh's fine region reaches beyond the DE zone and the impact point, m
+    /// (scene `fe_mesh.fine_margin`); default: the scene's (the laminate's thickness).
+    #[arg(long)]
+    fine_margin: Option<f64>,
     /// Threads (0: the cores available).
     #[arg(long, default_value_t = 0)]
     threads: usize,
@@ -133,6 +137,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     if args.fe_glass {
         scene.fracture.fe_glass = true;
+    }
+    if let (Some(margin), Some(fe)) = (args.fine_margin, scene.fe_mesh.as_mut()) {
+        fe.fine_margin = Some(margin);
     }
     if args.no_de_zone {
         scene.de_zone = laminated_glass::scene::DeZone::None;

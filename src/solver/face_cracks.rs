@@ -500,12 +500,28 @@ pub fn insert(model: &mut Model, faces: &[u32]) {
         fc.corner_released.extend([false; 4]);
         fc.corner_gap.extend([Vec3::zeros(); 4]);
         // at zero separation the law's traction is sigma_c along the normal (the work of the
-        // first opening starts from it)
+        // first opening starts from it), at the corners the check found in tension; a corner in
+        // compression (the far side of a ply in bending: the face is inserted whole where its
+        // largest corner reaches the strength) starts spent, carried by the contact alone (pulled
+        // shut by sigma_c in the step after insertion it put energy in: -10 J FE only on the
+        // windshield at draft, docs/crack-growth.md); its G_f A / 4 is not dissipated
         let face = &topo.faces[f as usize];
-        let lower = face.elements[0] as usize;
-        for [al, _] in corner_locals(face.axis) {
+        let [lower, upper] = face.elements.map(|e| e as usize);
+        let component = if face.axis == 0 { 0 } else { 1 };
+        let spent = CohesiveLaw { strength: fc.strength[f as usize], ..fc.law }.critical_separation();
+        let base = fc.corner_max.len() - 4;
+        for (k, [al, au]) in corner_locals(face.axis).into_iter().enumerate() {
             let (n, _) = corner_normal(h, lower, al, face.axis as usize, &model.state.node_x);
-            fc.corner_force.push(n * (fc.strength[f as usize] * 0.25 * face.area));
+            let traction = match (model.work.corner_stress.get(lower), model.work.corner_stress.get(upper)) {
+                (Some(l), Some(u)) => 0.5 * (l[al][component] + u[au][component]),
+                _ => 0.0,
+            };
+            if traction < 0.0 {
+                fc.corner_max[base + k] = spent;
+                fc.corner_force.push(Vec3::zeros());
+            } else {
+                fc.corner_force.push(n * (fc.strength[f as usize] * 0.25 * face.area));
+            }
         }
     }
     fc.batch_end.push(fc.order.len() as u32);
