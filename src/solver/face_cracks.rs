@@ -41,7 +41,7 @@ use super::{Discretisation, Model, State, Workspace};
 use crate::fe::crack_faces::{
     candidate_faces, corner_locals, corner_normal_stress, node_groups, CandidateFace, NEIGHBOUR,
 };
-use crate::material::cohesive::CohesiveLaw;
+use crate::material::cohesive::{CohesiveLaw, CohesiveResponse};
 use crate::Vec3;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -323,7 +323,15 @@ impl FaceCracks {
                     if dt > 0.0 { k_glass.min(kappa * disc.node_mass[nl].min(disc.node_mass[nu])) } else { k_glass };
                 let gap = x[nu] - x[nl];
                 let (n, edge_length) = corner_normal(h, lower, al, axis, x);
-                let r = law.response(&gap, &n, area, self.corner_max[c]);
+                // the step of insertion (the copies still together, never evaluated apart) pulls
+                // with the corner's own traction at the check, at most sigma_c (`insert`); the
+                // law takes over from the first separation
+                let r = if gap == Vec3::zeros() && self.corner_max[c] == 0.0 {
+                    let force = self.corner_force[c];
+                    CohesiveResponse { force, effective_separation: 0.0, max_separation: 0.0, broken: false }
+                } else {
+                    law.response(&gap, &n, area, self.corner_max[c])
+                };
                 self.corner_max[c] = r.max_separation;
                 let coh = r.force;
                 self.work += 0.5 * (self.corner_force[c] + coh).dot(&(gap - self.corner_gap[c]));
@@ -520,7 +528,8 @@ pub fn insert(model: &mut Model, faces: &[u32]) {
                 fc.corner_max[base + k] = spent;
                 fc.corner_force.push(Vec3::zeros());
             } else {
-                fc.corner_force.push(n * (fc.strength[f as usize] * 0.25 * face.area));
+                let t = if traction > 0.0 { traction.min(fc.strength[f as usize]) } else { fc.strength[f as usize] };
+                fc.corner_force.push(n * (t * 0.25 * face.area));
             }
         }
     }
