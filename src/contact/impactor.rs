@@ -127,55 +127,35 @@ impl RigidImpactor {
                     }
                 }
             }
-            ContactShape::Sphere { radius, x, z } => match self.skin {
-                None => {
-                    let mut lateral = [0.0; 2];
-                    for (&n, &k) in self.nodes.iter().zip(&self.node_stiffness) {
-                        let (g, normal) = self.sphere_contact(radius, x, z, &node_x[n as usize], 0.0);
-                        node_f[n as usize] += normal * (k * g);
-                        force -= k * g * normal.y;
-                        lateral[0] -= k * g * normal.x;
-                        lateral[1] -= k * g * normal.z;
+            ContactShape::Sphere { radius, x, z } => {
+                let skin = self.skin;
+                let mut lateral = [0.0; 2];
+                // the contact points `ids` (positions `p`, forces `f`, centres `offset` below the
+                // surface they touch), each of penalty k: the rigid sphere's k g, or with a skin
+                // the series force of the column over the point's area a
+                let mut press = |ids: &[u32], k: &[f64], a: &[f64], p: &[Vec3], f: &mut [Vec3], offset: f64| {
+                    for (j, (&i, &k)) in ids.iter().zip(k).enumerate() {
+                        let (g, normal) = self.sphere_contact(radius, x, z, &p[i as usize], offset);
+                        if g <= 0.0 {
+                            continue;
+                        }
+                        let (push, w) = match &skin {
+                            Some(skin) => skin_contact::force_and_energy(skin, a[j], k, g),
+                            None => (k * g, 0.5 * k * g * g),
+                        };
+                        f[i as usize] += normal * push;
+                        force -= push * normal.y;
+                        lateral[0] -= push * normal.x;
+                        lateral[1] -= push * normal.z;
                         if ENERGY {
-                            energy += 0.5 * k * g * g;
+                            energy += w;
                         }
                     }
-                    for (&d, &k) in self.des.iter().zip(&self.de_stiffness) {
-                        let (g, normal) = self.sphere_contact(radius, x, z, &de_x[d as usize], self.radius);
-                        de_f[d as usize] += normal * (k * g);
-                        force -= k * g * normal.y;
-                        lateral[0] -= k * g * normal.x;
-                        lateral[1] -= k * g * normal.z;
-                        if ENERGY {
-                            energy += 0.5 * k * g * g;
-                        }
-                    }
-                    self.lateral_force = lateral;
-                }
-                Some(skin) => {
-                    let mut lateral = [0.0; 2];
-                    // the skin columns at the points `ids` (positions `p`, forces `f`, centres
-                    // `offset` below the surface they touch), each of stiffness k and area a
-                    let mut press = |ids: &[u32], k: &[f64], a: &[f64], p: &[Vec3], f: &mut [Vec3], offset: f64| {
-                        for ((&i, &k), &a) in ids.iter().zip(k).zip(a) {
-                            let (g, normal) = self.sphere_contact(radius, x, z, &p[i as usize], offset);
-                            if g > 0.0 {
-                                let (push, w) = skin_contact::force_and_energy(&skin, a, k, g);
-                                f[i as usize] += normal * push;
-                                force -= push * normal.y;
-                                lateral[0] -= push * normal.x;
-                                lateral[1] -= push * normal.z;
-                                if ENERGY {
-                                    energy += w;
-                                }
-                            }
-                        }
-                    };
-                    press(&self.nodes, &self.node_stiffness, &self.node_area, node_x, node_f, 0.0);
-                    press(&self.des, &self.de_stiffness, &self.de_area, de_x, de_f, self.radius);
-                    self.lateral_force = lateral;
-                }
-            },
+                };
+                press(&self.nodes, &self.node_stiffness, &self.node_area, node_x, node_f, 0.0);
+                press(&self.des, &self.de_stiffness, &self.de_area, de_x, de_f, self.radius);
+                self.lateral_force = lateral;
+            }
         }
         self.force = force;
         energy

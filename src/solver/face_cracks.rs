@@ -313,6 +313,9 @@ impl FaceCracks {
             // the overlap the penalty resists before it lets go: a tenth of the element along the
             // normal (a strain of 10%, far past what glass carries in compression)
             let reach = 0.1 * ty.size[axis];
+            // the taper's offsets: a quarter and half of the face's smaller side
+            let side = ty.size[(axis + 1) % 3].min(ty.size[(axis + 2) % 3]);
+            let (s0, s1) = (0.25 * side, 0.5 * side);
             for (k, [al, au]) in corner_locals(fc.axis).into_iter().enumerate() {
                 let (nl, nu) = (h.nodes[lower][al] as usize, h.nodes[upper][au] as usize);
                 if nl == nu {
@@ -345,15 +348,14 @@ impl FaceCracks {
                 // smoothly (w: 1 to 0, C1) as the tangential offset s = |gap - n dn| grows from a
                 // quarter to half of the face's smaller side; continuous and bounded. At an
                 // overlap of 2 `reach` the pieces have passed each other: the corner is released
-                // for good and its energy, w k reach^2, counted dissipated (a plateau that stayed
+                // for good and the energy it held at its last evaluation counted dissipated (a plateau that stayed
                 // stored would need no force along dn but one along s, k reach^2 w'(s), which the
                 // lever below turned into tens of kN on pieces centimetres apart). n turns with
                 // the lower element's edge, so the edge's two nodes take U's gradient through n
                 // too (without it a piece turning while pressed on gains energy): d(dn)/d(edge)
                 // = (gap - n dn) / |edge| and d(s)/d(edge) = -dn t / |edge|, levers the taper
                 // and the release keep below 2 reach / |edge|.
-                let side = ty.size[(axis + 1) % 3].min(ty.size[(axis + 2) % 3]);
-                let contact = CornerContact { k: k_contact, reach, s0: 0.25 * side, s1: 0.5 * side };
+                let contact = CornerContact { k: k_contact, reach, s0, s1 };
                 let ds = gap - n * dn;
                 let s = ds.norm();
                 if dn < 0.0 && s < contact.s1 && !self.corner_released[c] {
