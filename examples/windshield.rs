@@ -62,6 +62,13 @@ struct Args {
     /// tearing): the scene's PVB made finite-strain (with `--paper-interlayer`: the paper's).
     #[arg(long)]
     neo_hookean_interlayer: bool,
+    /// Scale one constant of every visco-hyperelastic interlayer ply by a factor, as
+    /// `NAME=FACTOR` (repeatable; after `--neo-hookean-interlayer`): `g0` the instantaneous shear
+    /// modulus (c10 and c01, G_inf kept), `ginf` the long-term one (the Prony weights, G0 kept),
+    /// `beta` the decay constants (every tau divided), `bulk` K, `tear` the tear stretch's excess
+    /// over 1. For the PVB band of docs/crack-growth.md.
+    #[arg(long, value_parser = parse_factor)]
+    pvb_factor: Vec<(String, f64)>,
     /// The step as a fraction of the stability limit (scene `time_step_safety`); default: the
     /// scene's.
     #[arg(long)]
@@ -168,6 +175,32 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             });
         }
     }
+    for (name, f) in &args.pvb_factor {
+        for v in scene.plies.iter_mut().filter_map(|p| p.visco_hyperelastic.as_mut()) {
+            let g0 = 2.0 * (v.c10 + v.c01);
+            let ginf = g0 * (1.0 - v.prony.iter().map(|t| t.g).sum::<f64>());
+            match name.as_str() {
+                "g0" => {
+                    (v.c10, v.c01) = (f * v.c10, f * v.c01);
+                    // the weights give the same G_inf of the new G0
+                    let keep = 1.0 - ginf / (f * g0);
+                    let sum: f64 = v.prony.iter().map(|t| t.g).sum();
+                    v.prony.iter_mut().for_each(|t| t.g *= keep / sum);
+                }
+                "ginf" => {
+                    let keep = 1.0 - f * ginf / g0;
+                    let sum: f64 = v.prony.iter().map(|t| t.g).sum();
+                    v.prony.iter_mut().for_each(|t| t.g *= keep / sum);
+                }
+                "beta" => v.prony.iter_mut().for_each(|t| t.tau /= f),
+                "bulk" => v.bulk_modulus *= f,
+                "tear" => v.tear_stretch = v.tear_stretch.map(|l| 1.0 + f * (l - 1.0)),
+                other => {
+                    return Err(format!("--pvb-factor: unknown constant '{other}' (g0, ginf, beta, bulk, tear)").into())
+                }
+            }
+        }
+    }
     let duration = args.duration.unwrap_or(scene.duration);
     let clock = std::time::Instant::now();
     let mut model = Model::new(&scene)?;
@@ -233,13 +266,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             worst_drift = worst_drift.max(drift.abs());
             let cracks = model.cracks();
             eprintln!(
-                "t = {:6.3} ms  F = {:8.1} N  u = {:7.3} mm  damaged bonds {:7}  FE faces {:6}  crack radius {:5.1} mm  D_frac = {:.3e} J  balance drift {:+.3e} J  wall {:.0} s",
+                "t = {:6.3} ms  F = {:8.1} N  u = {:7.3} mm  damaged bonds {:7}  FE faces {:6}  crack radius {:5.1} mm  exposed {:5}  torn {:5}  D_frac = {:.3e} J  balance drift {:+.3e} J  wall {:.0} s",
                 model.state.time * 1e3,
                 model.contact_force(),
                 model.deflection() * 1e3,
                 broken,
                 cracks.faces,
                 cracks.radius * 1e3,
+                model.state.face_cracks.as_ref().map_or(0, |f| f.exposed),
+                model.torn_interlayer_elements(),
                 model.state.energy.fracture,
                 drift,
                 clock.elapsed().as_secs_f64()
@@ -298,6 +333,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         input
     );
     md += &format!("| fracture energy | {:.3e} J |\n", model.state.energy.fracture);
+    if let Some(fc) = &model.state.face_cracks {
+        md += &format!(
+            "| FE glass: cracked faces / interlayer nodes exposed to the head (their energy at exposure) | {} / {} ({:.3e} J) |\n",
+            fc.order.len(),
+            fc.exposed,
+            fc.exposed_energy
+        );
+    }
     if !model.disc.hexes.visco.is_empty() {
         md += &format!(
             "| interlayer: viscous and tearing dissipation / torn hexahedra | {:.3e} J (of which torn {:.3e} J) / {} of {} |\n",
@@ -479,4 +522,14 @@ fn draw_cracks(scene: &Scene, frames: &[Frame], path: &str) -> Result<(), Box<dy
     root.present()?;
     eprintln!("wrote {path}");
     Ok(())
+}
+
+/// `NAME=FACTOR` of `--pvb-factor`.
+fn parse_factor(arg: &str) -> Result<(String, f64), String> {
+    let (name, f) = arg.split_once('=').ok_or("expected NAME=FACTOR")?;
+    let f: f64 = f.parse().map_err(|e| format!("factor '{f}': {e}"))?;
+    if !(f.is_finite() && f > 0.0) {
+        return Err(format!("factor {f}: must be positive and finite"));
+    }
+    Ok((name.to_string(), f))
 }

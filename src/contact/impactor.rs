@@ -69,6 +69,21 @@ pub struct RigidImpactor {
     /// With a skin: the tributary area of each DE in `des`, m^2 (empty without one).
     #[serde(default)]
     pub de_area: Vec<f64>,
+    /// FE nodes under the glass that the impactor cannot reach yet: the uppermost interlayer's
+    /// top face within the sphere's radius and the laminate's thickness of its axis. A node
+    /// joins `nodes` when a crack of the FE glass splits the glass off it (its hexahedra then all
+    /// interlayer, [`crate::solver::face_cracks`]): the head meets the interlayer where the
+    /// glass above has broken away. Until then they are no contact points (an intact ply covers
+    /// them, and a skin's columns over them would press through the glass).
+    #[serde(default)]
+    pub buried: Vec<u32>,
+    /// Their penalty stiffness once exposed, N/m (bounded at exposure by the node's own mass
+    /// and the step).
+    #[serde(default)]
+    pub buried_stiffness: Vec<f64>,
+    /// With a skin: their tributary area, m^2 (empty without one).
+    #[serde(default)]
+    pub buried_area: Vec<f64>,
 }
 
 impl RigidImpactor {
@@ -159,6 +174,32 @@ impl RigidImpactor {
         }
         self.force = force;
         energy
+    }
+
+    /// Makes buried node `n` (at `p`, of lumped mass `mass` kg) a contact point, its penalty
+    /// bounded so that the node alone on it stays stable at step `dt` (k <= m / dt^2: omega dt
+    /// <= 1 beside the hexahedra's own omega dt <= 2 x safety, which a fracture scene's safety
+    /// of one half keeps at 1, so the sum stays below the central difference's 2). Returns the
+    /// contact energy the point holds at once (J, zero unless it is already inside the sphere),
+    /// or None if `n` is not buried.
+    pub fn expose(&mut self, n: u32, mass: f64, dt: f64, p: &Vec3) -> Option<f64> {
+        let i = self.buried.iter().position(|&m| m == n)?;
+        self.buried.remove(i);
+        let k = self.buried_stiffness.remove(i).min(mass / (dt * dt));
+        self.nodes.push(n);
+        self.node_stiffness.push(k);
+        let a = (!self.buried_area.is_empty()).then(|| self.buried_area.remove(i));
+        if let Some(a) = a {
+            self.node_area.push(a);
+        }
+        let g = match self.shape {
+            ContactShape::Flat => self.penetration(p.y),
+            ContactShape::Sphere { radius, x, z } => self.sphere_contact(radius, x, z, p, 0.0).0,
+        };
+        Some(match (self.skin, a) {
+            (Some(skin), Some(a)) => skin_contact::force_and_energy(&skin, a, k, g).1,
+            _ => 0.5 * k * g * g,
+        })
     }
 
     /// Contact energy at the given glass configuration, J: sum of k g^2 / 2 over the contact

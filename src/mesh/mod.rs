@@ -751,6 +751,27 @@ fn build_impactor(ctx: &Context, mesh: &mut Mesh) {
     // a skin's column over a point spans the point's tributary area
     let skin = out.skin.is_some();
     let (des, node_area) = top_surface_areas(ctx, mesh.node_x.len(), &*touch);
+    // the uppermost interlayer's top face under a glass ply that may crack: the head meets it
+    // where the glass above has broken away, within the sphere's radius and the laminate's
+    // thickness of its axis (buried until a crack exposes a node: `RigidImpactor::buried`)
+    let mut buried_area = vec![0.0; mesh.node_x.len()];
+    let top_ply = grid.layer_ply[grid.ny - 1] as usize;
+    let interlayer = (0..grid.ny).rev().find(|&j| !scene.plies[grid.layer_ply[j] as usize].glass);
+    if let (true, true, Some(j), ImpactorShape::Sphere { radius }) =
+        (scene.fracture.fe_glass, scene.plies[top_ply].glass, interlayer, imp.shape)
+    {
+        let reach = radius + scene.thickness();
+        let xc = imp.center_x;
+        let near = |x0: f64, wx: f64, z0: f64, wz: f64| {
+            let (x, z) = (x0 + 0.5 * wx, z0 + 0.5 * wz);
+            if (x - xc).hypot(z - zc) <= reach {
+                touch(x0, wx, z0, wz)
+            } else {
+                0.0
+            }
+        };
+        plane_node_areas(ctx, &mut buried_area, j, &near);
+    }
     for (d, a) in des {
         out.des.push(d);
         out.de_stiffness.push(point_stiffness(scene.contact_stiffness_scale, e_min, a, h));
@@ -764,6 +785,15 @@ fn build_impactor(ctx: &Context, mesh: &mut Mesh) {
             out.node_stiffness.push(point_stiffness(scene.contact_stiffness_scale, e_min, a, h));
             if skin {
                 out.node_area.push(a);
+            }
+        }
+    }
+    for (n, &a) in buried_area.iter().enumerate() {
+        if a > 0.0 {
+            out.buried.push(n as u32);
+            out.buried_stiffness.push(point_stiffness(scene.contact_stiffness_scale, e_min, a, h));
+            if skin {
+                out.buried_area.push(a);
             }
         }
     }
@@ -848,7 +878,14 @@ fn top_surface_areas(
         }
     }
     let mut node_area = vec![0.0; nodes];
-    let j = grid.ny - 1;
+    plane_node_areas(ctx, &mut node_area, grid.ny - 1, area);
+    (des, node_area)
+}
+
+/// Adds to `node_area` the tributary areas (of `area`) of the FE nodes on the top face of cell
+/// layer `j`, its DE cells skipped.
+fn plane_node_areas(ctx: &Context, node_area: &mut [f64], j: usize, area: &dyn Fn(f64, f64, f64, f64) -> f64) {
+    let grid = ctx.grid;
     for i in 0..grid.nx {
         for k in 0..grid.nz {
             if grid.cell_is_de[grid.cell_index(i, j, k)] {
@@ -861,13 +898,12 @@ fn top_surface_areas(
                     let qz = grid.zs[k] + 0.5 * size[2] * b as f64;
                     let part = area(qx, 0.5 * size[0], qz, 0.5 * size[2]);
                     if part > 0.0 {
-                        node_area[ctx.node_id[grid.point_index(i + a, grid.ny, k + b)] as usize] += part;
+                        node_area[ctx.node_id[grid.point_index(i + a, j + 1, k + b)] as usize] += part;
                     }
                 }
             }
         }
     }
-    (des, node_area)
 }
 
 /// DEs whose closed cell contains `p` (tolerance 1e-9 h), by index.

@@ -68,6 +68,9 @@ pub struct FaceTopology {
     pinned: Vec<bool>,
     /// The node each node is a copy of (itself for the mesh's own).
     origin: Vec<u32>,
+    /// The mesh's nodes the impactor reaches once the glass is split off them
+    /// ([`crate::contact::impactor::RigidImpactor::buried`]).
+    buried: Vec<bool>,
     /// The mesh's nodes that carry anything but hexahedra ([`super::multi_rate::busy_nodes`]
     /// at the start): a copy of one carries its share too.
     busy0: Vec<bool>,
@@ -82,8 +85,8 @@ pub struct FaceTopology {
 
 impl FaceTopology {
     /// The topology of `disc` (its far field split already), `busy` its nodes that carry
-    /// anything but hexahedra.
-    pub fn new(disc: &Discretisation, busy: Vec<bool>) -> FaceTopology {
+    /// anything but hexahedra, `buried` those the impactor reaches once a crack exposes them.
+    pub fn new(disc: &Discretisation, busy: Vec<bool>, buried: &[u32]) -> FaceTopology {
         let h = &disc.hexes;
         let is_glass = disc.hex_glass.clone();
         let faces = candidate_faces(&h.nodes, &disc.node_x0, |e| is_glass[e]);
@@ -103,6 +106,8 @@ impl FaceTopology {
         }
         let pinned = super::multi_rate::held_nodes(disc);
         let glass = (0..h.len() as u32).filter(|&e| is_glass[e as usize]).collect();
+        let mut is_buried = vec![false; nn];
+        buried.iter().for_each(|&n| is_buried[n as usize] = true);
         let mut topo = FaceTopology {
             faces,
             glass,
@@ -112,6 +117,7 @@ impl FaceTopology {
             incident,
             pinned,
             origin: (0..nn as u32).collect(),
+            buried: is_buried,
             busy0: busy,
             lane_start: vec![],
             lanes: vec![],
@@ -157,6 +163,13 @@ impl FaceTopology {
     /// The hexahedra at node `n` now.
     pub fn incident(&self, n: usize) -> impl Iterator<Item = u32> + '_ {
         self.incident[n].iter().copied().filter(|&e| e != NONE)
+    }
+
+    /// Whether node `n` is a buried contact point of the impactor that a crack has exposed: the
+    /// mesh's own node, all of whose glass hexahedra have been split off (the interlayer's keep
+    /// the original, module doc).
+    pub fn is_exposed(&self, n: usize) -> bool {
+        self.buried.get(n).copied().unwrap_or(false) && self.incident(n).all(|e| !self.is_glass[e as usize])
     }
 
     /// Whether node `n` never splits (linked to a DE, supported, held by the bead).
@@ -227,6 +240,14 @@ pub struct FaceCracks {
     pub released: f64,
     /// Nodes copied by the splits.
     pub copies: u32,
+    /// Buried contact points of the impactor the splits have exposed
+    /// ([`crate::contact::impactor::RigidImpactor::buried`]).
+    #[serde(default)]
+    pub exposed: u32,
+    /// The contact energy those held at once (inside the sphere when exposed), J: put in by the
+    /// exposure, counted as negative dissipation.
+    #[serde(default)]
+    pub exposed_energy: f64,
     /// Checks done.
     pub checks: u64,
     /// The first time unbreakable glass exceeded the strength (`insert` off).
@@ -263,6 +284,8 @@ impl FaceCracks {
             corner_released: vec![],
             released: 0.0,
             copies: 0,
+            exposed: 0,
+            exposed_energy: 0.0,
             checks: 0,
             first_exceedance: None,
             exceedance_reported: false,
@@ -272,7 +295,7 @@ impl FaceCracks {
     /// Energy dissipated by the cracked faces, J: the cohesive work less what is recoverable,
     /// and the contact energy of the corners released.
     pub fn dissipated(&self, recoverable: f64) -> f64 {
-        self.work + self.released - recoverable
+        self.work + self.released - self.exposed_energy - recoverable
     }
 
     /// Whether the check is due at step `steps` (never again once unbreakable glass has been
@@ -543,8 +566,24 @@ pub fn insert(model: &mut Model, faces: &[u32]) {
     for (n, c, fraction) in &copies {
         carry_state(state, work, *n, *c, *fraction);
     }
+    // the interlayer's nodes the batch has laid bare join the impactor's contact
+    let mut exposed = (0u32, 0.0);
+    if let (Some(imp), Some(topo)) = (&mut state.impactor, &disc.faces) {
+        let mut split: Vec<u32> = copies.iter().map(|c| c.0).collect();
+        split.dedup();
+        for n in split.into_iter().filter(|&n| topo.is_exposed(n as usize)) {
+            let at = &state.node_x[n as usize];
+            if let Some(e) = imp.expose(n, disc.node_mass[n as usize], model.dt, at) {
+                exposed.0 += 1;
+                exposed.1 += e;
+            }
+        }
+    }
     resplit_far_field(disc, faces, &state.face_cracks.as_ref().expect("above").order);
-    state.face_cracks.as_mut().expect("above").copies += copies.len() as u32;
+    let fc = state.face_cracks.as_mut().expect("above");
+    fc.copies += copies.len() as u32;
+    fc.exposed += exposed.0;
+    fc.exposed_energy += exposed.1;
     // the integration's chunks grow with the nodes
     let chunks = model.integration_chunks();
     if model.work.partial.len() < chunks {
@@ -706,10 +745,12 @@ fn resplit_far_field(disc: &mut Discretisation, batch: &[u32], cracked: &[u32]) 
             .into_iter()
             .flat_map(move |[al, au]| [h.nodes[face.elements[0] as usize][al], h.nodes[face.elements[1] as usize][au]])
     };
-    let touched = batch
-        .iter()
-        .flat_map(|&f| corners(f))
-        .any(|n| topo.incident(n as usize).any(|e| topo.far_home[e as usize].0 == 2));
+    // a corner's node, or the interlayer's original it was split off (exposed: in contact now)
+    let coarse = |n: u32| topo.incident(n as usize).any(|e| topo.far_home[e as usize].0 == 2);
+    let touched = batch.iter().flat_map(|&f| corners(f)).any(|n| {
+        let o = topo.origin[n as usize];
+        coarse(n) || (topo.is_exposed(o as usize) && coarse(o))
+    });
     if !touched {
         return;
     }
@@ -717,6 +758,9 @@ fn resplit_far_field(disc: &mut Discretisation, batch: &[u32], cracked: &[u32]) 
     let mut busy: Vec<bool> = topo.origin.iter().map(|&o| topo.busy0[o as usize]).collect();
     for n in cracked.iter().flat_map(|&f| corners(f)) {
         busy[n as usize] = true;
+    }
+    for (n, b) in busy.iter_mut().enumerate().take(topo.buried.len()) {
+        *b |= topo.is_exposed(n);
     }
     disc.far_field = super::multi_rate::FarField::assign(&disc.hexes, &busy, ratio, fe_limit);
     let mut topo = disc.faces.take().expect("face topology");

@@ -391,7 +391,8 @@ impl Model {
         disc.far_field = far_field;
         let fr = &model.scene.fracture;
         if (fr.enabled || fr.fe_glass) && disc.hex_glass.iter().any(|&g| g) {
-            let topo = face_cracks::FaceTopology::new(disc, multi_rate::busy_nodes(disc, &model.state));
+            let buried = model.state.impactor.as_ref().map_or(&[][..], |i| &i.buried[..]);
+            let topo = face_cracks::FaceTopology::new(disc, multi_rate::busy_nodes(disc, &model.state), buried);
             let mut fc = face_cracks::FaceCracks::new(fr.law(), fr.fe_glass, fr.check_every, &topo);
             let drawn = glass_strength::face_strengths(&model.scene, disc, &topo.faces);
             fc.strength = drawn.strength;

@@ -6,6 +6,7 @@
 use lg_testkit as common;
 
 use common::run_until;
+use laminated_glass::contact::impactor::RigidImpactor;
 use laminated_glass::material::Material;
 use laminated_glass::scene::{DeZone, ForcePatch, InputMode, Scene};
 use laminated_glass::solver::{face_cracks, Model};
@@ -189,22 +190,72 @@ fn the_copies_of_a_node_under_the_head_share_its_contact() {
     let mut m = Model::new(&s).unwrap();
     let imp0 = m.state.impactor.clone().unwrap();
     assert!(!imp0.node_area.is_empty(), "a skinned sphere keeps its points' areas");
-    let sum = |v: &[f64]| v.iter().sum::<f64>();
-    while m.state.impactor.as_ref().unwrap().nodes.len() == imp0.nodes.len() && m.state.time < 1e-3 {
+    // the top surface's points and their copies (not the interlayer's nodes a crack exposes,
+    // `the_interlayer_bared_by_a_crack_joins_the_heads_contact`): (count, stiffness, area)
+    let top = |imp: &RigidImpactor| {
+        let own: Vec<usize> = (0..imp.nodes.len()).filter(|&i| !imp0.buried.contains(&imp.nodes[i])).collect();
+        let sum = |v: &[f64]| own.iter().map(|&i| v[i]).sum::<f64>();
+        (own.len(), sum(&imp.node_stiffness), sum(&imp.node_area))
+    };
+    let start = top(&imp0);
+    while top(m.state.impactor.as_ref().unwrap()).0 == start.0 && m.state.time < 1e-3 {
         m.step();
     }
     let imp = m.state.impactor.as_ref().unwrap();
-    println!(
-        "{} of the head's {} contact nodes copied by {:.1} us",
-        imp.nodes.len() - imp0.nodes.len(),
-        imp0.nodes.len(),
-        m.state.time * 1e6
-    );
-    assert!(imp.nodes.len() > imp0.nodes.len(), "no node under the head split within 1 ms");
+    let now = top(imp);
+    println!("{} of the head's {} contact nodes copied by {:.1} us", now.0 - start.0, start.0, m.state.time * 1e6);
+    assert!(now.0 > start.0, "no node under the head split within 1 ms");
     assert_eq!((imp.node_stiffness.len(), imp.node_area.len()), (imp.nodes.len(), imp.nodes.len()));
     // round-off of the shares' products
-    assert!((sum(&imp.node_stiffness) / sum(&imp0.node_stiffness) - 1.0).abs() < 1e-12);
-    assert!((sum(&imp.node_area) / sum(&imp0.node_area) - 1.0).abs() < 1e-12);
+    assert!((now.1 / start.1 - 1.0).abs() < 1e-12);
+    assert!((now.2 / start.2 - 1.0).abs() < 1e-12);
+}
+
+/// The interlayer's nodes under the head join its contact when a crack bares them, and not
+/// before: the head met only the top surface's nodes, and once the struck ply's pieces moved
+/// aside it passed through the laminate (docs/crack-growth.md). The shrunk windshield with its
+/// glass cracking at one strength, at the preset's two rates (a DE zone in a corner, away from
+/// the head, sets the fine step: FE only, the hexahedra's step is the model's and there is no
+/// far field). Before any crack: the
+/// interlayer's top nodes within reach are buried (no contact points, and not busy: the far field
+/// is that of the same scene with the glass unbreakable, which has none). Once cracks have bared
+/// some: each exposed node holds interlayer hexahedra only, steps at the fine rate (its crack's
+/// split made it busy) and has a penalty within its own stability bound m / dt^2.
+#[test]
+fn the_interlayer_bared_by_a_crack_joins_the_heads_contact() {
+    let mut s = common::plates::shrunk_windshield();
+    s.de_zone = DeZone::Box { min: [12.5 * MM, 2.86 * MM, 12.5 * MM], max: [16.5 * MM, 4.96 * MM, 16.5 * MM] };
+    s.fracture.fe_glass = true;
+    s.fracture.surface_strength = None;
+    let mut m = Model::new(&s).unwrap();
+    let imp0 = m.state.impactor.clone().unwrap();
+    assert!(!imp0.buried.is_empty());
+    assert!(imp0.buried.iter().all(|n| !imp0.nodes.contains(n)));
+    let mut off = s.clone();
+    off.fracture.fe_glass = false;
+    let unbreakable = Model::new(&off).unwrap();
+    let coarse = |m: &Model| m.disc.far_field.as_ref().map(|f| f.coarse_elements.clone());
+    assert!(coarse(&m).is_some_and(|c| !c.is_empty()), "the preset's far field");
+    assert_eq!(coarse(&m), coarse(&unbreakable), "buried nodes are not busy");
+    let exposed = |m: &Model| m.state.face_cracks.as_ref().unwrap().exposed;
+    while exposed(&m) < 20 && m.state.time < 0.6e-3 {
+        m.step();
+    }
+    let imp = m.state.impactor.as_ref().unwrap();
+    let bared: Vec<u32> = imp.nodes.iter().copied().filter(|n| imp0.buried.contains(n)).collect();
+    println!("{} interlayer nodes exposed by {:.1} us", bared.len(), m.state.time * 1e6);
+    assert_eq!(bared.len() as u32, exposed(&m));
+    assert!(bared.len() >= 20, "cracks bared the interlayer within 0.6 ms");
+    assert!(bared.iter().all(|n| !imp.buried.contains(n)));
+    let topo = m.disc.faces.as_ref().unwrap();
+    let far = m.disc.far_field.as_ref().unwrap();
+    for &n in &bared {
+        assert!(topo.is_exposed(n as usize));
+        assert!(topo.incident(n as usize).all(|e| !m.disc.hex_glass[e as usize]), "node {n} holds glass");
+        assert!(far.coarse.nodes.iter().all(|c| !c.contains(&n)), "node {n} in the far field");
+        let i = imp.nodes.iter().position(|&c| c == n).unwrap();
+        assert!(imp.node_stiffness[i] <= m.disc.node_mass[n as usize] / (m.dt * m.dt) * (1.0 + 1e-12));
+    }
 }
 
 /// A closed corner's penalty is the gradient of its contact energy, with the normal turning with
