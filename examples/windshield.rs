@@ -69,6 +69,14 @@ struct Args {
     /// over 1. For the PVB band of docs/crack-growth.md.
     #[arg(long, value_parser = parse_factor)]
     pvb_factor: Vec<(String, f64)>,
+    /// The plate's length and width, m, as `L,W` (scene `length`, `width`; the impact point stays
+    /// at the centre); default: the scene's (the preset's 1.0 x 0.6 m; a windscreen is about
+    /// 1.4 x 0.9 m).
+    #[arg(long, value_delimiter = ',')]
+    size: Option<Vec<f64>>,
+    /// Scale the edge bead's stiffnesses (normal and tangential) by a factor (scene `bead`).
+    #[arg(long)]
+    bead_factor: Option<f64>,
     /// The step as a fraction of the stability limit (scene `time_step_safety`); default: the
     /// scene's.
     #[arg(long)]
@@ -174,6 +182,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 tear_stretch: None,
             });
         }
+    }
+    if let Some(size) = &args.size {
+        if size.len() != 2 {
+            return Err(format!("--size: two values L,W, not {size:?}").into());
+        }
+        scene.length = size[0];
+        scene.width = size[1];
+        if let Some(imp) = scene.impactor.as_mut() {
+            imp.center_x = 0.5 * size[0];
+        }
+        scene.probe[0] = 0.5 * size[0];
+        scene.probe[2] = 0.5 * size[1];
+        scene.stress_probe[0] = 0.5 * size[0];
+        scene.stress_probe[2] = 0.5 * size[1];
+    }
+    if let Some(f) = args.bead_factor {
+        scene.bead.normal_stiffness *= f;
+        scene.bead.tangential_stiffness *= f;
     }
     for (name, f) in &args.pvb_factor {
         for v in scene.plies.iter_mut().filter_map(|p| p.visco_hyperelastic.as_mut()) {
