@@ -220,13 +220,20 @@ fn the_copies_of_a_node_under_the_head_share_its_contact() {
 /// interlayer's top nodes within reach are buried (no contact points, and not busy: the far field
 /// is that of the same scene with the glass unbreakable, which has none). Once cracks have bared
 /// some: each exposed node holds interlayer hexahedra only, steps at the fine rate (its crack's
-/// split made it busy) and has a penalty within its own stability bound m / dt^2.
+/// split made it busy) and has a penalty within its own stability bound m / dt^2; a restored
+/// state replays them.
 #[test]
 fn the_interlayer_bared_by_a_crack_joins_the_heads_contact() {
     let mut s = common::plates::shrunk_windshield();
     s.de_zone = DeZone::Box { min: [12.5 * MM, 2.86 * MM, 12.5 * MM], max: [16.5 * MM, 4.96 * MM, 16.5 * MM] };
     s.fracture.fe_glass = true;
     s.fracture.surface_strength = None;
+    // a small-strain interlayer (Shetty's instantaneous moduli): a visco-hyperelastic element
+    // steps at the fine rate whatever its nodes, which would leave the far-field check empty
+    for p in s.plies.iter_mut().filter(|p| !p.glass) {
+        p.material = p.effective_material();
+        p.visco_hyperelastic = None;
+    }
     let mut m = Model::new(&s).unwrap();
     let imp0 = m.state.impactor.clone().unwrap();
     assert!(!imp0.buried.is_empty());
@@ -237,6 +244,9 @@ fn the_interlayer_bared_by_a_crack_joins_the_heads_contact() {
     let coarse = |m: &Model| m.disc.far_field.as_ref().map(|f| f.coarse_elements.clone());
     assert!(coarse(&m).is_some_and(|c| !c.is_empty()), "the preset's far field");
     assert_eq!(coarse(&m), coarse(&unbreakable), "buried nodes are not busy");
+    let far0 = m.disc.far_field.as_ref().unwrap();
+    let in_far = imp0.buried.iter().filter(|n| far0.coarse.nodes.iter().any(|c| c.contains(n))).count();
+    assert!(in_far > 0, "the far field starts at some buried node (else the check below is empty)");
     let exposed = |m: &Model| m.state.face_cracks.as_ref().unwrap().exposed;
     while exposed(&m) < 20 && m.state.time < 0.6e-3 {
         m.step();
@@ -256,6 +266,17 @@ fn the_interlayer_bared_by_a_crack_joins_the_heads_contact() {
         let i = imp.nodes.iter().position(|&c| c == n).unwrap();
         assert!(imp.node_stiffness[i] <= m.disc.node_mass[n as usize] / (m.dt * m.dt) * (1.0 + 1e-12));
     }
+    // a restored state replays the splits to the same far field (the exposures follow from the
+    // discretisation alone) and steps on bit for bit
+    let mut restored = m.held();
+    restored.state = postcard::from_bytes(&postcard::to_stdvec(&m.state).unwrap()).unwrap();
+    restored.attach(&Model::new(&s).unwrap()).unwrap();
+    assert_eq!(coarse(&restored), coarse(&m));
+    for _ in 0..200 {
+        m.step();
+        restored.step();
+    }
+    assert_eq!(restored.state.node_x, m.state.node_x);
 }
 
 /// A closed corner's penalty is the gradient of its contact energy, with the normal turning with
