@@ -652,7 +652,12 @@ fn split_node(disc: &mut Discretisation, n: u32, cracked: &dyn Fn(u32) -> bool, 
         topo.pinned.push(false);
         let origin = topo.origin[n as usize];
         topo.origin.push(origin);
-        split_weights(&mut disc.probe.nodes, n, c, fraction);
+        // the deflection probe follows the glass's pieces by their mass, but at the interface it
+        // stays with the interlayer, which keeps the original: a piece let go there may fall
+        // free of the laminate, whose deflection the probe reads
+        if !others {
+            split_weights(&mut disc.probe.nodes, n, c, fraction);
+        }
         copies.push((n, c, fraction));
     }
     let rest = disc.node_mass[n as usize];

@@ -220,8 +220,8 @@ fn the_copies_of_a_node_under_the_head_share_its_contact() {
 /// interlayer's top nodes within reach are buried (no contact points, and not busy: the far field
 /// is that of the same scene with the glass unbreakable, which has none). Once cracks have bared
 /// some: each exposed node holds interlayer hexahedra only, steps at the fine rate (its crack's
-/// split made it busy) and has a penalty within its own stability bound m / dt^2; a restored
-/// state replays them.
+/// split made it busy) and has a penalty within its own stability bound m / dt^2; the deflection
+/// probe at a bared node stays with the interlayer; a restored state replays them.
 #[test]
 fn the_interlayer_bared_by_a_crack_joins_the_heads_contact() {
     let mut s = common::plates::shrunk_windshield();
@@ -234,6 +234,7 @@ fn the_interlayer_bared_by_a_crack_joins_the_heads_contact() {
         p.material = p.effective_material();
         p.visco_hyperelastic = None;
     }
+    s.probe = [0.5 * s.length, s.plies[0].thickness + s.plies[1].thickness, 0.5 * s.width];
     let mut m = Model::new(&s).unwrap();
     let imp0 = m.state.impactor.clone().unwrap();
     assert!(!imp0.buried.is_empty());
@@ -248,9 +249,18 @@ fn the_interlayer_bared_by_a_crack_joins_the_heads_contact() {
     let in_far = imp0.buried.iter().filter(|n| far0.coarse.nodes.iter().any(|c| c.contains(n))).count();
     assert!(in_far > 0, "the far field starts at some buried node (else the check below is empty)");
     let exposed = |m: &Model| m.state.face_cracks.as_ref().unwrap().exposed;
-    while exposed(&m) < 20 && m.state.time < 0.6e-3 {
+    // the deflection probe on the interlayer's top face under the head (set above)
+    let probe_bared = |m: &Model| {
+        let topo = m.disc.faces.as_ref().unwrap();
+        m.disc.probe.nodes.iter().any(|&(n, _)| topo.is_exposed(n as usize))
+    };
+    while (exposed(&m) < 20 || !probe_bared(&m)) && m.state.time < 0.6e-3 {
         m.step();
     }
+    // a bared probe node keeps its weight (the interlayer's): none moved to the glass's copies
+    assert!(probe_bared(&m), "a crack bared a node of the probe within 0.6 ms");
+    let mesh_nodes = unbreakable.disc.node_x0.len();
+    assert!(m.disc.probe.nodes.iter().all(|&(n, _)| (n as usize) < mesh_nodes), "{:?}", m.disc.probe.nodes);
     let imp = m.state.impactor.as_ref().unwrap();
     let bared: Vec<u32> = imp.nodes.iter().copied().filter(|n| imp0.buried.contains(n)).collect();
     println!("{} interlayer nodes exposed by {:.1} us", bared.len(), m.state.time * 1e6);
