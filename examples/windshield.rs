@@ -204,20 +204,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for (name, f) in &args.pvb_factor {
         for v in scene.plies.iter_mut().filter_map(|p| p.visco_hyperelastic.as_mut()) {
             let g0 = 2.0 * (v.c10 + v.c01);
-            let ginf = g0 * (1.0 - v.prony.iter().map(|t| t.g).sum::<f64>());
+            let sum: f64 = v.prony.iter().map(|t| t.g).sum();
+            let ginf = g0 * (1.0 - sum);
+            // the Prony weights scaled to sum to 1 - G_inf / G0 of the new moduli
+            let mut reweight = |g0: f64, ginf: f64| v.prony.iter_mut().for_each(|t| t.g *= (1.0 - ginf / g0) / sum);
             match name.as_str() {
                 "g0" => {
+                    reweight(f * g0, ginf);
                     (v.c10, v.c01) = (f * v.c10, f * v.c01);
-                    // the weights give the same G_inf of the new G0
-                    let keep = 1.0 - ginf / (f * g0);
-                    let sum: f64 = v.prony.iter().map(|t| t.g).sum();
-                    v.prony.iter_mut().for_each(|t| t.g *= keep / sum);
                 }
-                "ginf" => {
-                    let keep = 1.0 - f * ginf / g0;
-                    let sum: f64 = v.prony.iter().map(|t| t.g).sum();
-                    v.prony.iter_mut().for_each(|t| t.g *= keep / sum);
-                }
+                "ginf" => reweight(g0, f * ginf),
                 "beta" => v.prony.iter_mut().for_each(|t| t.tau /= f),
                 "bulk" => v.bulk_modulus *= f,
                 "tear" => v.tear_stretch = v.tear_stretch.map(|l| 1.0 + f * (l - 1.0)),

@@ -192,28 +192,31 @@ impl RigidImpactor {
         if let Some(a) = a {
             self.node_area.push(a);
         }
-        let g = match self.shape {
-            ContactShape::Flat => self.penetration(p.y),
-            ContactShape::Sphere { radius, x, z } => self.sphere_contact(radius, x, z, p, 0.0).0,
-        };
-        Some(match (self.skin, a) {
-            (Some(skin), Some(a)) => skin_contact::force_and_energy(&skin, a, k, g).1,
+        Some(self.point_energy(k, a.as_ref(), self.gap(p, 0.0)))
+    }
+
+    /// The penetration of a point at `p` with reach `reach` (0 for a node, r for a DE), m.
+    fn gap(&self, p: &Vec3, reach: f64) -> f64 {
+        match self.shape {
+            ContactShape::Flat => self.penetration(p.y + reach),
+            ContactShape::Sphere { radius, x, z } => self.sphere_contact(radius, x, z, p, reach).0,
+        }
+    }
+
+    /// The contact energy of a point of penalty `k` (and with a skin its area `a`) at
+    /// penetration `g`, J.
+    fn point_energy(&self, k: f64, a: Option<&f64>, g: f64) -> f64 {
+        match (self.skin, a) {
+            (Some(skin), Some(&a)) => skin_contact::force_and_energy(&skin, a, k, g).1,
             _ => 0.5 * k * g * g,
-        })
+        }
     }
 
     /// Contact energy at the given glass configuration, J: sum of k g^2 / 2 over the contact
     /// points, or with a skin of their series energy W(g) ([`skin_contact`]):
     /// [`RigidImpactor::accumulate`]'s energy, without touching the forces.
     pub fn energy(&self, node_x: &[Vec3], de_x: &[Vec3]) -> f64 {
-        let gap = |p: &Vec3, reach: f64| match self.shape {
-            ContactShape::Flat => self.penetration(p.y + reach),
-            ContactShape::Sphere { radius, x, z } => self.sphere_contact(radius, x, z, p, reach).0,
-        };
-        let point = |k: f64, a: Option<&f64>, g: f64| match (self.skin, a) {
-            (Some(skin), Some(&a)) => skin_contact::force_and_energy(&skin, a, k, g).1,
-            _ => 0.5 * k * g * g,
-        };
+        let (gap, point) = (|p: &Vec3, reach: f64| self.gap(p, reach), |k, a, g| self.point_energy(k, a, g));
         let nodes = self
             .nodes
             .iter()

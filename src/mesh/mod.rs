@@ -779,24 +779,18 @@ fn build_impactor(ctx: &Context, mesh: &mut Mesh) {
             out.de_area.push(a);
         }
     }
-    for (n, &a) in node_area.iter().enumerate() {
-        if a > 0.0 {
-            out.nodes.push(n as u32);
-            out.node_stiffness.push(point_stiffness(scene.contact_stiffness_scale, e_min, a, h));
+    // the nodes of some area: their ids, penalties and (with a skin) areas
+    let push_nodes = |area: &[f64], ids: &mut Vec<u32>, k: &mut Vec<f64>, areas: &mut Vec<f64>| {
+        for (n, &a) in area.iter().enumerate().filter(|(_, &a)| a > 0.0) {
+            ids.push(n as u32);
+            k.push(point_stiffness(scene.contact_stiffness_scale, e_min, a, h));
             if skin {
-                out.node_area.push(a);
+                areas.push(a);
             }
         }
-    }
-    for (n, &a) in buried_area.iter().enumerate() {
-        if a > 0.0 {
-            out.buried.push(n as u32);
-            out.buried_stiffness.push(point_stiffness(scene.contact_stiffness_scale, e_min, a, h));
-            if skin {
-                out.buried_area.push(a);
-            }
-        }
-    }
+    };
+    push_nodes(&node_area, &mut out.nodes, &mut out.node_stiffness, &mut out.node_area);
+    push_nodes(&buried_area, &mut out.buried, &mut out.buried_stiffness, &mut out.buried_area);
     mesh.impactor = Some(out);
 }
 
