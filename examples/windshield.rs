@@ -96,6 +96,10 @@ struct Args {
     /// PNG of the crack pattern seen from above at the snapshot times.
     #[arg(long)]
     cracks: Option<String>,
+    /// PNG of the FE glass's cracked faces seen from above at the end, one panel per glass ply,
+    /// each face a segment coloured by the time it cracked.
+    #[arg(long)]
+    face_cracks: Option<String>,
     /// Times of the crack-pattern rows, s (comma-separated; default the end); each is taken at
     /// the first step at or after it.
     #[arg(long, value_delimiter = ',')]
@@ -288,7 +292,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             worst_drift = worst_drift.max(drift.abs());
             let cracks = model.cracks();
             eprintln!(
-                "t = {:6.3} ms  F = {:8.1} N  u = {:7.3} mm  damaged bonds {:7}  FE faces {:6}  crack radius {:5.1} mm  exposed {:5}  torn {:5}  D_frac = {:.3e} J  balance drift {:+.3e} J  wall {:.0} s",
+                "t = {:6.3} ms  F = {:8.1} N  u = {:7.3} mm  damaged bonds {:7}  FE faces {:6}  crack radius {:5.1} mm  exposed {:5}  torn {:5}  D_frac = {:.3e} J  K {:.1} J  U_fe {:.1} J  U_contact {:.1} J  viscous {:.1} J  balance drift {:+.3e} J  wall {:.0} s",
                 model.state.time * 1e3,
                 model.contact_force(),
                 model.deflection() * 1e3,
@@ -298,6 +302,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 model.state.face_cracks.as_ref().map_or(0, |f| f.exposed),
                 model.torn_interlayer_elements(),
                 model.state.energy.fracture,
+                model.state.energy.kinetic,
+                model.state.energy.potential.fe,
+                model.state.energy.potential.contact,
+                model.state.energy.viscous,
                 drift,
                 clock.elapsed().as_secs_f64()
             );
@@ -406,13 +414,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some(path) = &args.markdown {
         std::fs::write(path, &md)?;
     }
-    if args.history.is_some() || args.cracks.is_some() {
+    if args.history.is_some() || args.cracks.is_some() || args.face_cracks.is_some() {
         let font = std::fs::read(&args.font).map_err(|e| format!("font {}: {e}", args.font))?;
         plotters::style::register_font("sans-serif", FontStyle::Normal, Box::leak(font.into_boxed_slice()))
             .map_err(|_| "bad font")?;
     }
     if let Some(path) = &args.history {
         draw_history(&scene, &samples, path)?;
+    }
+    if let Some(path) = &args.face_cracks {
+        draw_face_cracks(&model, path)?;
     }
     if let Some(path) = &args.cracks {
         if frames.is_empty() {
@@ -539,6 +550,74 @@ fn draw_cracks(scene: &Scene, frames: &[Frame], path: &str) -> Result<(), Box<dy
                 };
                 Rectangle::new([(mm(i), mm(k)), (mm(i + 1), mm(k + 1))], c.filled())
             }))?;
+        }
+    }
+    root.present()?;
+    eprintln!("wrote {path}");
+    Ok(())
+}
+
+/// The FE glass's cracked faces from above: a panel per glass ply (the struck ply first), the
+/// whole plate, each face a segment (a face normal to x runs along z, one normal to z along x)
+/// coloured from blue (cracked at t = 0) to red (at the end), the impact point a cross.
+fn draw_face_cracks(model: &Model, path: &str) -> Result<(), Box<dyn std::error::Error>> {
+    let (Some(topo), Some(fc)) = (&model.disc.faces, &model.state.face_cracks) else {
+        return Err("no FE glass faces to draw (--fe-glass)".into());
+    };
+    let scene = &model.scene;
+    // the glass plies' bottoms and tops, from the top down
+    let mut y = 0.0;
+    let mut plies = vec![];
+    for p in &scene.plies {
+        if p.glass {
+            plies.push((y, y + p.thickness));
+        }
+        y += p.thickness;
+    }
+    plies.reverse();
+    let (l, w) = (scene.length * 1e3, scene.width * 1e3);
+    let width = 640u32;
+    let height = ((width as f64 - 60.0) * w / l) as u32 + 80;
+    let root = BitMapBackend::new(path, (width * plies.len() as u32, height)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let t_end = model.state.time.max(1e-12);
+    let h = &model.disc.hexes;
+    for (k, (area, &(y0, y1))) in root.split_evenly((1, plies.len())).iter().zip(&plies).enumerate() {
+        let name = if k == 0 { "struck ply (top)" } else { "inner ply (bottom)" };
+        let faces: Vec<usize> =
+            fc.order.iter().map(|&f| f as usize).filter(|&f| (y0..y1).contains(&topo.faces[f].centre.y)).collect();
+        let mut chart = ChartBuilder::on(area)
+            .caption(
+                format!("{name}: {} cracked faces by t = {:.1} ms (blue early, red late)", faces.len(), t_end * 1e3),
+                ("sans-serif", 15),
+            )
+            .margin(8)
+            .x_label_area_size(30)
+            .y_label_area_size(45)
+            .build_cartesian_2d(0.0..l, 0.0..w)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("x (mm)")
+            .y_desc("z (mm)")
+            .label_style(("sans-serif", 11))
+            .draw()?;
+        chart.draw_series(faces.iter().map(|&f| {
+            let face = &topo.faces[f];
+            let size = h.types[h.kind[face.elements[0] as usize] as usize].size;
+            let (c, half) = (face.centre * 1e3, 0.5e3 * if face.axis == 0 { size[2] } else { size[0] });
+            let ends = if face.axis == 0 {
+                [(c.x, c.z - half), (c.x, c.z + half)]
+            } else {
+                [(c.x - half, c.z), (c.x + half, c.z)]
+            };
+            let q = (fc.onset_time[f] / t_end).clamp(0.0, 1.0);
+            let colour = RGBColor((255.0 * q) as u8, 40, (255.0 * (1.0 - q)) as u8);
+            PathElement::new(ends.to_vec(), colour.stroke_width(2))
+        }))?;
+        if let Some(imp) = &scene.impactor {
+            let (x, z) = (imp.center_x * 1e3, imp.z(scene.width) * 1e3);
+            chart.draw_series(std::iter::once(Cross::new((x, z), 6, BLACK.stroke_width(2))))?;
         }
     }
     root.present()?;

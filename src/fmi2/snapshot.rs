@@ -198,7 +198,7 @@ const STATE_MAGIC: &[u8; 8] = b"LGFMUST\0";
 /// 13: the impactor's skin and tributary areas, the head channel's peak (issue 27, the headform);
 /// 14: the glass's strength per bond and face, its seed and subcritical growth (issue 27 item 5),
 /// the cracked faces' released corners (issue 27).
-const STATE_VERSION: u32 = 15;
+const STATE_VERSION: u32 = 16;
 /// Magic, version, body length (u64 LE), CRC-32 of the body (u32 LE).
 const STATE_HEADER: usize = 8 + 4 + 8 + 4;
 

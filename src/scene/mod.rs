@@ -584,6 +584,46 @@ pub struct FractureSettings {
     /// ([`SurfaceStrength`], docs/glass-strength.md); default none: every bond and face has
     /// `tensile_strength` (the deterministic mode of every preset but `windshield_headform`).
     pub surface_strength: Option<SurfaceStrength>,
+    /// How a crack in the FE glass runs on ([`CrackFront`]); with it off every face cracks at its
+    /// strength alone, which on faces larger than the cohesive zone makes the glass tougher than
+    /// it is by sigma_c sqrt(h) / K_c (5x on 2 mm faces, 16x on 20 mm ones) and stops the cracks
+    /// where the mesh grows. Default [`CrackFront::GLASS`].
+    pub crack_front: CrackFront,
+}
+
+/// The FE glass's crack front (`[fracture.crack_front]`): a face that shares an edge with a
+/// cracked face where that crack's surface ends (its front) cracks when its traction reaches
+/// `stress_factor K_c / sqrt(h)` if that is below its own strength, h its extent along the
+/// front's advance and K_c = sqrt(E G_f / (1 - nu^2)) the toughness of the cohesive law's
+/// fracture energy; not before the front can have got there at `speed`. A crack's tip stress
+/// is singular, K / sqrt(2 pi r): read on an element of size h it is of order K / sqrt(h),
+/// so the front advances at K = K_c on any mesh (Griffith), not at a traction sigma_c that a
+/// face of 20 mm reaches only at 16 times K_c. `tests/suite/crack_front.rs` checks the
+/// onset against an edge crack's closed form in bending on two meshes.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CrackFront {
+    /// The front criterion on; default on.
+    pub enabled: bool,
+    /// The front's stress over K_c / sqrt(h) at which it advances, dimensionless; default
+    /// [`CrackFront::GLASS`]'s, measured on the element (docs/crack-growth.md).
+    pub stress_factor: f64,
+    /// The largest speed at which the front runs, m/s; default 1,500 m/s, the terminal crack
+    /// speed of soda-lime glass (Schardin 1959, high-speed photography).
+    pub speed: f64,
+}
+
+impl CrackFront {
+    /// Soda-lime glass on the box element.
+    pub const GLASS: CrackFront = CrackFront { enabled: true, stress_factor: 0.66, speed: 1500.0 };
+    /// No front criterion: a face cracks at its strength alone.
+    pub const OFF: CrackFront = CrackFront { enabled: false, ..CrackFront::GLASS };
+}
+
+impl Default for CrackFront {
+    fn default() -> CrackFront {
+        CrackFront::GLASS
+    }
 }
 
 /// The strength of a glass ply's two faces, the air side and the tin side ([`Ply::tin_side`]),
@@ -644,6 +684,7 @@ impl Default for FractureSettings {
             check_every: 4,
             seed: 0,
             surface_strength: None,
+            crack_front: CrackFront::GLASS,
         }
     }
 }

@@ -11,6 +11,20 @@
 //! place and time its traction exceeds the strength ([`FaceCracks::first_exceedance`], logged by
 //! the FMU), so that a zone too small for a run is seen.
 //!
+//! # The crack front: Griffith on any mesh
+//! A face ahead of a crack sees the tip's singular stress, K / sqrt(2 pi r), which an element of
+//! size h reads as about K / sqrt(h): at the strength sigma_c alone a crack would advance only at
+//! K = sigma_c sqrt(h) / c, on the windshield's graded mesh 5 to 16 times the glass's toughness,
+//! and stop where the mesh grows. So a face sharing an edge with a cracked face where that
+//! crack's surface ends (no other cracked face holds the edge: its front, not its flank) cracks
+//! at `stress_factor K_c / sqrt(h)` if that is below its own strength, h its extent along the
+//! advance and K_c = sqrt(E G_f / (1 - nu^2)) the cohesive law's toughness (the same G_f: the
+//! face's law then opens over delta_c = 2 G_f / sigma, G_f A either way), and not before the
+//! front can have got there at the glass's terminal speed (`fracture.crack_front`, recomputed
+//! for the faces around each batch). Initiation stays the flaws' (the face's drawn strength).
+//! `tests/suite/crack_front.rs`: a pre-cracked beam grows at Griffith's load within 5% on two
+//! meshes.
+//!
 //! # Insertion: extrinsic, the DE bonds' law
 //! A cracked face carries the law of the DE bonds ([`crate::material::cohesive`], Eq. 3-7, the
 //! same G_f and eta, and sigma_c the face's own: [`super::glass_strength`]) at its four corners, each with a quarter of the face's area: the
@@ -81,6 +95,11 @@ pub struct FaceTopology {
     lanes: Vec<(u8, u32)>,
     /// Per element, its index in the far field's fine (set 1) or coarse (set 2) set, or set 0.
     far_home: Vec<(u8, u32)>,
+    /// The candidate faces that share an edge with face i (two of its mesh nodes):
+    /// `neighbours[neighbour_start[i]..neighbour_start[i + 1]]`, where a crack in face i is a
+    /// crack front for them.
+    neighbour_start: Vec<u32>,
+    neighbours: Vec<u32>,
 }
 
 impl FaceTopology {
@@ -122,9 +141,41 @@ impl FaceTopology {
             lane_start: vec![],
             lanes: vec![],
             far_home: vec![],
+            neighbour_start: vec![],
+            neighbours: vec![],
         };
         topo.index_lanes(disc);
+        topo.index_neighbours(nn);
         topo
+    }
+
+    /// The faces sharing an edge with each face.
+    fn index_neighbours(&mut self, nodes: usize) {
+        let mut at: Vec<Vec<u32>> = vec![vec![]; nodes];
+        for (i, f) in self.faces.iter().enumerate() {
+            f.nodes.iter().for_each(|&n| at[n as usize].push(i as u32));
+        }
+        self.neighbour_start = vec![0];
+        for (i, f) in self.faces.iter().enumerate() {
+            let mut near: Vec<u32> = f.nodes.iter().flat_map(|&n| at[n as usize].iter().copied()).collect();
+            near.sort_unstable();
+            // a face sharing an edge appears twice (once per shared node)
+            let mut k = 0;
+            while k < near.len() {
+                let j = near[k];
+                let run = near[k..].iter().take_while(|&&q| q == j).count();
+                if run == 2 && j != i as u32 {
+                    self.neighbours.push(j);
+                }
+                k += run;
+            }
+            self.neighbour_start.push(self.neighbours.len() as u32);
+        }
+    }
+
+    /// The faces sharing an edge with face `i`.
+    pub fn neighbours(&self, i: usize) -> &[u32] {
+        &self.neighbours[self.neighbour_start[i] as usize..self.neighbour_start[i + 1] as usize]
     }
 
     /// Where every element sits in the kernels' schedules (again after one is laid out anew).
@@ -248,6 +299,15 @@ pub struct FaceCracks {
     /// exposure, counted as negative dissipation.
     #[serde(default)]
     pub exposed_energy: f64,
+    /// Per candidate face, the strength a crack front reaching it brings
+    /// (`fracture.crack_front`), Pa
+    /// (infinite until a neighbour cracks).
+    #[serde(default)]
+    pub tip_strength: Vec<f64>,
+    /// Per candidate face, the time from which `tip_strength` holds, s: a neighbour's onset plus
+    /// the distance between their centres at the glass's terminal crack speed.
+    #[serde(default)]
+    pub tip_time: Vec<f64>,
     /// Checks done.
     pub checks: u64,
     /// The first time unbreakable glass exceeded the strength (`insert` off).
@@ -286,6 +346,8 @@ impl FaceCracks {
             copies: 0,
             exposed: 0,
             exposed_energy: 0.0,
+            tip_strength: vec![f64::INFINITY; topo.faces.len()],
+            tip_time: vec![f64::INFINITY; topo.faces.len()],
             checks: 0,
             first_exceedance: None,
             exceedance_reported: false,
@@ -501,8 +563,10 @@ pub fn check_and_insert(model: &mut Model) {
                 fc.strength[i] = step.grown(fc.strength[i], t);
             }
         }
-        if t >= fc.strength[i] {
+        let strength = if time >= fc.tip_time[i] { fc.strength[i].min(fc.tip_strength[i]) } else { fc.strength[i] };
+        if t >= strength {
             if fc.insert {
+                fc.strength[i] = strength;
                 new.push(i as u32);
             } else if worst.is_none_or(|w| t > w.traction) {
                 worst = Some(Exceedance { time, place: face.centre, traction: t });
@@ -559,6 +623,44 @@ pub fn insert(model: &mut Model, faces: &[u32]) {
         }
     }
     fc.batch_end.push(fc.order.len() as u32);
+    let tip = model.scene.fracture.crack_front;
+    if tip.enabled {
+        let mut affected: Vec<u32> = faces.iter().flat_map(|&f| topo.neighbours(f as usize).iter().copied()).collect();
+        affected.sort_unstable();
+        affected.dedup();
+        for j in affected {
+            let jj = j as usize;
+            if fc.onset_time[jj] >= 0.0 {
+                continue;
+            }
+            let nb = &topo.faces[jj];
+            let (mut sigma, mut ready) = (f64::INFINITY, f64::INFINITY);
+            let cracked: Vec<u32> =
+                topo.neighbours(jj).iter().copied().filter(|&k| fc.onset_time[k as usize] >= 0.0).collect();
+            for &k in &cracked {
+                let face = &topo.faces[k as usize];
+                let edge: Vec<u32> = nb.nodes.iter().copied().filter(|n| face.nodes.contains(n)).collect();
+                // a front: the crack's surface ends at the edge (no other cracked face holds it)
+                let others = cracked
+                    .iter()
+                    .filter(|&&q| q != k && edge.iter().all(|n| topo.faces[q as usize].nodes.contains(n)))
+                    .count();
+                if others > 0 {
+                    continue;
+                }
+                let ty = &h.types[h.kind[nb.elements[0] as usize] as usize];
+                let d = nb.centre - face.centre;
+                // the face's extent along the way the front advances into it
+                let a = (0..3).max_by(|&a, &b| d[a].abs().total_cmp(&d[b].abs())).expect("three axes");
+                let e = ty.material.youngs_modulus / (1.0 - ty.material.poissons_ratio.powi(2));
+                let toughness = (e * fc.law.fracture_energy).sqrt();
+                sigma = sigma.min(tip.stress_factor * toughness / ty.size[a].sqrt());
+                ready = ready.min(fc.onset_time[k as usize] + d.norm() / tip.speed);
+            }
+            fc.tip_strength[jj] = sigma;
+            fc.tip_time[jj] = ready;
+        }
+    }
     let onset = &fc.onset_time;
     let disc = std::sync::Arc::make_mut(&mut model.disc);
     let copies = split_batch(disc, faces, &|f| onset[f as usize] >= 0.0);

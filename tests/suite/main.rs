@@ -11,6 +11,7 @@ mod cohesive_law;
 mod consistency;
 mod counts;
 mod crack_faces;
+mod crack_front;
 mod de_lattice;
 mod drive;
 mod edge_bead;

@@ -110,6 +110,15 @@ fn cases() -> Vec<Case> {
         case(|s| s.fracture.tensile_strength = 0.0, "fracture.tensile_strength", "Pa", "0e0", "[1e3, 1e11] Pa"),
         case(|s| s.fracture.fracture_energy = -10.0, "fracture.fracture_energy", "N/m", "-1e1", "[1e-3, 1e6] N/m"),
         case(|s| s.fracture.shear_factor = f64::INFINITY, "fracture.shear_factor", "-", "inf", "[1e-3, 1e3]"),
+        case(
+            |s| s.fracture.crack_front.stress_factor = f64::NAN,
+            "fracture.crack_front.stress_factor",
+            "-",
+            "NaN",
+            "[1e-2, 1e2]",
+        ),
+        // faster than the glass's Rayleigh waves
+        case(|s| s.fracture.crack_front.speed = 5e3, "fracture.crack_front.speed", "m/s", "5e3", "[1e0, 3.4e3] m/s"),
         case(|s| s.duration = 0.0, "duration", "s", "0e0", "(0e0, 1e3] s"),
         // a negative mass
         case(|s| s.impactor.as_mut().unwrap().mass = -0.125, "impactor.mass", "kg", "-1.25e-1", "[1e-6, 1e5] kg"),
