@@ -10,7 +10,7 @@ snaps each point to its clock of whole nanoseconds (docs/hosts.md), so each case
 same bits everywhere. Cases (`CASES`):
 
 * default: the default scene at r = 1 mm, 0.1 ms in steps of 1e-5 s;
-* costly: windshield_headform at its defaults, two steps: its estimated cost is logged as a
+* costly: windshield_headform with its DE zone (de_zone = auto), two steps: its estimated cost is logged as a
   warning at initialisation, which returns fmi2OK (a host that fails on any other status starts);
 * beam_draft: laminated_beam at draft in free mode, 0.1 ms: the upper ply cracks at 77.7 us,
   after which last-bit differences in the internal step would grow;
@@ -45,7 +45,7 @@ HEADFORM_PY = os.path.join(ROOT, "examples", "headform", "headform.py")
 # start values for a coupled pair (None: the glass alone) and what the run must end in.
 CASES = {
     "default": {"glass": {"de_radius": 1e-3}, "steps": 10, "h_ns": 10_000, "headform": None, "expect": "ok"},
-    "costly": {"glass": {"scene": "windshield_headform"}, "steps": 2, "h_ns": 10_000, "headform": None, "expect": "ok"},
+    "costly": {"glass": {"scene": "windshield_headform", "de_zone": "auto"}, "steps": 2, "h_ns": 10_000, "headform": None, "expect": "ok"},
     "beam_draft": {"glass": {"scene": "laminated_beam", "accuracy": "draft", "input_mode": 3}, "steps": 10,
                    "h_ns": 10_000, "headform": None, "expect": "ok"},
     "motion_pair": {"glass": {"scene": "laminated_beam", "accuracy": "draft", "input_mode": 2, "impactor_mass": 1.0},

@@ -244,18 +244,18 @@ impl Instance {
     }
 
     /// fmi2ExitInitializationMode: the model is built here at the latest. A scene with fracture
-    /// on and no DE cells (nothing can crack) and one whose estimated cost is above
+    /// on, no DE cells and its FE glass unbreakable (nothing can crack) and one whose estimated cost is above
     /// [`budget::COST_WARNING`] are logged as warnings (logStatusWarning); the call returns
     /// fmi2OK for them: the caller has nothing to act on, and hosts such as OMSimulator treat
     /// any other status as a failure.
     pub fn exit_initialization(&mut self) -> Res {
         let m = self.model()?;
         let (cost, dt, name) = (m.estimated_cost(), m.dt, m.scene.name.clone());
-        let fracture_without_de = m.scene.fracture.enabled && m.state.fracture.is_none();
+        let fracture_without_de = m.scene.fracture.enabled && m.state.fracture.is_none() && !m.scene.fracture.fe_glass;
         self.field_output()?;
         if fracture_without_de {
             self.logger.warning(&format!(
-                "scene '{name}' has fracture on but no DE cells (de_zone = none, or a zone holding no glass): the glass is FE only and cannot crack"
+                "scene '{name}' has fracture on but no DE cells (de_zone = none, or a zone holding no glass) and fracture.fe_glass off: the glass cannot crack"
             ));
         }
         self.logger.log(

@@ -244,12 +244,15 @@ impl Scene {
     /// / PVB 0.76 / glass 2.1 mm, the four edges on the default urethane [`Bead`], struck at the
     /// centre by the adult pedestrian headform of UN GTR 9 / ECE R127 / Euro NCAP
     /// ([`Impactor::headform`]: 4.5 kg, R = 82.5 mm, its 14 mm vinyl skin as certified,
-    /// docs/headform.md) at 11.1 m/s (40 km/h), fracture on (Table 1's glass) in the `auto` zone
-    /// of both glass plies ([`Scene::auto_zone`]) (the FE glass beyond it unbreakable for now:
-    /// `fracture.fe_glass`, [`crate::solver::face_cracks`], still puts energy in at insertion
-    /// here), the whole pulse:
-    /// until the head has left the glass (`end_at_separation`) or 20 ms. `deflection` is the
-    /// interlayer's bottom face at the centre.
+    /// docs/headform.md) at 11.1 m/s (40 km/h), the whole pulse: until the head has left the glass
+    /// (`end_at_separation`) or 20 ms. `deflection` is the interlayer's bottom face at the centre.
+    ///
+    /// Fracture: the FE glass cracks wherever it reaches its strength, by cohesive faces of the DE
+    /// bonds' law (`fracture.fe_glass`, [`crate::solver::face_cracks`]) whose fronts run on at the
+    /// glass's toughness ([`crate::scene::CrackFront::GLASS`]), with no DE zone (`de_zone = "none"`): the `auto`
+    /// zone of both glass plies ([`Scene::auto_zone`]) is a scene setting away, but a crack does
+    /// not cross its boundary (the nodes linked to DEs never split) and it costs 34 min at draft
+    /// (docs/crack-growth.md). Until issue 27's crack front the preset cracked in that zone only.
     ///
     /// Glass: Table 1. PVB: the finite-strain viscoelastic law with the published parameters of
     /// Shetty, Dharani & Stutts 2012, Table 1 ([`ViscoHyperelasticSettings::pvb_shetty_2012`]:
@@ -284,16 +287,13 @@ impl Scene {
         s.plies[1].material = Material::PVB_SHETTY_2012;
         s.plies[1].visco_hyperelastic = Some(ViscoHyperelasticSettings::pvb_shetty_2012());
         s.de_radius = 0.5 * MM;
-        s.de_zone = DeZone::Auto;
+        s.de_zone = DeZone::None;
         s.fe_mesh = Some(FeMesh { fine_size: Some(2.1 * MM), ..FeMesh::default() });
         s.edges = EdgeSupports::all(EdgeSupport::Bead);
         s.bead = Bead::DEFAULT;
         s.impactor = Some(Impactor::headform(0.5 * l));
         s.fracture.enabled = true;
-        // the FE glass stays unbreakable here until its cracks' insertion is energy-clean (stable
-        // since the closed corners' penalty was bounded and tapered, but a corner closing after
-        // its insertion is pulled shut by sigma_c: -10 J of fracture energy FE only at draft,
-        // docs/crack-growth.md); a scene sets `fracture.fe_glass = true` to crack it
+        s.fracture.fe_glass = true;
         s.fracture.surface_strength = Some(SurfaceStrength::FLOAT_GLASS);
         s.time_step_safety = Scene::FRACTURE_TIME_STEP_SAFETY;
         s.multi_rate = MultiRate { max_ratio: 2, ..MultiRate::OFF };

@@ -35,6 +35,7 @@ def fe_plate(tmp_path):
              stress_probe=[0.15, 0.0, 0.1])
     s["fe_mesh"]["fine_size"] = 8.4e-3
     s["fracture"]["enabled"] = False
+    s["fracture"]["fe_glass"] = False
     s["impactor"]["center_x"] = 0.15
     s["impactor"]["skin_thickness"] = 0.0
     path = tmp_path / "fe_plate.toml"

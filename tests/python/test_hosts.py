@@ -43,7 +43,7 @@ def test_default_scene_in_libcosim_is_fmpy_bit_for_bit():
 
 
 def test_a_costly_preset_starts_in_libcosim():
-    """windshield_headform at its defaults (1.6e5 wall s per simulated s): fmi2ExitInitialization
+    """windshield_headform with its DE zone (de_zone = auto: 2.0e5 wall s per simulated s): fmi2ExitInitialization
     returns fmi2OK with the cost logged as a warning, both hosts run two steps, and they agree to
     the bit."""
     ref, cosim, problems = runs("costly")

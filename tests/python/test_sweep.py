@@ -22,6 +22,8 @@ def small_plate(tmp_path):
     s["name"] = "small_plate"
     s["length"], s["width"] = 0.3, 0.2
     s["fe_mesh"]["fine_size"] = 8.4e-3
+    # the FE glass unbreakable: its drawn strengths would break the mirror symmetry checked below
+    s["fracture"]["fe_glass"] = False
     s["duration"] = 1e-3
     path = tmp_path / "small_plate.toml"
     path.write_text(tomli_w.dumps(s))

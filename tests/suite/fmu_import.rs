@@ -602,14 +602,22 @@ fn a_step_that_cannot_finish_is_refused_at_once() {
 }
 
 /// The users' scene starts in a host that fails on any status but fmi2OK (OMSimulator):
-/// windshield_headform at its defaults initialises with fmi2OK, its estimated cost (1.6e5 wall
-/// s per simulated s, above the 1e5 that is warned of) logged as a warning under
-/// logStatusWarning with status fmi2Warning.
+/// windshield_headform with its DE zone (`de_zone = auto`) initialises with fmi2OK, its
+/// estimated cost (2.0e5 wall s per simulated s, above the 1e5 that is warned of) logged as a
+/// warning under logStatusWarning with status fmi2Warning; as it is (FE only), with no warning.
 #[test]
 fn the_windshield_initialises_with_ok_and_its_cost_logged() {
     let fmu = fmu();
+    let plain = fmu.instantiate("windshield_fe", None).unwrap();
+    assert_eq!(plain.set_string("scene", "windshield_headform"), OK);
+    assert_eq!(plain.setup(0.0, None), OK);
+    assert_eq!(plain.enter_initialization(), OK);
+    assert_eq!(plain.exit_initialization(), OK, "{:?}", plain.messages());
+    println!("FE only: estimated cost {:.3e}; {:?}", plain.get_real("estimated_cost"), plain.warnings());
+    assert!(plain.warnings().iter().all(|w| !w.contains("cannot crack")), "{:?}", plain.warnings());
     let i = fmu.instantiate("windshield", None).unwrap();
     assert_eq!(i.set_string("scene", "windshield_headform"), OK);
+    assert_eq!(i.set_string("de_zone", "auto"), OK);
     assert_eq!(i.setup(0.0, None), OK);
     assert_eq!(i.enter_initialization(), OK);
     assert_eq!(i.exit_initialization(), OK, "{:?}", i.messages());

@@ -208,7 +208,9 @@ mod accuracy {
 
     #[test]
     fn levels_scale_the_resolution_and_compose() {
-        let w = Scene::preset("windshield_headform").unwrap();
+        // the preset with its DE zone: the plies' layering follows the lattice's
+        let mut w = Scene::preset("windshield_headform").unwrap();
+        w.de_zone = laminated_glass::scene::DeZone::Auto;
         let d = w.at_accuracy(Accuracy::Draft);
         assert_eq!(d.de_radius, 2.0 * w.de_radius);
         let fine = |s: &Scene| s.fe_mesh.as_ref().unwrap().fine_size.unwrap();

@@ -1,9 +1,13 @@
-//! The `windshield_headform` preset: what it builds (against the numbers its description
-//! implies), and how the glass starts to break: with the headform's skin (the preset), the inner
-//! ply in bending and then the struck ply, after 0.3 ms; under the rigid sphere (the preset
-//! before the skin), the struck ply under the contact in the first steps, then the inner ply in
-//! bending, with one strength (Table 1's) and with the strengths drawn per bond and face
-//! (docs/glass-strength.md). The whole pulse is the `windshield` example (docs/plates.md).
+//! The `windshield_headform` preset. With its DE zone (`de_zone = "auto"`, the FE glass
+//! unbreakable: the preset until issue 27's crack front): what it builds (against the numbers its
+//! description implies), and how the glass starts to break: with the headform's skin, the inner
+//! ply in bending and then the struck ply, after 0.3 ms; under the rigid sphere, the struck ply
+//! under the contact in the first steps, then the inner ply in bending, with one strength (Table
+//! 1's) and with the strengths drawn per bond and face (docs/glass-strength.md). As it is (the FE
+//! glass cracking by its faces, no DE zone): the whole pulse at draft against the published
+//! windscreen tests. The `windshield` example runs it at any level (docs/crack-growth.md).
+
+use lg_testkit as common;
 
 use laminated_glass::scene::{Scene, ZoneBox};
 use laminated_glass::solver::Model;
@@ -12,7 +16,7 @@ const MM: f64 = 1e-3;
 
 #[test]
 fn the_preset_builds_the_plate_it_describes() {
-    let s = Scene::preset("windshield_headform").unwrap();
+    let s = common::plates::windshield_with_de_zone();
     let m = Model::new(&s).unwrap();
     // two FE layers per 2.1 mm glass ply, one DE layer per FE layer: r = 2.1 / 4 mm
     let r = m.scene.de_radius;
@@ -94,7 +98,7 @@ fn onsets(s: &Scene, until: f64) -> (f64, f64, f64, f64) {
 /// headform's 277 J (measured 1.5e-2 J, 5e-5 of it).
 #[test]
 fn with_the_skin_the_inner_ply_breaks_first_in_bending_then_the_struck_ply() {
-    let mut s = Scene::preset("windshield_headform").unwrap();
+    let mut s = common::plates::windshield_with_de_zone();
     s.fracture.surface_strength = None;
     let (inner, struck, at_inner, drift) = onsets(&s, 400e-6);
     let dt = 8.1603e-8;
@@ -125,7 +129,7 @@ fn with_the_skin_the_inner_ply_breaks_first_in_bending_then_the_struck_ply() {
 /// within 0.1% of the headform's 277 J (the fracture runs' bound is 2%; measured 0.001% here).
 #[test]
 fn under_a_rigid_sphere_the_struck_ply_breaks_under_the_contact_then_the_inner_ply_in_bending() {
-    let mut s = Scene::preset("windshield_headform").unwrap();
+    let mut s = common::plates::windshield_with_de_zone();
     s.impactor.as_mut().unwrap().skin_thickness = 0.0;
     s.fracture.surface_strength = None;
     let (inner, struck, at_inner, drift) = onsets(&s, 40e-6);
@@ -145,11 +149,65 @@ fn under_a_rigid_sphere_the_struck_ply_breaks_under_the_contact_then_the_inner_p
 /// rounding may move a discrete onset by a step or two), and the balance within 0.1% of 277 J.
 #[test]
 fn under_a_rigid_sphere_with_drawn_strengths_the_plies_break_later_in_the_same_order() {
-    let mut s = Scene::preset("windshield_headform").unwrap();
+    let mut s = common::plates::windshield_with_de_zone();
     s.impactor.as_mut().unwrap().skin_thickness = 0.0;
     assert!(s.fracture.surface_strength.is_some(), "the preset draws its strengths");
     let (inner, struck, _, drift) = onsets(&s, 70e-6);
     assert!((struck / 43.82e-6 - 1.0).abs() < 1e-2, "struck ply onset {struck:e} s");
     assert!((inner / 64.87e-6 - 1.0).abs() < 1e-2, "inner ply onset {inner:e} s");
     assert!(drift < 1e-3 * 277.0, "balance drift {drift:e} J");
+}
+
+/// Issue 27's acceptance run, the preset at `draft` (`cargo test --release --test suite
+/// windshield::at_draft -- --nocapture`, about 2.5 min on one thread): the FE glass cracking by
+/// its faces wherever it reaches its strength, the whole pulse (20 ms: the head still touches the
+/// rebounding plate then). Against the published windscreen tests
+/// (shared/reference/headform-tests.md): both plies break, radial cracks run beyond 150 mm, HIC15
+/// is below 1000 (the centre of a windscreen: below 1000, mostly below 500, Mizuno et al. ESV
+/// 2001). Regression values (ours alone, seed 0): HIC15 752.1, both plies cracked at 367.9 us;
+/// HIC15 moves by +-10% with perturbations that change the crack pattern (the PVB band of
+/// docs/crack-growth.md), so its bound is 10%; the energy balance within 0.5% of the 277 J
+/// (measured 0.061%).
+#[test]
+fn at_draft_the_whole_pulse_cracks_both_plies_past_150_mm_and_gives_hic15_below_1000() {
+    let s = Scene::preset("windshield_headform").unwrap().at_accuracy(laminated_glass::scene::Accuracy::Draft);
+    let mut m = Model::new(&s).unwrap();
+    m.set_threads(1).unwrap();
+    m.step_with_energy();
+    let e0 = m.state.energy.balance();
+    let mut worst = 0.0f64;
+    let mut both = None;
+    let mut k = 0u64;
+    while m.state.time < s.duration - 0.5 * m.dt && !m.impact_over() {
+        k += 1;
+        if k % 1000 == 0 {
+            m.step_with_energy();
+            worst = worst.max((m.state.energy.balance() - e0).abs());
+        } else {
+            m.step();
+        }
+        if both.is_none() && m.cracks().plies == 2 {
+            both = Some(m.state.time);
+        }
+    }
+    let c = m.cracks();
+    let hic = m.state.head_injury.as_mut().unwrap().evaluate();
+    println!(
+        "to {:.2} ms: HIC15 {:.1} over [{:.3}, {:.3}] ms; both plies cracked at {both:?} s; {} faces to {:.1} mm; balance {worst:.3e} J",
+        m.state.time * 1e3,
+        hic.value,
+        hic.t1 * 1e3,
+        hic.t2 * 1e3,
+        c.faces,
+        c.radius * 1e3
+    );
+    assert_eq!(c.plies, 2, "both plies crack");
+    // both within the tests' first millisecond or two; pinned at 367.9 us, 5% (the onsets of
+    // the DE zone's runs moved by 4% with the far field's split alone, above)
+    let both = both.expect("both plies crack");
+    assert!(both < 2e-3 && (both / 367.86e-6 - 1.0).abs() < 0.05, "both plies cracked at {both:e} s");
+    assert!(c.radius > 0.15, "cracks to {} m", c.radius);
+    assert!(hic.value < 1000.0, "HIC15 {}", hic.value);
+    assert!((hic.value / 752.1 - 1.0).abs() < 0.1, "HIC15 {} against the pinned 752.1", hic.value);
+    assert!(worst < 5e-3 * 277.0, "balance drift {worst:e} J");
 }

@@ -117,12 +117,23 @@ pub fn laminated_plate() -> Scene {
     s
 }
 
-/// The `windshield_headform` preset shrunk for suites that run every preset many steps: a 60 x
+/// The `windshield_headform` preset with the DE zone at the impact point (`de_zone = "auto"`) and
+/// its FE glass unbreakable, as the preset was until its FE glass cracked everywhere (issue 27,
+/// docs/crack-growth.md): the scene of the DE zone's tests and their regression values.
+pub fn windshield_with_de_zone() -> Scene {
+    let mut s = Scene::preset("windshield_headform").unwrap();
+    s.de_zone = DeZone::Auto;
+    s.fracture.fe_glass = false;
+    s
+}
+
+/// The `windshield_headform` preset with its DE zone ([`windshield_with_de_zone`]) shrunk for
+/// suites that run every preset many steps: a 60 x
 /// 48 mm plate struck at its centre by a sphere of R = 10 mm (its auto zone 21 mm square, clear
 /// of the 12 mm bead strips), the plies, mesh rules, beads, impactor mass and speed and fracture
 /// of the preset kept; the sphere rigid (the headform's 14 mm skin is thicker than R = 10 mm).
 pub fn shrunk_windshield() -> Scene {
-    let mut s = Scene::preset("windshield_headform").unwrap();
+    let mut s = windshield_with_de_zone();
     s.length = 60.0 * MM;
     s.width = 48.0 * MM;
     let imp = s.impactor.as_mut().unwrap();
