@@ -74,6 +74,9 @@ struct Args {
     /// 1.4 x 0.9 m).
     #[arg(long, value_delimiter = ',')]
     size: Option<Vec<f64>>,
+    /// Seed of the glass's random strengths (scene `fracture.seed`); default: the scene's.
+    #[arg(long)]
+    seed: Option<u64>,
     /// Scale the edge bead's stiffnesses (normal and tangential) by a factor (scene `bead`).
     #[arg(long)]
     bead_factor: Option<f64>,
@@ -200,6 +203,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         scene.probe[2] = 0.5 * size[1];
         scene.stress_probe[0] = 0.5 * size[0];
         scene.stress_probe[2] = 0.5 * size[1];
+    }
+    if let Some(seed) = args.seed {
+        scene.fracture.seed = seed;
     }
     if let Some(f) = args.bead_factor {
         scene.bead.normal_stiffness *= f;
@@ -378,6 +384,33 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             model.state.viscosity.torn_energy,
             model.torn_interlayer_elements(),
             model.disc.hexes.visco.len()
+        );
+    }
+    if let (Some(fc), Some(topo)) = (&model.state.face_cracks, &model.disc.faces) {
+        let mut first = std::collections::BTreeMap::<u8, f64>::new();
+        for &f in &fc.order {
+            let ply = model.disc.hex_ply[topo.faces[f as usize].elements[0] as usize];
+            let t = fc.onset_time[f as usize];
+            first.entry(ply).and_modify(|u| *u = u.min(t)).or_insert(t);
+        }
+        let cracks = model.cracks();
+        md += &format!(
+            "| FE glass: first cracked face per ply (ply: time) / crack radius / cracked area | {} / {:.1} mm / {:.4} m^2 |\n",
+            first.iter().map(|(p, t)| format!("{p}: {:.2} us", t * 1e6)).collect::<Vec<_>>().join(", "),
+            cracks.radius * 1e3,
+            cracks.area
+        );
+    }
+    if let Some(deepest) = samples.iter().copied().min_by(|a, b| a.impactor.total_cmp(&b.impactor)) {
+        let touching: Vec<&Sample> = samples.iter().filter(|s| s.force > 0.0).collect();
+        let (t0, t1) = (touching.first().map_or(0.0, |s| s.t), touching.last().map_or(0.0, |s| s.t));
+        md += &format!(
+            "| head travel, largest / contact | {:.1} mm at {:.2} ms / {:.2}-{:.2} ms{} |\n",
+            -deepest.impactor * 1e3,
+            deepest.t * 1e3,
+            t0 * 1e3,
+            t1 * 1e3,
+            if model.impact_over() { "" } else { " (in contact at the end)" }
         );
     }
     if let Some(p) = peak {
