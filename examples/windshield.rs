@@ -562,19 +562,13 @@ fn draw_cracks(scene: &Scene, frames: &[Frame], path: &str) -> Result<(), Box<dy
             } else {
                 "ply"
             };
-            let mut chart = ChartBuilder::on(area)
-                .caption(format!("{name}, t = {:.2} ms", f.time * 1e3), ("sans-serif", 17))
-                .margin(8)
-                .x_label_area_size(30)
-                .y_label_area_size(45)
-                .build_cartesian_2d(mm(x0)..mm(x1 + 1), mm(z0)..mm(z1 + 1))?;
-            chart
-                .configure_mesh()
-                .disable_mesh()
-                .x_desc("x (mm)")
-                .y_desc("z (mm)")
-                .label_style(("sans-serif", 11))
-                .draw()?;
+            let mut chart = plan_chart(
+                area,
+                format!("{name}, t = {:.2} ms", f.time * 1e3),
+                17,
+                mm(x0)..mm(x1 + 1),
+                mm(z0)..mm(z1 + 1),
+            )?;
             chart.draw_series(cols.iter().map(|(&(i, k), &d)| {
                 let c = match d {
                     0 => RGBColor(225, 225, 225),
@@ -588,6 +582,37 @@ fn draw_cracks(scene: &Scene, frames: &[Frame], path: &str) -> Result<(), Box<dy
     root.present()?;
     eprintln!("wrote {path}");
     Ok(())
+}
+
+/// A panel of the plate seen from above, x (mm) across and z (mm) up, titled `caption`.
+type Plan<'a> = ChartContext<
+    'a,
+    BitMapBackend<'a>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+fn plan_chart<'a>(
+    area: &DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>,
+    caption: String,
+    size: u32,
+    x: std::ops::Range<f64>,
+    z: std::ops::Range<f64>,
+) -> Result<Plan<'a>, Box<dyn std::error::Error>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", size))
+        .margin(8)
+        .x_label_area_size(30)
+        .y_label_area_size(45)
+        .build_cartesian_2d(x, z)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x (mm)")
+        .y_desc("z (mm)")
+        .label_style(("sans-serif", 11))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(chart)
 }
 
 /// The FE glass's cracked faces from above: a panel per glass ply (the struck ply first), the
@@ -619,22 +644,9 @@ fn draw_face_cracks(model: &Model, path: &str) -> Result<(), Box<dyn std::error:
         let name = if k == 0 { "struck ply (top)" } else { "inner ply (bottom)" };
         let faces: Vec<usize> =
             fc.order.iter().map(|&f| f as usize).filter(|&f| (y0..y1).contains(&topo.faces[f].centre.y)).collect();
-        let mut chart = ChartBuilder::on(area)
-            .caption(
-                format!("{name}: {} cracked faces by t = {:.1} ms (blue early, red late)", faces.len(), t_end * 1e3),
-                ("sans-serif", 15),
-            )
-            .margin(8)
-            .x_label_area_size(30)
-            .y_label_area_size(45)
-            .build_cartesian_2d(0.0..l, 0.0..w)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("x (mm)")
-            .y_desc("z (mm)")
-            .label_style(("sans-serif", 11))
-            .draw()?;
+        let caption =
+            format!("{name}: {} cracked faces by t = {:.1} ms (blue early, red late)", faces.len(), t_end * 1e3);
+        let mut chart = plan_chart(area, caption, 15, 0.0..l, 0.0..w)?;
         chart.draw_series(faces.iter().map(|&f| {
             let face = &topo.faces[f];
             let size = h.types[h.kind[face.elements[0] as usize] as usize].size;

@@ -212,12 +212,10 @@ impl FractureSettings {
                 format!("a whole number in [0, {}] (what a TOML integer holds)", i64::MAX),
             ));
         }
-        {
-            let front = &self.crack_front;
-            c.within("fracture.crack_front.stress_factor", front.stress_factor, "-", 0.01, 100.0, false)?;
-            // up to the glass's Rayleigh wave speed, about 3,400 m/s: a crack runs no faster
-            c.within("fracture.crack_front.speed", front.speed, "m/s", 1.0, 3400.0, false)?;
-        }
+        let front = &self.crack_front;
+        c.within("fracture.crack_front.stress_factor", front.stress_factor, "-", 0.01, 100.0, false)?;
+        // up to the glass's Rayleigh wave speed, about 3,400 m/s: a crack runs no faster
+        c.within("fracture.crack_front.speed", front.speed, "m/s", 1.0, 3400.0, false)?;
         match &self.surface_strength {
             Some(s) => s.validate(c),
             None => Ok(()),

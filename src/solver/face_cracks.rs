@@ -300,8 +300,8 @@ pub struct FaceCracks {
     #[serde(default)]
     pub exposed_energy: f64,
     /// Per candidate face, the strength a crack front reaching it brings
-    /// (`fracture.crack_front`), Pa
-    /// (infinite until a neighbour cracks).
+    /// (`fracture.crack_front`), Pa (infinite until a neighbour cracks): a function of the
+    /// cracks so far, kept so that a check need not rebuild it.
     #[serde(default)]
     pub tip_strength: Vec<f64>,
     /// Per candidate face, the time from which `tip_strength` holds, s: a neighbour's onset plus
@@ -623,43 +623,9 @@ pub fn insert(model: &mut Model, faces: &[u32]) {
         }
     }
     fc.batch_end.push(fc.order.len() as u32);
-    let tip = model.scene.fracture.crack_front;
-    if tip.enabled {
-        let mut affected: Vec<u32> = faces.iter().flat_map(|&f| topo.neighbours(f as usize).iter().copied()).collect();
-        affected.sort_unstable();
-        affected.dedup();
-        for j in affected {
-            let jj = j as usize;
-            if fc.onset_time[jj] >= 0.0 {
-                continue;
-            }
-            let nb = &topo.faces[jj];
-            let (mut sigma, mut ready) = (f64::INFINITY, f64::INFINITY);
-            let cracked: Vec<u32> =
-                topo.neighbours(jj).iter().copied().filter(|&k| fc.onset_time[k as usize] >= 0.0).collect();
-            for &k in &cracked {
-                let face = &topo.faces[k as usize];
-                let edge: Vec<u32> = nb.nodes.iter().copied().filter(|n| face.nodes.contains(n)).collect();
-                // a front: the crack's surface ends at the edge (no other cracked face holds it)
-                let others = cracked
-                    .iter()
-                    .filter(|&&q| q != k && edge.iter().all(|n| topo.faces[q as usize].nodes.contains(n)))
-                    .count();
-                if others > 0 {
-                    continue;
-                }
-                let ty = &h.types[h.kind[nb.elements[0] as usize] as usize];
-                let d = nb.centre - face.centre;
-                // the face's extent along the way the front advances into it
-                let a = (0..3).max_by(|&a, &b| d[a].abs().total_cmp(&d[b].abs())).expect("three axes");
-                let e = ty.material.youngs_modulus / (1.0 - ty.material.poissons_ratio.powi(2));
-                let toughness = (e * fc.law.fracture_energy).sqrt();
-                sigma = sigma.min(tip.stress_factor * toughness / ty.size[a].sqrt());
-                ready = ready.min(fc.onset_time[k as usize] + d.norm() / tip.speed);
-            }
-            fc.tip_strength[jj] = sigma;
-            fc.tip_time[jj] = ready;
-        }
+    let front = model.scene.fracture.crack_front;
+    if front.enabled {
+        update_fronts(fc, topo, h, faces, &front);
     }
     let onset = &fc.onset_time;
     let disc = std::sync::Arc::make_mut(&mut model.disc);
@@ -690,6 +656,50 @@ pub fn insert(model: &mut Model, faces: &[u32]) {
     let chunks = model.integration_chunks();
     if model.work.partial.len() < chunks {
         model.work.partial.resize(chunks, 0.0);
+    }
+}
+
+/// The front strengths and times ([`FaceCracks::tip_strength`], `tip_time`) of the uncracked
+/// faces around the batch `faces`, from the cracks as they now stand: a face at an edge that one
+/// cracked face holds and no other (the crack's front, not its flank) takes
+/// `stress_factor K_c / sqrt(h)`, h its extent along the advance, from the cracked face's onset
+/// plus their centres' distance at `speed` (module doc).
+fn update_fronts(
+    fc: &mut FaceCracks,
+    topo: &FaceTopology,
+    h: &crate::fe::HexForces,
+    faces: &[u32],
+    front: &crate::scene::CrackFront,
+) {
+    let mut affected: Vec<u32> = faces.iter().flat_map(|&f| topo.neighbours(f as usize).iter().copied()).collect();
+    affected.sort_unstable();
+    affected.dedup();
+    let mut cracked: Vec<u32> = vec![];
+    for j in affected.into_iter().map(|j| j as usize).filter(|&j| fc.onset_time[j] < 0.0) {
+        let nb = &topo.faces[j];
+        let ty = &h.types[h.kind[nb.elements[0] as usize] as usize];
+        let toughness =
+            (ty.material.youngs_modulus / (1.0 - ty.material.poissons_ratio.powi(2)) * fc.law.fracture_energy).sqrt();
+        cracked.clear();
+        cracked.extend(topo.neighbours(j).iter().copied().filter(|&k| fc.onset_time[k as usize] >= 0.0));
+        // whether face q holds the edge face j shares with face k
+        let holds = |q: u32, k: &CandidateFace| {
+            nb.nodes.iter().filter(|n| k.nodes.contains(n)).all(|n| topo.faces[q as usize].nodes.contains(n))
+        };
+        let (mut sigma, mut ready) = (f64::INFINITY, f64::INFINITY);
+        for &k in &cracked {
+            let face = &topo.faces[k as usize];
+            if cracked.iter().any(|&q| q != k && holds(q, face)) {
+                continue;
+            }
+            let d = nb.centre - face.centre;
+            // the face's extent along the way the front advances into it
+            let a = (0..3).max_by(|&a, &b| d[a].abs().total_cmp(&d[b].abs())).expect("three axes");
+            sigma = sigma.min(front.stress_factor * toughness / ty.size[a].sqrt());
+            ready = ready.min(fc.onset_time[k as usize] + d.norm() / front.speed);
+        }
+        fc.tip_strength[j] = sigma;
+        fc.tip_time[j] = ready;
     }
 }
 
