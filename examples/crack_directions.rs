@@ -95,7 +95,7 @@ fn run(s: &Scene, args: &Args) -> Pattern {
         }
     }
     let (fc, topo) = (m.state.face_cracks.as_ref().unwrap(), m.disc.faces.as_ref().unwrap());
-    for &f in &fc.order {
+    for &f in fc.order.iter().filter(|&&f| !topo.faces[f as usize].is_interface()) {
         let face = &topo.faces[f as usize];
         let (theta, r) = angle(face.centre.x, face.centre.z);
         if r >= args.face_annulus[0] && r <= args.face_annulus[1] {

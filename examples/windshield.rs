@@ -369,10 +369,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         input
     );
     md += &format!("| fracture energy | {:.3e} J |\n", model.state.energy.fracture);
-    if let Some(fc) = &model.state.face_cracks {
+    if let (Some(fc), Some(topo)) = (&model.state.face_cracks, &model.disc.faces) {
+        let (debonded, debonded_area) = fc.delaminated(topo);
         md += &format!(
-            "| FE glass: cracked faces / interlayer nodes exposed to the head (their energy at exposure) | {} / {} ({:.3e} J) |\n",
-            fc.order.len(),
+            "| FE glass: cracked faces / interface faces debonded (area) / interlayer nodes exposed to the head (their energy at exposure) | {} / {} ({:.4} m^2) / {} ({:.3e} J) |\n",
+            fc.order.len() - debonded,
+            debonded,
+            debonded_area,
             fc.exposed,
             fc.exposed_energy
         );
@@ -388,7 +391,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     if let (Some(fc), Some(topo)) = (&model.state.face_cracks, &model.disc.faces) {
         let mut first = std::collections::BTreeMap::<u8, f64>::new();
-        for &f in &fc.order {
+        for &f in fc.order.iter().filter(|&&f| !topo.faces[f as usize].is_interface()) {
             let ply = model.disc.hex_ply[topo.faces[f as usize].elements[0] as usize];
             let t = fc.onset_time[f as usize];
             first.entry(ply).and_modify(|u| *u = u.min(t)).or_insert(t);
@@ -642,8 +645,12 @@ fn draw_face_cracks(model: &Model, path: &str) -> Result<(), Box<dyn std::error:
     let h = &model.disc.hexes;
     for (k, (area, &(y0, y1))) in root.split_evenly((1, plies.len())).iter().zip(&plies).enumerate() {
         let name = if k == 0 { "struck ply (top)" } else { "inner ply (bottom)" };
-        let faces: Vec<usize> =
-            fc.order.iter().map(|&f| f as usize).filter(|&f| (y0..y1).contains(&topo.faces[f].centre.y)).collect();
+        let faces: Vec<usize> = fc
+            .order
+            .iter()
+            .map(|&f| f as usize)
+            .filter(|&f| !topo.faces[f].is_interface() && (y0..y1).contains(&topo.faces[f].centre.y))
+            .collect();
         let caption =
             format!("{name}: {} cracked faces by t = {:.1} ms (blue early, red late)", faces.len(), t_end * 1e3);
         let mut chart = plan_chart(area, caption, 15, 0.0..l, 0.0..w)?;

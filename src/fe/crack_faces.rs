@@ -27,14 +27,15 @@ use super::ElementType;
 use crate::{Mat3, Vec3};
 use std::collections::HashMap;
 
-/// A face shared by two glass hexahedra, normal to x or z.
+/// A face shared by two glass hexahedra, normal to x or z, or by a glass hexahedron and an
+/// interlayer one, normal to y (the interface, [`interface_faces`]).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CandidateFace {
-    /// The two hexahedra: the one on the face's lower side (smaller x or z) first.
+    /// The two hexahedra: the one on the face's lower side (smaller x, y or z) first.
     pub elements: [u32; 2],
     /// The face's four nodes.
     pub nodes: [u32; 4],
-    /// The face's normal: 0 for x, 2 for z.
+    /// The face's normal: 0 for x, 2 for z (a crack in the glass), 1 for y (the interface).
     pub axis: u8,
     /// Reference area, m^2.
     pub area: f64,
@@ -42,26 +43,76 @@ pub struct CandidateFace {
     pub centre: Vec3,
 }
 
+impl CandidateFace {
+    /// Whether the face is between glass and interlayer (normal y): its crack is a delamination.
+    pub fn is_interface(&self) -> bool {
+        self.axis == 1
+    }
+}
+
+/// The side of element `e` whose nodes have sign `sign` along `axis` ([`NODE_SIGNS`] order).
+fn side(nodes: &[[u32; 8]], e: usize, axis: usize, sign: f64) -> [u32; 4] {
+    let mut f = [0u32; 4];
+    let mut k = 0;
+    for (a, s) in NODE_SIGNS.iter().enumerate() {
+        if s[axis] == sign {
+            f[k] = nodes[e][a];
+            k += 1;
+        }
+    }
+    f
+}
+
+fn sorted(mut f: [u32; 4]) -> [u32; 4] {
+    f.sort_unstable();
+    f
+}
+
+/// The face `nodes` (reference positions `x0`) between `lower` and `upper`, normal to `axis`.
+fn face_between(lower: u32, upper: u32, nodes: [u32; 4], axis: u8, x0: &[Vec3]) -> CandidateFace {
+    let p: [Vec3; 4] = nodes.map(|n| x0[n as usize]);
+    let (lo, hi) = p.iter().fold((p[0], p[0]), |(lo, hi), q| (lo.inf(q), hi.sup(q)));
+    let d = hi - lo;
+    let area = match axis {
+        0 => d.y * d.z,
+        1 => d.x * d.z,
+        _ => d.x * d.y,
+    };
+    CandidateFace { elements: [lower, upper], nodes, axis, area, centre: (lo + hi) * 0.5 }
+}
+
+/// The faces normal to y between a hexahedron for which `glass(e)` holds and one for which
+/// `interlayer(e)` does (in either order), the lower element first, in the order of the lower
+/// element: where the glass may debond from the interlayer.
+pub fn interface_faces(
+    nodes: &[[u32; 8]],
+    x0: &[Vec3],
+    glass: impl Fn(usize) -> bool,
+    interlayer: impl Fn(usize) -> bool,
+) -> Vec<CandidateFace> {
+    let either = |e: usize| glass(e) || interlayer(e);
+    let upper: HashMap<[u32; 4], u32> =
+        (0..nodes.len()).filter(|&e| either(e)).map(|e| (sorted(side(nodes, e, 1, 1.0)), e as u32)).collect();
+    let mut out = vec![];
+    for e in (0..nodes.len()).filter(|&e| either(e)) {
+        let lower_side = side(nodes, e, 1, -1.0);
+        if let Some(&below) = upper.get(&sorted(lower_side)) {
+            let b = below as usize;
+            if (glass(e) && interlayer(b)) || (interlayer(e) && glass(b)) {
+                out.push(face_between(below, e as u32, lower_side, 1, x0));
+            }
+        }
+    }
+    out.sort_by_key(|f| f.elements[0]);
+    out
+}
+
 /// The faces normal to x or z shared by two hexahedra for which `glass(e)` holds, in the order of
 /// their lower element and then of the axis. `nodes` are the hexahedra's nodes in
 /// [`NODE_SIGNS`] order, `x0` the reference positions (axis-aligned boxes).
 pub fn candidate_faces(nodes: &[[u32; 8]], x0: &[Vec3], glass: impl Fn(usize) -> bool) -> Vec<CandidateFace> {
     // the upper face (+ side) of each glass element along x and z, keyed by its sorted nodes
-    let side = |e: usize, axis: usize, sign: f64| -> [u32; 4] {
-        let mut f = [0u32; 4];
-        let mut k = 0;
-        for (a, s) in NODE_SIGNS.iter().enumerate() {
-            if s[axis] == sign {
-                f[k] = nodes[e][a];
-                k += 1;
-            }
-        }
-        f
-    };
-    let sorted = |mut f: [u32; 4]| {
-        f.sort_unstable();
-        f
-    };
+    let side = |e: usize, axis: usize, sign: f64| side(nodes, e, axis, sign);
     let mut upper: HashMap<([u32; 4], u8), u32> = HashMap::new();
     for e in (0..nodes.len()).filter(|&e| glass(e)) {
         for axis in [0u8, 2] {
@@ -73,17 +124,7 @@ pub fn candidate_faces(nodes: &[[u32; 8]], x0: &[Vec3], glass: impl Fn(usize) ->
         for axis in [0u8, 2] {
             let lower_side = side(e, axis as usize, -1.0);
             if let Some(&below) = upper.get(&(sorted(lower_side), axis)) {
-                let p: [Vec3; 4] = lower_side.map(|n| x0[n as usize]);
-                let (lo, hi) = p.iter().fold((p[0], p[0]), |(lo, hi), q| (lo.inf(q), hi.sup(q)));
-                let d = hi - lo;
-                let area = if axis == 0 { d.y * d.z } else { d.x * d.y };
-                out.push(CandidateFace {
-                    elements: [below, e as u32],
-                    nodes: lower_side,
-                    axis,
-                    area,
-                    centre: (lo + hi) * 0.5,
-                });
+                out.push(face_between(below, e as u32, lower_side, axis, x0));
             }
         }
     }

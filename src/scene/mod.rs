@@ -589,6 +589,61 @@ pub struct FractureSettings {
     /// it is by sigma_c sqrt(h) / K_c (5x on 2 mm faces, 16x on 20 mm ones) and stops the cracks
     /// where the mesh grows. Default [`CrackFront::GLASS`].
     pub crack_front: CrackFront,
+    /// The glass's bond to the interlayer ([`Delamination`]): with it on (and `fe_glass`), the
+    /// faces between FE glass and interlayer hexahedra debond by their own cohesive law, so the
+    /// interlayer bridging a crack peels off the glass as far as the adhesion's energy lets it;
+    /// off, every glass group at an interface node of a crack lets go of the interlayer at once
+    /// (a debonded strip of one element either side). Default [`Delamination::OFF`].
+    pub delamination: Delamination,
+}
+
+/// The adhesion of the glass to the interlayer (`[fracture.delamination]`): a face between an FE
+/// glass hexahedron and an interlayer one becomes a cohesive face of the law of Eq. 3-7 with
+/// these constants when the interlayer's traction on it, sqrt(<t_n>^2 + t_s^2) (its centroid's
+/// stress: one layer carries a nearly uniform shear), reaches `strength`; its nodes then split
+/// glass from interlayer ([`crate::solver::face_cracks`]). The law's energy is `fracture_energy`
+/// in mode I and `fracture_energy / shear_factor` in mode II. The constants are those a DE model
+/// of the through-cracked tensile test took from the tests of Pelfrene et al. (2016) and
+/// Samieian et al. (2019, "On the bonding between glass and PVB in laminated glass", Eng. Fract.
+/// Mech. 214, doi 10.1016/j.engfracmech.2019.04.006): strength 8 MPa, 0.6 N/mm normal and 1
+/// N/mm tangential (read in a citation statement, not in the papers: uncertain by a factor of
+/// 2, and they fall with temperature and rise with rate; docs/crack-growth.md shows the
+/// answer's band).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Delamination {
+    /// The interface debonds; default off (on in `windshield_headform`).
+    pub enabled: bool,
+    /// The adhesion's strength, Pa; default 8 MPa.
+    pub strength: f64,
+    /// The adhesion's fracture energy in mode I, N/m; default 600 N/m.
+    pub fracture_energy: f64,
+    /// The law's shear factor eta (Eq. 4, 7): mode II takes `fracture_energy / shear_factor`;
+    /// default 0.6 (1000 N/m in mode II).
+    pub shear_factor: f64,
+}
+
+impl Delamination {
+    /// PVB on float glass, at room temperature (above).
+    pub const PVB: Delamination =
+        Delamination { enabled: true, strength: 8e6, fracture_energy: 600.0, shear_factor: 0.6 };
+    /// The interlayer lets go of the glass at a crack's nodes at once.
+    pub const OFF: Delamination = Delamination { enabled: false, ..Delamination::PVB };
+
+    /// The cohesive law of the interface.
+    pub fn law(&self) -> crate::material::CohesiveLaw {
+        crate::material::CohesiveLaw {
+            strength: self.strength,
+            fracture_energy: self.fracture_energy,
+            shear_factor: self.shear_factor,
+        }
+    }
+}
+
+impl Default for Delamination {
+    fn default() -> Delamination {
+        Delamination::OFF
+    }
 }
 
 /// The FE glass's crack front (`[fracture.crack_front]`): a face that shares an edge with a
@@ -685,6 +740,7 @@ impl Default for FractureSettings {
             seed: 0,
             surface_strength: None,
             crack_front: CrackFront::GLASS,
+            delamination: Delamination::OFF,
         }
     }
 }

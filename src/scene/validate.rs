@@ -216,6 +216,12 @@ impl FractureSettings {
         c.within("fracture.crack_front.stress_factor", front.stress_factor, "-", 0.01, 100.0, false)?;
         // up to the glass's Rayleigh wave speed, about 3,400 m/s: a crack runs no faster
         c.within("fracture.crack_front.speed", front.speed, "m/s", 1.0, 3400.0, false)?;
+        // the adhesions measured on glass span about 0.5-30 MPa and 10-5,000 N/m (peel, shear and
+        // through-cracked tensile tests of PVB, EVA and ionomers); a decade either side
+        let d = &self.delamination;
+        c.within("fracture.delamination.strength", d.strength, "Pa", 0.05e6, 300e6, false)?;
+        c.within("fracture.delamination.fracture_energy", d.fracture_energy, "N/m", 1.0, 5e4, false)?;
+        c.within("fracture.delamination.shear_factor", d.shear_factor, "-", 0.05, 20.0, false)?;
         match &self.surface_strength {
             Some(s) => s.validate(c),
             None => Ok(()),

@@ -53,7 +53,7 @@
 
 use super::{Discretisation, Model, State, Workspace};
 use crate::fe::crack_faces::{
-    candidate_faces, corner_locals, corner_normal_stress, node_groups, CandidateFace, NEIGHBOUR,
+    candidate_faces, corner_locals, corner_normal_stress, interface_faces, node_groups, CandidateFace, NEIGHBOUR,
 };
 use crate::material::cohesive::{CohesiveLaw, CohesiveResponse};
 use crate::Vec3;
@@ -100,15 +100,46 @@ pub struct FaceTopology {
     /// crack front for them.
     neighbour_start: Vec<u32>,
     neighbours: Vec<u32>,
+    /// The interface's faces are candidates too (`fracture.delamination`): a node's groups then
+    /// take in its interlayer hexahedra, which keep the original node.
+    delaminates: bool,
+    /// Per candidate face, the interlayer hexahedron of an interface face and its index in
+    /// [`crate::fe::HexForces::visco`] (NONE if it has no law), or (NONE, NONE).
+    interlayer: Vec<(u32, u32)>,
+    /// The interlayer hexahedra on the interface, once each, as in `interlayer`.
+    interface_elements: Vec<(u32, u32)>,
+    /// Per mesh node, the interface's area it stands for (a quarter of each interface face at
+    /// it), m^2 (zero off the interface).
+    interface_area: Vec<f64>,
 }
 
 impl FaceTopology {
     /// The topology of `disc` (its far field split already), `busy` its nodes that carry
-    /// anything but hexahedra, `buried` those the impactor reaches once a crack exposes them.
-    pub fn new(disc: &Discretisation, busy: Vec<bool>, buried: &[u32]) -> FaceTopology {
+    /// anything but hexahedra, `buried` those the impactor reaches once a crack exposes them;
+    /// with `delaminates` the interface's faces are candidates after the glass's.
+    pub fn new(disc: &Discretisation, busy: Vec<bool>, buried: &[u32], delaminates: bool) -> FaceTopology {
         let h = &disc.hexes;
         let is_glass = disc.hex_glass.clone();
-        let faces = candidate_faces(&h.nodes, &disc.node_x0, |e| is_glass[e]);
+        let mut faces = candidate_faces(&h.nodes, &disc.node_x0, |e| is_glass[e]);
+        let is_interlayer = |e: usize| !disc.hex_glass[e] && disc.hex_ply[e] != u8::MAX;
+        let mut visco = vec![NONE; h.len()];
+        h.visco.iter().enumerate().for_each(|(i, &e)| visco[e as usize] = i as u32);
+        let mut interlayer = vec![(NONE, NONE); faces.len()];
+        if delaminates {
+            let interface = interface_faces(&h.nodes, &disc.node_x0, |e| is_glass[e], is_interlayer);
+            for f in &interface {
+                let e = if is_glass[f.elements[0] as usize] { f.elements[1] } else { f.elements[0] };
+                interlayer.push((e, visco[e as usize]));
+            }
+            faces.extend(interface);
+        }
+        let mut interface_elements: Vec<(u32, u32)> = interlayer.iter().copied().filter(|&(e, _)| e != NONE).collect();
+        interface_elements.sort_unstable();
+        interface_elements.dedup();
+        let mut interface_area = vec![0.0; disc.node_x0.len()];
+        for f in faces.iter().filter(|f| f.is_interface()) {
+            f.nodes.iter().for_each(|&n| interface_area[n as usize] += 0.25 * f.area);
+        }
         let pair = faces
             .iter()
             .enumerate()
@@ -143,6 +174,10 @@ impl FaceTopology {
             far_home: vec![],
             neighbour_start: vec![],
             neighbours: vec![],
+            delaminates,
+            interlayer,
+            interface_elements,
+            interface_area,
         };
         topo.index_lanes(disc);
         topo.index_neighbours(nn);
@@ -223,6 +258,12 @@ impl FaceTopology {
         self.buried.get(n).copied().unwrap_or(false) && self.incident(n).all(|e| !self.is_glass[e as usize])
     }
 
+    /// The interlayer hexahedron of interface face `i` and its index among the visco-hyperelastic
+    /// ones (NONE if it has no law), or None for a face in the glass.
+    pub fn interlayer_of(&self, i: usize) -> Option<(u32, u32)> {
+        self.interlayer.get(i).copied().filter(|&(e, _)| e != NONE)
+    }
+
     /// Whether node `n` never splits (linked to a DE, supported, held by the bead).
     pub fn is_pinned(&self, n: usize) -> bool {
         self.pinned[n]
@@ -259,6 +300,9 @@ pub struct Exceedance {
 pub struct FaceCracks {
     /// The cohesive law (the DE bonds').
     pub law: CohesiveLaw,
+    /// The interface's law (`fracture.delamination`), if its faces are candidates.
+    #[serde(default)]
+    pub interface_law: Option<CohesiveLaw>,
     /// Cracks are inserted (`fracture.fe_glass`), or the glass is only watched.
     pub insert: bool,
     /// The strength of each candidate face, Pa: the law's, or drawn per face
@@ -330,6 +374,7 @@ impl FaceCracks {
     pub fn new(law: CohesiveLaw, insert: bool, check_every: u32, topo: &FaceTopology) -> FaceCracks {
         FaceCracks {
             law,
+            interface_law: None,
             insert,
             strength: vec![law.strength; topo.faces.len()],
             growth: None,
@@ -352,6 +397,12 @@ impl FaceCracks {
             first_exceedance: None,
             exceedance_reported: false,
         }
+    }
+
+    /// The cohesive law of candidate `face` (the glass's or the interface's), with its strength.
+    pub fn law_of(&self, face: &CandidateFace, i: usize) -> CohesiveLaw {
+        let base = if face.is_interface() { self.interface_law.unwrap_or(self.law) } else { self.law };
+        CohesiveLaw { strength: self.strength[i], ..base }
     }
 
     /// Energy dissipated by the cracked faces, J: the cohesive work less what is recoverable,
@@ -380,7 +431,7 @@ impl FaceCracks {
         let mut e = FaceEnergy::default();
         for (i, &face) in self.order.iter().enumerate() {
             let fc = &topo.faces[face as usize];
-            let law = CohesiveLaw { strength: self.strength[face as usize], ..self.law };
+            let law = self.law_of(fc, face as usize);
             let axis = fc.axis as usize;
             let [lower, upper] = fc.elements.map(|e| e as usize);
             let ty = &h.types[h.kind[lower] as usize];
@@ -391,9 +442,15 @@ impl FaceCracks {
             // most 24 k / m to its omega^2, which with the hexahedron's own (2 c / l_min)^2 must
             // stay within (2 * 0.9 / dt)^2 (several corners on one light copy at E A / h ran a
             // fragment unstable on the shrunk windshield: docs/crack-growth.md)
-            let k_glass = ty.material.youngs_modulus * area / ty.size[axis];
-            let l_min = ty.size[0].min(ty.size[1]).min(ty.size[2]);
-            let hex = 2.0 * dt * ty.material.wave_speed() / l_min;
+            // (at the interface: the softer side's, and the stiffer side's limit)
+            let stiffness = |t: &crate::fe::ElementType| t.material.youngs_modulus * area / t.size[axis];
+            let rate = |t: &crate::fe::ElementType| t.material.wave_speed() / t.size[0].min(t.size[1]).min(t.size[2]);
+            let (k_glass, hex) = if fc.is_interface() {
+                let tu = &h.types[h.kind[upper] as usize];
+                (stiffness(ty).min(stiffness(tu)), 2.0 * dt * rate(ty).max(rate(tu)))
+            } else {
+                (stiffness(ty), 2.0 * dt * rate(ty))
+            };
             let kappa = (1.8 * 1.8 - hex * hex).max(0.0) / 24.0 / (dt * dt);
             // the overlap the penalty resists before it lets go: a tenth of the element along the
             // normal (a strain of 10%, far past what glass carries in compression)
@@ -418,7 +475,19 @@ impl FaceCracks {
                     let force = self.corner_force[c];
                     CohesiveResponse { force, effective_separation: 0.0, max_separation: 0.0, broken: false }
                 } else {
-                    law.response(&gap, &n, area, self.corner_max[c])
+                    let mut r = law.response(&gap, &n, area, self.corner_max[c]);
+                    // the interface's law opens over 0.15 mm (the glass's over 0.2 um), so its
+                    // corners live long at small separations, where the secant stiffness of the
+                    // unloading line, A t / delta_max, and the pull's turn with the gap's
+                    // direction are beyond what the step carries: there the traction rises along
+                    // the contact's stiffness, an elastic ramp over sigma A / k (0.1 um on the
+                    // windshield at draft), its energy A sigma^2 / 2k a thousandth of G A
+                    let cap = k_contact * r.effective_separation / law.shear_factor.max(1.0);
+                    let pull = r.force.norm();
+                    if fc.is_interface() && dt > 0.0 && pull > cap {
+                        r.force *= cap / pull;
+                    }
+                    r
                 };
                 self.corner_max[c] = r.max_separation;
                 let coh = r.force;
@@ -472,17 +541,28 @@ impl FaceCracks {
         e
     }
 
-    /// The faces cracked, their area (m^2) and the largest in-plane distance (m) of a cracked
-    /// face's centre from (x, z).
+    /// The glass's faces cracked (not the interface's), their area (m^2) and the largest
+    /// in-plane distance (m) of a cracked face's centre from (x, z).
     pub fn extent(&self, topo: &FaceTopology, centre: (f64, f64)) -> (usize, f64, f64) {
         let mut area = 0.0;
         let mut radius: f64 = 0.0;
+        let mut count = 0;
         for &face in &self.order {
             let fc = &topo.faces[face as usize];
+            if fc.is_interface() {
+                continue;
+            }
+            count += 1;
             area += fc.area;
             radius = radius.max((fc.centre.x - centre.0).hypot(fc.centre.z - centre.1));
         }
-        (self.order.len(), area, radius)
+        (count, area, radius)
+    }
+
+    /// The interface's debonded faces and their area, m^2.
+    pub fn delaminated(&self, topo: &FaceTopology) -> (usize, f64) {
+        let faces = self.order.iter().map(|&f| &topo.faces[f as usize]).filter(|f| f.is_interface());
+        faces.fold((0, 0.0), |(n, a), f| (n + 1, a + f.area))
     }
 }
 
@@ -530,6 +610,73 @@ fn corner_normal(h: &crate::fe::HexForces, lower: usize, al: usize, axis: usize,
     (edge / length, length)
 }
 
+/// The forces the interlayer's hexahedra on the interface exert on their nodes at `x` (their
+/// visco-hyperelastic law's with the histories `viscosity` from `dt` ago, or St.
+/// Venant-Kirchhoff's), summed per mesh node into `out` (N; zero elsewhere on the interface):
+/// what a bonded node passes from the interlayer to the glass.
+fn interlayer_forces(
+    h: &crate::fe::HexForces,
+    topo: &FaceTopology,
+    x: &[Vec3],
+    viscosity: &super::viscosity::Viscosity,
+    dt: f64,
+    out: &mut [Vec3],
+) {
+    for &(e, _) in &topo.interface_elements {
+        h.nodes[e as usize].iter().for_each(|&n| out[n as usize] = Vec3::zeros());
+    }
+    let mut fe = [Vec3::zeros(); 8];
+    for &(e, visco) in &topo.interface_elements {
+        let ty = &h.types[h.kind[e as usize] as usize];
+        let xe = h.gather(e as usize, x);
+        match (&ty.law, viscosity.states.get(visco as usize)) {
+            (Some(law), Some(state)) if visco != NONE => {
+                let def = ty.deformation_gradient(&xe);
+                let st = law.stress(&def, state, dt);
+                ty.assemble::<false>(&xe, &def, &st.p, 0.0, &mut fe);
+            }
+            _ => {
+                ty.forces::<false>(&xe, &mut fe);
+            }
+        }
+        for (a, &n) in h.nodes[e as usize].iter().enumerate() {
+            out[n as usize] += fe[a];
+        }
+    }
+}
+
+/// The traction on interface face `i` (its lower element's, from the upper; Pa) from the
+/// interlayer's nodal forces `forces` ([`interlayer_forces`]): at each corner the force the
+/// interlayer passes to the glass there over the interface area the node stands for, the mean of
+/// the four; and the effective traction sqrt(<t_n>^2 + |t_s|^2) the onset compares with the
+/// strength, t_n along the interface's current normal (the lower element's edge across it). A
+/// node's force is read and not a stress: an interlayer of one element carries the shear that
+/// debonds it (the through-cracked pull) by the difference of its elements' forces at a node, not
+/// by a strain of its own (the two faces of its element hold the glass alike).
+fn interface_traction(
+    h: &crate::fe::HexForces,
+    topo: &FaceTopology,
+    i: usize,
+    forces: &[Vec3],
+    x: &[Vec3],
+) -> (Vec3, f64) {
+    let face = &topo.faces[i];
+    let (e, _) = topo.interlayer[i];
+    // the interlayer's force acts on the glass, which is the upper element or the lower
+    let sign = if face.elements[0] == e { -1.0 } else { 1.0 };
+    let mut t = Vec3::zeros();
+    for &n in &face.nodes {
+        let a = topo.interface_area[n as usize];
+        if a > 0.0 {
+            t += forces[n as usize] * (0.25 * sign / a);
+        }
+    }
+    let (n, _) = corner_normal(h, face.elements[0] as usize, corner_locals(1)[0][0], 1, x);
+    let tn = t.dot(&n);
+    let ts = t - n * tn;
+    (t, (tn.max(0.0).powi(2) + ts.norm_squared()).sqrt())
+}
+
 /// The check of every FE glass face against the strength at the state's configuration, and the
 /// insertion of those that reach it (see the module doc). Called by the step when due.
 pub fn check_and_insert(model: &mut Model) {
@@ -544,12 +691,24 @@ pub fn check_and_insert(model: &mut Model) {
         corner[e as usize] = corner_normal_stress(ty, &h.gather(e as usize, x));
     }
     let time = state.time;
+    let interlayer = &mut model.work.interlayer_force;
+    if !topo.interface_elements.is_empty() && fc.insert {
+        interlayer.resize(topo.interface_area.len(), Vec3::zeros());
+        interlayer_forces(h, topo, x, &state.viscosity, state.prev_dt, interlayer);
+    }
     // the flaws grow over the time since the last check at the traction of this one
     let growth = fc.growth.as_mut().and_then(|g| g.step(time));
     let mut new = vec![];
     let mut worst: Option<Exceedance> = None;
     for (i, face) in topo.faces.iter().enumerate() {
         if fc.onset_time[i] >= 0.0 {
+            continue;
+        }
+        if face.is_interface() {
+            let (_, t) = interface_traction(h, topo, i, interlayer, x);
+            if fc.insert && t >= fc.strength[i] {
+                new.push(i as u32);
+            }
             continue;
         }
         let [lower, upper] = face.elements.map(|e| e as usize);
@@ -603,6 +762,24 @@ pub fn insert(model: &mut Model, faces: &[u32]) {
         // shut by sigma_c in the step after insertion it put energy in: -10 J FE only on the
         // windshield at draft, docs/crack-growth.md); its G_f A / 4 is not dissipated
         let face = &topo.faces[f as usize];
+        if face.is_interface() {
+            // the interface: the interlayer's traction at the check, its normal part in tension
+            // only (the contact carries compression), at most the strength, at each corner
+            let forces = &model.work.interlayer_force;
+            let (mut t, _) = if forces.is_empty() {
+                (Vec3::zeros(), 0.0)
+            } else {
+                interface_traction(h, topo, f as usize, forces, &model.state.node_x)
+            };
+            let (n, _) = corner_normal(h, face.elements[0] as usize, corner_locals(1)[0][0], 1, &model.state.node_x);
+            t -= n * t.dot(&n).min(0.0);
+            let strength = fc.strength[f as usize];
+            if t.norm() > strength {
+                t *= strength / t.norm();
+            }
+            fc.corner_force.extend([t * (0.25 * face.area); 4]);
+            continue;
+        }
         let [lower, upper] = face.elements.map(|e| e as usize);
         let component = if face.axis == 0 { 0 } else { 1 };
         let spent = CohesiveLaw { strength: fc.strength[f as usize], ..fc.law }.critical_separation();
@@ -671,7 +848,14 @@ fn update_fronts(
     faces: &[u32],
     front: &crate::scene::CrackFront,
 ) {
-    let mut affected: Vec<u32> = faces.iter().flat_map(|&f| topo.neighbours(f as usize).iter().copied()).collect();
+    // the glass's cracks only: a debonding is no crack front, nor is a face of the interface ahead of one
+    let glass = |f: &u32| !topo.faces[*f as usize].is_interface();
+    let mut affected: Vec<u32> = faces
+        .iter()
+        .filter(|f| glass(f))
+        .flat_map(|&f| topo.neighbours(f as usize).iter().copied())
+        .filter(glass)
+        .collect();
     affected.sort_unstable();
     affected.dedup();
     let mut cracked: Vec<u32> = vec![];
@@ -681,7 +865,7 @@ fn update_fronts(
         let toughness =
             (ty.material.youngs_modulus / (1.0 - ty.material.poissons_ratio.powi(2)) * fc.law.fracture_energy).sqrt();
         cracked.clear();
-        cracked.extend(topo.neighbours(j).iter().copied().filter(|&k| fc.onset_time[k as usize] >= 0.0));
+        cracked.extend(topo.neighbours(j).iter().copied().filter(|&k| fc.onset_time[k as usize] >= 0.0 && glass(&k)));
         // whether face q holds the edge face j shares with face k
         let holds = |q: u32, k: &CandidateFace| {
             nb.nodes.iter().filter(|n| k.nodes.contains(n)).all(|n| topo.faces[q as usize].nodes.contains(n))
@@ -733,11 +917,21 @@ fn split_node(disc: &mut Discretisation, n: u32, cracked: &dyn Fn(u32) -> bool, 
     let incident: Vec<u32> = topo.incident[n as usize].iter().copied().filter(|&e| e != NONE).collect();
     let glass: Vec<u32> = incident.iter().copied().filter(|&e| topo.is_glass[e as usize]).collect();
     let others = incident.len() > glass.len();
-    let groups = node_groups(&glass, |a, b| topo.joined(a, b, cracked));
+    // debonding: the interlayer's hexahedra join the groups through the interface's uncracked
+    // faces, and the group that holds them keeps the node; else every glass group lets go
+    let groups = node_groups(if topo.delaminates { &incident } else { &glass }, |a, b| topo.joined(a, b, cracked));
     if groups.len() < 2 {
         return;
     }
-    let movers = if others { &groups[..] } else { &groups[1..] };
+    let stays = match (topo.delaminates, others) {
+        (true, _) => groups.iter().position(|g| g.iter().any(|&e| !topo.is_glass[e as usize])).or(Some(0)),
+        (false, true) => None,
+        (false, false) => Some(0),
+    };
+    let movers: Vec<&Vec<u32>> = groups.iter().enumerate().filter(|(k, _)| Some(*k) != stays).map(|(_, g)| g).collect();
+    if movers.is_empty() {
+        return;
+    }
     for group in movers {
         let c = disc.node_x0.len() as u32;
         let h = &disc.hexes;

@@ -151,13 +151,24 @@ pub fn bond_strengths(scene: &Scene, bonds: &Bonds, de_x: &[Vec3], de_ply: &[u8]
 pub fn face_strengths(scene: &Scene, disc: &Discretisation, faces: &[CandidateFace]) -> Strengths {
     let n = faces.len();
     let Some(s) = &scene.fracture.surface_strength else {
-        return Strengths { strength: vec![scene.fracture.tensile_strength; n], flawed: vec![false; n] };
+        let fr = &scene.fracture;
+        let strength = faces
+            .iter()
+            .map(|f| if f.is_interface() { fr.delamination.strength } else { fr.tensile_strength })
+            .collect();
+        return Strengths { strength, flawed: vec![false; n] };
     };
     let ranges = ply_ranges(scene);
     let h = &disc.hexes;
     let tol = 1e-9 * scene.thickness();
     let mut out = Strengths { strength: Vec::with_capacity(n), flawed: Vec::with_capacity(n) };
     for f in faces {
+        if f.is_interface() {
+            // the glass's bond to the interlayer: its own law, no flaw
+            out.strength.push(scene.fracture.delamination.strength);
+            out.flawed.push(false);
+            continue;
+        }
         let [lower, upper] = f.elements.map(|e| e as usize);
         let p = disc.hex_ply[lower] as usize;
         let (y0, y1) = ranges[p];

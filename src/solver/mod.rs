@@ -229,6 +229,9 @@ pub struct Workspace {
     /// The normal stresses S_xx, S_zz at the corners of each hexahedron (the glass's only), read
     /// by the FE glass's crack check, Pa.
     pub corner_stress: Vec<[[f64; 2]; 8]>,
+    /// The interlayer's forces on the interface's nodes at the last check, read by the
+    /// interface's debonding check ([`face_cracks`]), N.
+    pub interlayer_force: Vec<Vec3>,
     /// The bond kernel's struct-of-arrays copies of the DE state (a clone's is empty until its
     /// first step).
     pub lattice: LatticeScratch,
@@ -392,8 +395,11 @@ impl Model {
         let fr = &model.scene.fracture;
         if (fr.enabled || fr.fe_glass) && disc.hex_glass.iter().any(|&g| g) {
             let buried = model.state.impactor.as_ref().map_or(&[][..], |i| &i.buried[..]);
-            let topo = face_cracks::FaceTopology::new(disc, multi_rate::busy_nodes(disc, &model.state), buried);
+            let delaminates = fr.fe_glass && fr.delamination.enabled;
+            let topo =
+                face_cracks::FaceTopology::new(disc, multi_rate::busy_nodes(disc, &model.state), buried, delaminates);
             let mut fc = face_cracks::FaceCracks::new(fr.law(), fr.fe_glass, fr.check_every, &topo);
+            fc.interface_law = delaminates.then(|| fr.delamination.law());
             let drawn = glass_strength::face_strengths(&model.scene, disc, &topo.faces);
             fc.strength = drawn.strength;
             fc.growth = fr.surface_strength.and_then(|s| s.crack_growth).map(|law| glass_strength::FaceGrowth {
@@ -499,11 +505,11 @@ impl Model {
             c.faces = faces;
             c.area += area;
             c.radius = c.radius.max(radius);
-            if let Some(&f) = fc.order.first() {
+            if let Some(&f) = fc.order.iter().find(|&&f| !topo.faces[f as usize].is_interface()) {
                 let t = fc.onset_time[f as usize];
                 c.first_onset = Some(c.first_onset.map_or(t, |u| u.min(t)));
             }
-            for &f in &fc.order {
+            for &f in fc.order.iter().filter(|&&f| !topo.faces[f as usize].is_interface()) {
                 let e = topo.faces[f as usize].elements[0] as usize;
                 plies |= 1 << (self.disc.hex_ply[e] as u64 & 63);
             }

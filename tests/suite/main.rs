@@ -13,6 +13,7 @@ mod counts;
 mod crack_faces;
 mod crack_front;
 mod de_lattice;
+mod delamination;
 mod drive;
 mod edge_bead;
 mod face_cracks;
