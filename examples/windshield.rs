@@ -44,6 +44,11 @@ struct Args {
     /// (scene `fe_mesh.fine_margin`); default: the scene's (the laminate's thickness).
     #[arg(long)]
     fine_margin: Option<f64>,
+    /// The glass's bond to the interlayer by the adhesion's law (scene `fracture.delamination`,
+    /// [`laminated_glass::scene::Delamination::PVB`]) with its strength and energy times FACTOR
+    /// (1: the published 8 MPa, 600 / 1000 N/m); default: the scene's (off in the preset).
+    #[arg(long)]
+    delamination: Option<f64>,
     /// Threads (0: the cores available).
     #[arg(long, default_value_t = 0)]
     threads: usize,
@@ -165,6 +170,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     if args.no_de_zone {
         scene.de_zone = laminated_glass::scene::DeZone::None;
+    }
+    if let Some(f) = args.delamination {
+        let d = laminated_glass::scene::Delamination::PVB;
+        scene.fracture.delamination = laminated_glass::scene::Delamination {
+            strength: f * d.strength,
+            fracture_energy: f * d.fracture_energy,
+            ..d
+        };
     }
     if let Some(r) = args.multi_rate {
         scene.multi_rate.max_ratio = r;

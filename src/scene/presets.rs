@@ -4,9 +4,9 @@
 //! the DE layer of Fig. 7), the choice made here is stated on the field.
 
 use super::{
-    Accuracy, Bead, Coupling, DeZone, Delamination, EdgeSupport, EdgeSupports, FeMesh, ForcePatch, FractureSettings,
-    HicSettings, Impactor, ImpactorShape, InputMode, Material, MultiRate, Ply, Scene, SceneError, Side, Support,
-    SupportMode, SurfaceStrength, ViscoHyperelasticSettings,
+    Accuracy, Bead, Coupling, DeZone, EdgeSupport, EdgeSupports, FeMesh, ForcePatch, FractureSettings, HicSettings,
+    Impactor, ImpactorShape, InputMode, Material, MultiRate, Ply, Scene, SceneError, Side, Support, SupportMode,
+    SurfaceStrength, ViscoHyperelasticSettings,
 };
 
 const MM: f64 = 1e-3;
@@ -253,9 +253,10 @@ impl Scene {
     /// zone of both glass plies ([`Scene::auto_zone`]) is a scene setting away, but a crack does
     /// not cross its boundary (the nodes linked to DEs never split) and it costs 34 min at draft
     /// (docs/crack-growth.md). Until issue 27's crack front the preset cracked in that zone only.
-    /// The glass debonds from the PVB by the adhesion's law ([`Delamination::PVB`]: 8 MPa, 600 /
-    /// 1000 N/m in mode I / II), so the PVB bridging a crack peels off as far as that energy lets
-    /// it, whatever the mesh.
+    /// The glass lets go of the PVB at a crack's nodes at once (`fracture.delamination` off): with
+    /// the adhesion's law on ([`Delamination::PVB`]) the glassy PVB stays bonded to the fragments
+    /// and HIC15 at draft rises from 752 to 3,103 (docs/crack-growth.md): the PVB law has no yield
+    /// to let the bridge stretch.
     ///
     /// Glass: Table 1. PVB: the finite-strain viscoelastic law with the published parameters of
     /// Shetty, Dharani & Stutts 2012, Table 1 ([`ViscoHyperelasticSettings::pvb_shetty_2012`]:
@@ -297,7 +298,6 @@ impl Scene {
         s.impactor = Some(Impactor::headform(0.5 * l));
         s.fracture.enabled = true;
         s.fracture.fe_glass = true;
-        s.fracture.delamination = Delamination::PVB;
         s.fracture.surface_strength = Some(SurfaceStrength::FLOAT_GLASS);
         s.time_step_safety = Scene::FRACTURE_TIME_STEP_SAFETY;
         s.multi_rate = MultiRate { max_ratio: 2, ..MultiRate::OFF };

@@ -444,12 +444,15 @@ impl FaceCracks {
             // fragment unstable on the shrunk windshield: docs/crack-growth.md)
             // (at the interface: the softer side's, and the stiffer side's limit)
             let stiffness = |t: &crate::fe::ElementType| t.material.youngs_modulus * area / t.size[axis];
-            let rate = |t: &crate::fe::ElementType| t.material.wave_speed() / t.size[0].min(t.size[1]).min(t.size[2]);
+            let hex_of = |t: &crate::fe::ElementType| {
+                let l_min = t.size[0].min(t.size[1]).min(t.size[2]);
+                2.0 * dt * t.material.wave_speed() / l_min
+            };
             let (k_glass, hex) = if fc.is_interface() {
                 let tu = &h.types[h.kind[upper] as usize];
-                (stiffness(ty).min(stiffness(tu)), 2.0 * dt * rate(ty).max(rate(tu)))
+                (stiffness(ty).min(stiffness(tu)), hex_of(ty).max(hex_of(tu)))
             } else {
-                (stiffness(ty), 2.0 * dt * rate(ty))
+                (stiffness(ty), hex_of(ty))
             };
             let kappa = (1.8 * 1.8 - hex * hex).max(0.0) / 24.0 / (dt * dt);
             // the overlap the penalty resists before it lets go: a tenth of the element along the
@@ -467,7 +470,18 @@ impl FaceCracks {
                 let k_contact =
                     if dt > 0.0 { k_glass.min(kappa * disc.node_mass[nl].min(disc.node_mass[nu])) } else { k_glass };
                 let gap = x[nu] - x[nl];
-                let (n, edge_length) = corner_normal(h, lower, al, axis, x);
+                // the normal: the lower element's edge across the face, or at the interface the
+                // glass's (an interlayer element's edge, four to ten times shorter than the face,
+                // turned the contact's levers into a stiffness that ran a debonded interlayer's
+                // light nodes unstable), as plus - minus
+                let (plus, minus) = if fc.is_interface() && !h_glass(disc, lower) {
+                    (h.nodes[upper][NEIGHBOUR[au][axis]] as usize, nu)
+                } else {
+                    (nl, h.nodes[lower][NEIGHBOUR[al][axis]] as usize)
+                };
+                let edge = x[plus] - x[minus];
+                let edge_length = edge.norm();
+                let n = edge / edge_length;
                 // the step of insertion (the copies still together, never evaluated apart) pulls
                 // with the corner's own traction at the check, at most sigma_c (`insert`); the
                 // law takes over from the first separation
@@ -524,8 +538,8 @@ impl FaceCracks {
                         // dU/d(gap) = a n + b t; dU/d(edge) = (a s - b dn) t / |edge|
                         force += n * a + t * b;
                         let turn = t * ((a * s - b * dn) / edge_length);
-                        f[nl] -= turn;
-                        f[h.nodes[lower][NEIGHBOUR[al][axis]] as usize] += turn;
+                        f[plus] -= turn;
+                        f[minus] += turn;
                         if ENERGY {
                             e.contact += u;
                         }
@@ -600,6 +614,11 @@ impl CornerContact {
         };
         (w * un, w * dun, un * dw)
     }
+}
+
+/// Whether hexahedron `e` of `disc` is glass.
+fn h_glass(disc: &Discretisation, e: usize) -> bool {
+    disc.hex_glass[e]
 }
 
 /// The normal at a cracked face's corner, the lower element's edge along the face's axis through

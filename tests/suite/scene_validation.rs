@@ -119,6 +119,28 @@ fn cases() -> Vec<Case> {
         ),
         // faster than the glass's Rayleigh waves
         case(|s| s.fracture.crack_front.speed = 5e3, "fracture.crack_front.speed", "m/s", "5e3", "[1e0, 3.4e3] m/s"),
+        // an adhesion stronger than the glass, and none at all
+        case(
+            |s| s.fracture.delamination.strength = 1e9,
+            "fracture.delamination.strength",
+            "Pa",
+            "1e9",
+            "[5e4, 3e8] Pa",
+        ),
+        case(
+            |s| s.fracture.delamination.fracture_energy = 0.0,
+            "fracture.delamination.fracture_energy",
+            "N/m",
+            "0e0",
+            "[1e0, 5e4] N/m",
+        ),
+        case(
+            |s| s.fracture.delamination.shear_factor = -1.0,
+            "fracture.delamination.shear_factor",
+            "-",
+            "-1e0",
+            "[5e-2, 2e1]",
+        ),
         case(|s| s.duration = 0.0, "duration", "s", "0e0", "(0e0, 1e3] s"),
         // a negative mass
         case(|s| s.impactor.as_mut().unwrap().mass = -0.125, "impactor.mass", "kg", "-1.25e-1", "[1e-6, 1e5] kg"),
