@@ -58,6 +58,12 @@ pub mod kernel_cost {
         pub node: f64,
         /// The velocity, position and rotation update of one DE.
         pub de: f64,
+        /// One candidate face of the FE glass's crack check (with its share of the glass
+        /// hexahedra's corner stresses and, at the interface, of the interlayer's nodal forces),
+        /// per check ([`crate::solver::face_cracks`]).
+        pub face_check: f64,
+        /// One cracked face's four corners (their cohesive law and contact), per step.
+        pub cracked_face: f64,
     }
 
     /// AVX-512 (8 lanes), on the earlier machine.
@@ -70,6 +76,8 @@ pub mod kernel_cost {
         link: 7e-9,
         node: 4e-9,
         de: 22e-9,
+        face_check: FACE_CHECK,
+        cracked_face: CRACKED_FACE,
     };
     /// AVX2 (4 lanes).
     pub const AVX2: KernelCosts = KernelCosts {
@@ -80,6 +88,8 @@ pub mod kernel_cost {
         link: 10.6e-9,
         node: 3.6e-9,
         de: 37e-9,
+        face_check: FACE_CHECK,
+        cracked_face: CRACKED_FACE,
     };
     /// Baseline (2 lanes).
     pub const BASELINE: KernelCosts = KernelCosts {
@@ -90,11 +100,20 @@ pub mod kernel_cost {
         link: 11.2e-9,
         node: 3.6e-9,
         de: 40e-9,
+        face_check: FACE_CHECK,
+        cracked_face: CRACKED_FACE,
     };
     /// A visco-hyperelastic element, whatever the instruction set (the law is scalar): the
     /// laminated beam's 8,000 PVB elements with a two-term Prony series against the elastic
     /// PVB, on one thread at AVX2 (FE stage 4.72 against 2.15 ms per step).
     const VISCO_ELEMENT: f64 = 0.39e-6;
+    /// A candidate face of the crack check, whatever the instruction set (scalar): the windshield
+    /// preset at balanced, 3 ms in (26,576 candidates, 7,809 cracked), one thread, `cargo run
+    /// --release --example stage_costs -- --accuracy balanced --at 3e-3` (56.3 ns; at draft,
+    /// 3,380 candidates whose nodes fit the cache better, 37.5 ns).
+    const FACE_CHECK: f64 = 56e-9;
+    /// A cracked face's corners per step, scalar: the same run (455 ns; 218 ns at draft).
+    const CRACKED_FACE: f64 = 455e-9;
 
     /// The costs of `isa`'s kernels.
     pub fn of(isa: Isa) -> KernelCosts {
@@ -105,6 +124,13 @@ pub mod kernel_cost {
         }
     }
 }
+
+/// The share of its candidate faces a run that cracks its FE glass is assumed to have cracked, on
+/// the mean over the run, for the cost estimate: `windshield_headform`'s (at draft 2,384 of 3,380
+/// by the end of the pulse and 1,500 by 3 ms, at balanced 16,255 of 26,576 and 7,809 by 3 ms). A
+/// scene whose cracks stay local costs less than estimated by up to that share of the faces'
+/// part.
+pub const EXPECTED_CRACKED: f64 = 0.5;
 
 /// Memory of a model, bytes per item: the state arrays of the solver, the discretisation's
 /// lists, and what the builder holds at once (its grid maps and the mesh moved into the model),
@@ -231,8 +257,23 @@ impl Model {
         };
         let c = &self.disc.counts;
         let bond = k.bond + if self.state.fracture.is_some() { k.fracture_bond } else { 0.0 };
-        let per_step =
-            hexes + c.bonds as f64 * bond + c.links as f64 * k.link + c.nodes as f64 * k.node + c.de as f64 * k.de;
+        // the crack check every `check_every` steps over all candidates, and the cracked faces:
+        // those so far, or where cracks are inserted at least EXPECTED_CRACKED of the candidates
+        // (the run's mean, which the estimate before the run cannot know; docs/accuracy-cost.md)
+        let faces = match (&self.disc.faces, &self.state.face_cracks) {
+            (Some(t), Some(fc)) => {
+                let n = t.faces.len() as f64;
+                let expected = if fc.insert { EXPECTED_CRACKED * n } else { 0.0 };
+                n * k.face_check / fc.check_every.max(1) as f64 + (fc.order.len() as f64).max(expected) * k.cracked_face
+            }
+            _ => 0.0,
+        };
+        let per_step = hexes
+            + c.bonds as f64 * bond
+            + c.links as f64 * k.link
+            + c.nodes as f64 * k.node
+            + c.de as f64 * k.de
+            + faces;
         per_step / self.dt
     }
 }
