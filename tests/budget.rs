@@ -147,7 +147,12 @@ fn the_cost_estimate_is_what_the_kernels_process_times_their_costs() {
     let fractured = Model::new(&f).unwrap();
     let k = budget::kernel_cost::of(fractured.disc.hexes.schedule.isa.unwrap());
     let added = fractured.estimated_cost() * fractured.dt - per_step[1];
-    let expected = fractured.disc.counts.bonds as f64 * k.fracture_bond;
+    // and the check of the FE glass's candidate faces every `check_every` steps (watched only:
+    // `fe_glass` off, so no face is expected to crack)
+    let faces = fractured.disc.faces.as_ref().map_or(0, |t| t.faces.len()) as f64;
+    assert!(faces > 0.0, "the fracture preset watches its FE glass");
+    let expected =
+        fractured.disc.counts.bonds as f64 * k.fracture_bond + faces * k.face_check / f.fracture.check_every as f64;
     assert!((added / expected - 1.0).abs() < 1e-9, "fracture adds {added:e} s per step, not {expected:e}");
 }
 

@@ -112,7 +112,10 @@ pub mod kernel_cost {
     /// --release --example stage_costs -- --accuracy balanced --at 3e-3` (56.3 ns; at draft,
     /// 3,380 candidates whose nodes fit the cache better, 37.5 ns).
     const FACE_CHECK: f64 = 56e-9;
-    /// A cracked face's corners per step, scalar: the same run (455 ns; 218 ns at draft).
+    /// A cracked face's corners per step, scalar: the same run (455 ns; 218 ns at draft). Since
+    /// spent corners skip the law and the penalty, the same command gave 187.8 ns, in an hour
+    /// when the box kernel too ran 1.6x faster (61.7 against 101.2 ns per lane): the constants stay
+    /// those of the hour the whole-pulse runs they are checked against were measured in.
     const CRACKED_FACE: f64 = 455e-9;
 
     /// The costs of `isa`'s kernels.

@@ -443,18 +443,24 @@ impl FaceCracks {
             // stay within (2 * 0.9 / dt)^2 (several corners on one light copy at E A / h ran a
             // fragment unstable on the shrunk windshield: docs/crack-growth.md)
             // (at the interface: the softer side's, and the stiffer side's limit)
+            // (computed once per face when a corner needs it: most cracked faces are open and
+            // spent, and carry nothing)
             let stiffness = |t: &crate::fe::ElementType| t.material.youngs_modulus * area / t.size[axis];
             let hex_of = |t: &crate::fe::ElementType| {
                 let l_min = t.size[0].min(t.size[1]).min(t.size[2]);
                 2.0 * dt * t.material.wave_speed() / l_min
             };
-            let (k_glass, hex) = if fc.is_interface() {
-                let tu = &h.types[h.kind[upper] as usize];
-                (stiffness(ty).min(stiffness(tu)), hex_of(ty).max(hex_of(tu)))
-            } else {
-                (stiffness(ty), hex_of(ty))
+            let face_penalty = || {
+                let (k_glass, hex) = if fc.is_interface() {
+                    let tu = &h.types[h.kind[upper] as usize];
+                    (stiffness(ty).min(stiffness(tu)), hex_of(ty).max(hex_of(tu)))
+                } else {
+                    (stiffness(ty), hex_of(ty))
+                };
+                (k_glass, (1.8 * 1.8 - hex * hex).max(0.0) / 24.0 / (dt * dt))
             };
-            let kappa = (1.8 * 1.8 - hex * hex).max(0.0) / 24.0 / (dt * dt);
+            let mut penalty: Option<(f64, f64)> = None;
+            let spent = law.critical_separation();
             // the overlap the penalty resists before it lets go: a tenth of the element along the
             // normal (a strain of 10%, far past what glass carries in compression)
             let reach = 0.1 * ty.size[axis];
@@ -467,8 +473,14 @@ impl FaceCracks {
                     continue;
                 }
                 let c = 4 * i + k;
-                let k_contact =
-                    if dt > 0.0 { k_glass.min(kappa * disc.node_mass[nl].min(disc.node_mass[nu])) } else { k_glass };
+                let mut k_contact = || {
+                    let (k_glass, kappa) = *penalty.get_or_insert_with(face_penalty);
+                    if dt > 0.0 {
+                        k_glass.min(kappa * disc.node_mass[nl].min(disc.node_mass[nu]))
+                    } else {
+                        k_glass
+                    }
+                };
                 let gap = x[nu] - x[nl];
                 // the normal: the lower element's edge across the face, or at the interface the
                 // glass's (an interlayer element's edge, four to ten times shorter than the face,
@@ -488,6 +500,17 @@ impl FaceCracks {
                 let r = if gap == Vec3::zeros() && self.corner_max[c] == 0.0 {
                     let force = self.corner_force[c];
                     CohesiveResponse { force, effective_separation: 0.0, max_separation: 0.0, broken: false }
+                } else if self.corner_max[c] >= spent {
+                    // spent: the law's history alone (its response, without the rest)
+                    let dn = gap.dot(&n);
+                    let eff = law.effective_separation(dn, (gap - n * dn).norm());
+                    let max = self.corner_max[c].max(eff);
+                    CohesiveResponse {
+                        force: Vec3::zeros(),
+                        effective_separation: eff,
+                        max_separation: max,
+                        broken: true,
+                    }
                 } else {
                     let mut r = law.response(&gap, &n, area, self.corner_max[c]);
                     // the interface's law opens over 0.15 mm (the glass's over 0.2 um), so its
@@ -496,10 +519,12 @@ impl FaceCracks {
                     // direction are beyond what the step carries: there the traction rises along
                     // the contact's stiffness, an elastic ramp over sigma A / k (0.1 um on the
                     // windshield at draft), its energy A sigma^2 / 2k a thousandth of G A
-                    let cap = k_contact * r.effective_separation / law.shear_factor.max(1.0);
-                    let pull = r.force.norm();
-                    if fc.is_interface() && dt > 0.0 && pull > cap {
-                        r.force *= cap / pull;
+                    if fc.is_interface() && dt > 0.0 {
+                        let cap = k_contact() * r.effective_separation / law.shear_factor.max(1.0);
+                        let pull = r.force.norm();
+                        if pull > cap {
+                            r.force *= cap / pull;
+                        }
                     }
                     r
                 };
@@ -523,10 +548,10 @@ impl FaceCracks {
                 // too (without it a piece turning while pressed on gains energy): d(dn)/d(edge)
                 // = (gap - n dn) / |edge| and d(s)/d(edge) = -dn t / |edge|, levers the taper
                 // and the release keep below 2 reach / |edge|.
-                let contact = CornerContact { k: k_contact, reach, s0, s1 };
                 let ds = gap - n * dn;
                 let s = ds.norm();
-                if dn < 0.0 && s < contact.s1 && !self.corner_released[c] {
+                if dn < 0.0 && s < s1 && !self.corner_released[c] {
+                    let contact = CornerContact { k: k_contact(), reach, s0, s1 };
                     if dn <= -2.0 * reach {
                         // released: what the corner held at its last evaluation (along this n)
                         self.corner_released[c] = true;

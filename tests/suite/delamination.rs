@@ -153,3 +153,49 @@ fn a_through_cracked_laminate_peels_at_the_force_the_adhesion_energy_gives_on_tw
     println!("h = 0.50 mm, no interface law: pull {:.1} N/m", off.force);
     assert!(off.force > 3.0 * plateau(&strip(0.5 * MM, ADHESION)), "{}", off.force);
 }
+
+/// A state saved while the interface is debonding replays its splits (glass from interlayer
+/// included) on the scene's discretisation and steps on bit for bit.
+#[test]
+fn a_restored_state_replays_the_debonding_and_steps_on_bit_for_bit() {
+    let s = strip(0.5 * MM, ADHESION);
+    let pulled = |m: &mut Model| {
+        let end: Vec<usize> =
+            (0..m.disc.node_x0.len()).filter(|&n| (m.disc.node_x0[n].x - LENGTH).abs() < 1e-9).collect();
+        let disc = Arc::make_mut(&mut m.disc);
+        for &n in &end {
+            disc.node_inv_mass[n].x = 0.0;
+        }
+        end
+    };
+    let mut m = Model::new(&s).unwrap();
+    let topo = m.disc.faces.as_ref().unwrap();
+    let pre: Vec<u32> = (0..topo.faces.len() as u32)
+        .filter(|&i| topo.faces[i as usize].axis == 0 && (topo.faces[i as usize].centre.x - 0.5 * LENGTH).abs() < 1e-9)
+        .collect();
+    face_cracks::insert(&mut m, &pre);
+    let end = pulled(&mut m);
+    let drive = |m: &mut Model| {
+        for &n in &end {
+            m.state.node_v[n].x = PULL * (m.state.time / RAMP).min(1.0);
+        }
+        m.step();
+    };
+    while m.state.time < 0.2e-3 {
+        drive(&mut m);
+    }
+    let (debonded, _) = m.state.face_cracks.as_ref().unwrap().delaminated(m.disc.faces.as_ref().unwrap());
+    assert!(debonded > 0, "debonding by now");
+    let mut restored = m.held();
+    restored.state = postcard::from_bytes(&postcard::to_stdvec(&m.state).unwrap()).unwrap();
+    let base = Model::new(&s).unwrap();
+    restored.attach(&base).unwrap();
+    assert_eq!(restored.disc.hexes.nodes, m.disc.hexes.nodes, "the same node numbers");
+    pulled(&mut restored);
+    for _ in 0..2000 {
+        drive(&mut m);
+        drive(&mut restored);
+    }
+    assert_eq!(restored.state.node_x, m.state.node_x);
+    assert_eq!(restored.state.face_cracks.as_ref().unwrap().order, m.state.face_cracks.as_ref().unwrap().order);
+}
