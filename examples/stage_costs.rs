@@ -86,8 +86,7 @@ fn main() {
     let every = m.scene.fracture.check_every as f64;
     let per = |t: f64, n: usize| if n > 0 { t / n as f64 * 1e9 } else { 0.0 };
     println!(
-        "{} at {}: {:.0} steps to {:.2} ms in {run:.1} s ({:.3} ms per step), one thread",
-        scene.name,
+        "{}: {:.0} steps to {:.2} ms in {run:.1} s ({:.3} ms per step), one thread",
         scene.label(),
         steps,
         m.state.time * 1e3,

@@ -103,10 +103,10 @@ pub struct FaceTopology {
     /// The interface's faces are candidates too (`fracture.delamination`): a node's groups then
     /// take in its interlayer hexahedra, which keep the original node.
     delaminates: bool,
-    /// Per candidate face, the interlayer hexahedron of an interface face and its index in
-    /// [`crate::fe::HexForces::visco`] (NONE if it has no law), or (NONE, NONE).
-    interlayer: Vec<(u32, u32)>,
-    /// The interlayer hexahedra on the interface, once each, as in `interlayer`.
+    /// Per candidate face, the interlayer hexahedron of an interface face, or NONE.
+    interlayer: Vec<u32>,
+    /// The interlayer hexahedra on the interface, once each, with their index in
+    /// [`crate::fe::HexForces::visco`] (NONE if it has no law).
     interface_elements: Vec<(u32, u32)>,
     /// Per mesh node, the interface's area it stands for (a quarter of each interface face at
     /// it), m^2 (zero off the interface).
@@ -124,16 +124,20 @@ impl FaceTopology {
         let is_interlayer = |e: usize| !disc.hex_glass[e] && disc.hex_ply[e] != u8::MAX;
         let mut visco = vec![NONE; h.len()];
         h.visco.iter().enumerate().for_each(|(i, &e)| visco[e as usize] = i as u32);
-        let mut interlayer = vec![(NONE, NONE); faces.len()];
+        let mut interlayer = vec![NONE; faces.len()];
         if delaminates {
             let interface = interface_faces(&h.nodes, &disc.node_x0, |e| is_glass[e], is_interlayer);
-            for f in &interface {
-                let e = if is_glass[f.elements[0] as usize] { f.elements[1] } else { f.elements[0] };
-                interlayer.push((e, visco[e as usize]));
-            }
+            interlayer.extend(interface.iter().map(|f| {
+                if is_glass[f.elements[0] as usize] {
+                    f.elements[1]
+                } else {
+                    f.elements[0]
+                }
+            }));
             faces.extend(interface);
         }
-        let mut interface_elements: Vec<(u32, u32)> = interlayer.iter().copied().filter(|&(e, _)| e != NONE).collect();
+        let mut interface_elements: Vec<(u32, u32)> =
+            interlayer.iter().filter(|&&e| e != NONE).map(|&e| (e, visco[e as usize])).collect();
         interface_elements.sort_unstable();
         interface_elements.dedup();
         let mut interface_area = vec![0.0; disc.node_x0.len()];
@@ -256,12 +260,6 @@ impl FaceTopology {
     /// the original, module doc).
     pub fn is_exposed(&self, n: usize) -> bool {
         self.buried.get(n).copied().unwrap_or(false) && self.incident(n).all(|e| !self.is_glass[e as usize])
-    }
-
-    /// The interlayer hexahedron of interface face `i` and its index among the visco-hyperelastic
-    /// ones (NONE if it has no law), or None for a face in the glass.
-    pub fn interlayer_of(&self, i: usize) -> Option<(u32, u32)> {
-        self.interlayer.get(i).copied().filter(|&(e, _)| e != NONE)
     }
 
     /// Whether node `n` never splits (linked to a DE, supported, held by the bead).
@@ -486,7 +484,7 @@ impl FaceCracks {
                 // glass's (an interlayer element's edge, four to ten times shorter than the face,
                 // turned the contact's levers into a stiffness that ran a debonded interlayer's
                 // light nodes unstable), as plus - minus
-                let (plus, minus) = if fc.is_interface() && !h_glass(disc, lower) {
+                let (plus, minus) = if fc.is_interface() && !disc.hex_glass[lower] {
                     (h.nodes[upper][NEIGHBOUR[au][axis]] as usize, nu)
                 } else {
                     (nl, h.nodes[lower][NEIGHBOUR[al][axis]] as usize)
@@ -641,11 +639,6 @@ impl CornerContact {
     }
 }
 
-/// Whether hexahedron `e` of `disc` is glass.
-fn h_glass(disc: &Discretisation, e: usize) -> bool {
-    disc.hex_glass[e]
-}
-
 /// The normal at a cracked face's corner, the lower element's edge along the face's axis through
 /// the corner's local node `al` (unit), and that edge's length, m.
 fn corner_normal(h: &crate::fe::HexForces, lower: usize, al: usize, axis: usize, x: &[Vec3]) -> (Vec3, f64) {
@@ -705,7 +698,7 @@ fn interface_traction(
     x: &[Vec3],
 ) -> (Vec3, f64) {
     let face = &topo.faces[i];
-    let (e, _) = topo.interlayer[i];
+    let e = topo.interlayer[i];
     // the interlayer's force acts on the glass, which is the upper element or the lower
     let sign = if face.elements[0] == e { -1.0 } else { 1.0 };
     let mut t = Vec3::zeros();
@@ -972,11 +965,7 @@ fn split_node(disc: &mut Discretisation, n: u32, cracked: &dyn Fn(u32) -> bool, 
         (false, true) => None,
         (false, false) => Some(0),
     };
-    let movers: Vec<&Vec<u32>> = groups.iter().enumerate().filter(|(k, _)| Some(*k) != stays).map(|(_, g)| g).collect();
-    if movers.is_empty() {
-        return;
-    }
-    for group in movers {
+    for group in groups.iter().enumerate().filter(|(k, _)| Some(*k) != stays).map(|(_, g)| g) {
         let c = disc.node_x0.len() as u32;
         let h = &disc.hexes;
         let m: f64 = group.iter().map(|&e| h.types[h.kind[e as usize] as usize].nodal_mass()).sum();
